@@ -1,0 +1,54 @@
+# Entry points: `make demo` (the main job) and `make test`. Everything else is set-up glue.
+# The venv and the interface build are made on first use and refreshed when their inputs change.
+
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+BUILD ?= build
+VENV_STAMP := $(VENV)/.lfd-requirements
+MSGS_STAMP := $(VENV)/.lfd-msg-defs
+MSG_SOURCES := $(shell find msg_defs -type f) tools/pypi_wheel_include_fix.cmake
+PYTEST_ARGS ?=
+
+export AMENT_PREFIX_PATH := $(abspath $(VENV))
+export CMAKE_PREFIX_PATH := $(abspath $(VENV))
+
+.PHONY: demo test venv interfaces xmllint clean
+
+demo: interfaces
+	$(PY) -m lfd_ambiguity.demo
+
+test: interfaces xmllint
+	$(PY) -m pytest $(PYTEST_ARGS) test
+
+venv: $(VENV_STAMP)
+
+$(VENV_STAMP): requirements.txt
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	touch $@
+
+# Our messages are an ament_cmake interface package, built by colcon and installed into the
+# venv (a ROS prefix since the wheels put lib/ and share/ there). The CMAKE_PROJECT_INCLUDE file
+# repairs the wheels' /opt/python include paths inside this build only.
+interfaces: $(MSGS_STAMP)
+
+$(MSGS_STAMP): $(VENV_STAMP) $(MSG_SOURCES)
+	$(VENV)/bin/colcon --log-base $(BUILD)/log build --base-paths msg_defs \
+	  --build-base $(BUILD) --install-base $(VENV) --merge-install \
+	  --event-handlers console_cohesion- summary- \
+	  --cmake-args -DCMAKE_PROJECT_INCLUDE=$(abspath tools/pypi_wheel_include_fix.cmake) \
+	  -DPython3_EXECUTABLE=$(abspath $(PY)) -DLFD_PYTHON_EXECUTABLE=$(abspath $(PY)) \
+	  -DBUILD_TESTING=OFF
+	$(PY) -c "import lfd_ambiguity_msgs.msg, lfd_ambiguity_msgs.srv"
+	touch $@
+
+# ament_xmllint calls the xmllint program (Debian: libxml2-utils).
+xmllint:
+	@command -v xmllint >/dev/null || { \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    (apt-get update -qq && apt-get install -y -qq libxml2-utils) >/dev/null; \
+	  else echo "xmllint missing: install libxml2-utils" >&2; exit 1; fi; }
+
+clean:
+	rm -rf $(BUILD) $(VENV)

@@ -1,0 +1,153 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Build primitives and their initial hypothesis spaces from a ROS-style parameter mapping.
+
+The mapping is what a params YAML holds under ``<node>: ros__parameters:`` (see
+config/grip.yaml)::
+
+    primitives: [grip]
+    grip:
+      space: power_set          # unrestricted | power_set | value_or_wildcard | singletons
+      parameters: [type, colour]
+      type: {values: [cube, ball]}
+      colour: {values: [red, green, blue], cart_set: value_or_wildcard}
+
+A parameter's ``cart_set`` overrides the primitive's ``space`` for that parameter (Cartesian
+spaces only); ``cart_set: explicit`` takes ``members``, each a comma-separated value subset.
+"""
+
+from dataclasses import dataclass
+import re
+from typing import Any, Mapping
+
+from .cart_sets import CartSet, CartSetFamily, ExplicitFamily, FAMILIES
+from .errors import ConfigError
+from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
+from .learner import IntentionLearner
+from .value_sets import Primitive, ValueSet
+
+SPACE_KINDS = ('unrestricted',) + tuple(FAMILIES)
+_NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')
+WILDCARD_TOKEN = '?'
+
+
+@dataclass(frozen=True)
+class PrimitiveConfig:
+    """A primitive with the initial hypothesis space it learns in."""
+
+    primitive: Primitive
+    initial_space: HypothesisSpace
+
+    def learner(self) -> IntentionLearner:
+        """A fresh learner for this primitive."""
+        return IntentionLearner(self.primitive, self.initial_space)
+
+
+def _name(text: Any, what: str) -> str:
+    if not isinstance(text, str) or not _NAME.match(text):
+        raise ConfigError(f'{what} {text!r} is not a valid name (letters, digits, underscores; '
+                          'starting with a letter)', 'bad_name')
+    return text
+
+
+def _strings(value: Any, what: str) -> list[str]:
+    if value is None:
+        raise ConfigError(f'{what} is not set', 'missing_setting')
+    if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
+        raise ConfigError(f'{what} must be a list of strings, got {value!r}', 'bad_type')
+    return list(value)
+
+
+def _section(mapping: Mapping[str, Any], key: str, what: str) -> Mapping[str, Any]:
+    section = mapping.get(key)
+    if not isinstance(section, Mapping):
+        raise ConfigError(f'{what}: missing section {key!r}', 'missing_section')
+    return section
+
+
+def _family(value_set: ValueSet, kind: str, section: Mapping[str, Any],
+            where: str) -> CartSetFamily:
+    if kind == ExplicitFamily.name:
+        raw = _strings(section.get('members'), f'{where}.members')
+        return ExplicitFamily(value_set, [[v.strip() for v in m.split(',')] for m in raw])
+    if kind not in FAMILIES:
+        raise ConfigError(
+            f'{where}: unknown cart set {kind!r} (expected one of '
+            f'{", ".join(list(FAMILIES) + [ExplicitFamily.name])})', 'unknown_cart_set')
+    if kind == 'value_or_wildcard' and WILDCARD_TOKEN in value_set:
+        raise ConfigError(f'{where}: value {WILDCARD_TOKEN!r} clashes with the wildcard token',
+                          'wildcard_clash')
+    return FAMILIES[kind](value_set)
+
+
+def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
+    """Build one primitive and its initial space from its parameter section."""
+    space = section.get('space', 'power_set')
+    if space not in SPACE_KINDS:
+        raise ConfigError(f'{name}.space: unknown hypothesis space {space!r} '
+                          f'(expected one of {", ".join(SPACE_KINDS)})', 'unknown_space')
+    parameters = _strings(section.get('parameters'), f'{name}.parameters')
+    value_sets, families = [], []
+    for parameter in parameters:
+        where = f'{name}.{_name(parameter, f"{name}: parameter")}'
+        psection = _section(section, parameter, name)
+        value_set = ValueSet(parameter, tuple(_strings(psection.get('values'),
+                                                       f'{where}.values')))
+        value_sets.append(value_set)
+        override = psection.get('cart_set') or ''
+        if space == 'unrestricted':
+            if override:
+                raise ConfigError(f'{where}.cart_set: the unrestricted space has no cart sets',
+                                  'cart_set_in_unrestricted')
+            continue
+        families.append(_family(value_set, override or space, psection, where))
+    primitive = Primitive(name, tuple(value_sets))
+    if space == 'unrestricted':
+        return PrimitiveConfig(primitive, UnrestrictedSpace(primitive))
+    return PrimitiveConfig(primitive, CartesianSpace(
+        primitive, tuple(CartSet(f) for f in families)))
+
+
+def primitives_config(mapping: Any) -> dict[str, PrimitiveConfig]:
+    """Build every primitive listed under ``primitives``; raise ConfigError naming the fault."""
+    if not isinstance(mapping, Mapping):
+        raise ConfigError(f'configuration must be a mapping, got {type(mapping).__name__}',
+                          'not_a_mapping')
+    names = _strings(mapping.get('primitives'), 'primitives')
+    if not names:
+        raise ConfigError('primitives: no primitive configured', 'no_primitives')
+    configs: dict[str, PrimitiveConfig] = {}
+    for name in names:
+        _name(name, 'primitive')
+        if name in configs:
+            raise ConfigError(f'primitives: {name!r} is listed twice', 'duplicate_primitive')
+        configs[name] = primitive_config(name, _section(mapping, name, 'configuration'))
+    return configs
+
+
+def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, Any]:
+    """Read the ``ros__parameters`` of ``node_name`` (or ``/**``) from a ROS params YAML."""
+    import yaml  # local: the pure core needs PyYAML only for this helper
+    with open(path, encoding='utf-8') as stream:
+        document = yaml.safe_load(stream)
+    if not isinstance(document, Mapping):
+        raise ConfigError(f'{path}: not a ROS parameters file (top level is not a mapping)',
+                          'not_a_mapping')
+    for key in (node_name, '/' + node_name, '/**'):
+        section = document.get(key)
+        if isinstance(section, Mapping) and isinstance(section.get('ros__parameters'), Mapping):
+            return dict(section['ros__parameters'])
+    raise ConfigError(f'{path}: no ros__parameters for node {node_name!r} or /**',
+                      'missing_section')

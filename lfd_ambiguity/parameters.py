@@ -1,0 +1,73 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Declare the node's ROS parameters and turn them into the core's configuration mapping."""
+
+from typing import Any
+
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.exceptions import ParameterUninitializedException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from .core.config import SPACE_KINDS
+
+
+def _declare(node: Node, name: str, kind: Parameter.Type, description: str,
+             default: Any = None, read_only: bool = True) -> Any:
+    descriptor = ParameterDescriptor(description=description, read_only=read_only)
+    if default is None:
+        node.declare_parameter(name, kind, descriptor)
+    else:
+        node.declare_parameter(name, default, descriptor)
+    try:
+        return node.get_parameter(name).value
+    except ParameterUninitializedException:
+        return None  # the core reports what is missing, by name
+
+
+def declare_primitives(node: Node) -> dict[str, Any]:
+    """Declare ``primitives`` and every per-primitive parameter; return the nested mapping.
+
+    Learning depends on value sets and spaces, so all of them are read-only: changing one
+    would silently invalidate what was learned.
+    """
+    mapping: dict[str, Any] = {}
+    primitives = _declare(node, 'primitives', Parameter.Type.STRING_ARRAY,
+                          'Names of the behaviour primitives to learn, e.g. [grip].')
+    mapping['primitives'] = list(primitives) if primitives is not None else None
+    for primitive in mapping['primitives'] or []:
+        section: dict[str, Any] = {}
+        mapping[primitive] = section
+        section['space'] = _declare(
+            node, f'{primitive}.space', Parameter.Type.STRING,
+            f'Hypothesis space of {primitive}: one of {", ".join(SPACE_KINDS)}.', 'power_set')
+        parameters = _declare(node, f'{primitive}.parameters', Parameter.Type.STRING_ARRAY,
+                              f'Ordered parameter names of {primitive}.')
+        section['parameters'] = list(parameters) if parameters is not None else None
+        for parameter in section['parameters'] or []:
+            prefix = f'{primitive}.{parameter}'
+            values = _declare(node, f'{prefix}.values', Parameter.Type.STRING_ARRAY,
+                              f'Value set of {parameter}.')
+            section[parameter] = {
+                'values': list(values) if values is not None else None,
+                'cart_set': _declare(
+                    node, f'{prefix}.cart_set', Parameter.Type.STRING,
+                    f'Cart-set family of {parameter}; empty means the primitive space.', ''),
+            }
+            if section[parameter]['cart_set'] == 'explicit':
+                members = _declare(node, f'{prefix}.members', Parameter.Type.STRING_ARRAY,
+                                   f'Explicit cart set of {parameter}: comma-separated subsets.')
+                section[parameter]['members'] = list(members) if members is not None else None
+    return mapping
