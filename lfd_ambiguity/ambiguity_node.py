@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The ROS 2 node: demonstrations in, latched ambiguity out, choose_parameters on request.
+"""
+The ROS 2 node: demonstrations in, latched ambiguity out, choose_parameters on request.
 
 A thin adapter: it validates nothing itself, it translates messages and delegates to
 :mod:`lfd_ambiguity.core`.

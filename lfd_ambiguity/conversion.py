@@ -31,12 +31,12 @@ def pairs(values: Sequence[ParameterValue]) -> list[tuple[str, str]]:
 
 
 def instance_msg(named: dict[str, str]) -> InstanceMsg:
-    """An Instance message from a parameter-name to value mapping."""
+    """Build an Instance message from a parameter-name to value mapping."""
     return InstanceMsg(parameters=[ParameterValue(name=k, value=v) for k, v in named.items()])
 
 
 def ambiguity_msg(report: SpaceReport, stamp: Time) -> AmbiguityMsg:
-    """The latched ambiguity message of one primitive."""
+    """Build the latched ambiguity message of one primitive."""
     decimal = report.ambiguity.decimal()
     return AmbiguityMsg(
         stamp=stamp,

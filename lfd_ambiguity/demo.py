@@ -94,7 +94,7 @@ def run(config: Path, script_path: Path, timeout: float) -> int:
         while len(observer.latest) < len(primitives) and time.monotonic() < deadline:
             rclpy.spin_once(observer, timeout_sec=0.1)
         teacher = start_teacher(str(script_path), env)
-        expected = {p: 0 for p in primitives}
+        expected = dict.fromkeys(primitives, 0)
         for demo in script.demonstrations:
             expected[demo.primitive] = expected.get(demo.primitive, 0) + 1
         while time.monotonic() < deadline and not (teacher.poll() is not None and all(

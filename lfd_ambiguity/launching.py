@@ -27,7 +27,7 @@ PACKAGE_ROOT = Path(__file__).resolve().parent.parent
 
 def ros_environment(domain_id: Optional[int] = None,
                     base: Optional[Mapping[str, str]] = None) -> dict[str, str]:
-    """An environment on its own ROS domain with discovery limited to this machine."""
+    """Return an environment on its own ROS domain, discovery limited to this machine."""
     env = dict(os.environ if base is None else base)
     if domain_id is None:
         domain_id = random.SystemRandom().randint(1, 101)

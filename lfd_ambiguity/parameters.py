@@ -38,7 +38,8 @@ def _declare(node: Node, name: str, kind: Parameter.Type, description: str,
 
 
 def declare_primitives(node: Node) -> dict[str, Any]:
-    """Declare ``primitives`` and every per-primitive parameter; return the nested mapping.
+    """
+    Declare ``primitives`` and every per-primitive parameter; return the nested mapping.
 
     Learning depends on value sets and spaces, so all of them are read-only: changing one
     would silently invalidate what was learned.

@@ -32,7 +32,7 @@ os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 
 @pytest.fixture
 def grip_config() -> dict:
-    """The paper's two-parameter grip example as a parameter mapping (space set per test)."""
+    """Give the paper's two-parameter grip example as a parameter mapping."""
     return {
         'primitives': ['grip'],
         'grip': {

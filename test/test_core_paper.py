@@ -14,9 +14,8 @@
 
 """The paper's numbers for its two-parameter grip example (Section 2)."""
 
-import pytest
-
 from lfd_ambiguity.core import choose, primitive_config, primitives_config
+import pytest
 
 
 def learner_for(config: dict, space: str):

@@ -17,12 +17,11 @@
 from fractions import Fraction
 from itertools import product as cartesian
 
-import pytest
-
 from lfd_ambiguity.core import (Ambiguity, CartesianSpace, CartSet, choose, ConfigError,
                                 DemonstrationError, ExplicitFamily, PowerSetFamily, Primitive,
                                 primitives_config, UnrestrictedSpace, ValueOrWildcardFamily,
                                 ValueSet)
+import pytest
 
 
 def colours(n: int) -> ValueSet:
@@ -47,8 +46,8 @@ def test_unrestricted_paper_space_is_exact():
 
 
 def test_astronomical_ambiguity_omits_the_decimal_but_keeps_log2():
-    big = Primitive('grip', (colours(10_000), ValueSet('type', tuple(f't{k}' for k in
-                                                                    range(10_000)))))
+    types = ValueSet('type', tuple(f't{k}' for k in range(10_000)))
+    big = Primitive('grip', (colours(10_000), types))
     space = UnrestrictedSpace(big)
     assert space.ambiguity().value is None
     assert space.ambiguity().log2 == 1e8

@@ -18,7 +18,7 @@ from .ambiguity import Ambiguity
 from .cart_sets import (CartSet, CartSetFamily, ExplicitFamily, FAMILIES, PowerSetFamily,
                         SingletonFamily, ValueOrWildcardFamily)
 from .choosers import Choice, choose, ParameterChoice
-from .config import load_params_file, primitive_config, primitives_config, PrimitiveConfig
+from .config import load_params_file, primitive_config, PrimitiveConfig, primitives_config
 from .errors import ConfigError, DemonstrationError, LfdError
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from .learner import CartSetReport, IntentionLearner, SpaceReport

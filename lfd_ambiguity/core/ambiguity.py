@@ -28,7 +28,8 @@ _LOG10_2 = 0.30102999566398120
 
 @dataclass(frozen=True)
 class Ambiguity:
-    """The size of a hypothesis space, exact.
+    """
+    The size of a hypothesis space, exact.
 
     ``value`` is the exact integer, or None when it has more than ``MAX_EXACT_BITS`` bits
     (e.g. 2^(10^8) for an unrestricted space over 10^8 instances); ``log2`` is then still
@@ -72,12 +73,12 @@ class Ambiguity:
 
     @property
     def collapsed(self) -> bool:
-        """True when no hypothesis is left."""
+        """Tell whether no hypothesis is left."""
         return self.value == 0
 
     @property
     def decimal_digits(self) -> int:
-        """Number of decimal digits of the exact value (estimated from log2 when omitted)."""
+        """Count the decimal digits of the exact value (estimated from log2 when omitted)."""
         if self.value is not None and self.value < 10 ** 18:
             return len(str(self.value))
         return int(self.log2 * _LOG10_2) + 1

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Cart-set families (paper, Definition 6), counted symbolically.
+"""
+Cart-set families (paper, Definition 6), counted symbolically.
 
 A cart set C_i is a family of non-empty subsets of the value set V_i. Algorithm 1 keeps, after
 each demonstration, only the members that contain the demonstrated value, so after any sequence
@@ -43,7 +44,7 @@ class CartSetFamily(ABC):
 
     @abstractmethod
     def count_containing(self, required: Subset) -> int:
-        """Number of members that contain every value in ``required``."""
+        """Count the members that contain every value in ``required``."""
 
     @abstractmethod
     def members_containing(self, required: Subset) -> Iterator[Subset]:
@@ -51,7 +52,7 @@ class CartSetFamily(ABC):
 
     @abstractmethod
     def smallest_containing(self, required: Subset) -> Optional[Subset]:
-        """The most specific member containing ``required`` (ties: value-set order)."""
+        """Return the most specific member containing ``required`` (ties: value-set order)."""
 
     def __repr__(self) -> str:
         return f'{type(self).__name__}({self.value_set.parameter!r}, n={len(self.value_set)})'

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Choosing parameters to execute from a space that is still ambiguous.
+"""
+Choosing parameters to execute from a space that is still ambiguous.
 
 Confidence of an instance = the share of the remaining hypotheses that contain it (exact as a
 fraction, reported as a float). Without candidates the chosen instance is the one with the

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Build primitives and their initial hypothesis spaces from a ROS-style parameter mapping.
+"""
+Build primitives and their initial hypothesis spaces from a ROS-style parameter mapping.
 
 The mapping is what a params YAML holds under ``<node>: ros__parameters:`` (see
 config/grip.yaml)::
@@ -51,7 +52,7 @@ class PrimitiveConfig:
     initial_space: HypothesisSpace
 
     def learner(self) -> IntentionLearner:
-        """A fresh learner for this primitive."""
+        """Return a fresh learner for this primitive."""
         return IntentionLearner(self.primitive, self.initial_space)
 
 

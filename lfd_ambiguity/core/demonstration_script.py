@@ -12,14 +12,12 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Scripted demonstrations: the file format the simulated teacher and replays read.
+"""
+Scripted demonstrations: the file format the simulated teacher and replays read.
 
-    demonstrations:
-      - primitive: grip
-        parameters: {type: ball, colour: green}
-    candidates:               # optional: what the robot perceives when asked to act
-      grip:
-        - {type: cube, colour: green}
+A script is YAML with a list ``demonstrations`` (each a ``primitive`` and a ``parameters``
+mapping of name to value) and, optionally, ``candidates``: per primitive, a list of such
+mappings saying what the robot perceives when it is asked to act (config/ has an example).
 """
 
 from dataclasses import dataclass, field

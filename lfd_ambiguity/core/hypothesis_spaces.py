@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Hypothesis spaces: the unrestricted space (Definition 4) and Cartesian spaces (Definition 7).
+"""
+Hypothesis spaces: the unrestricted space (Definition 4) and Cartesian spaces (Definition 7).
 
 Both are immutable; ``successor`` applies one demonstration (Definition 8 for the unrestricted
 space, Algorithm 1 for Cartesian spaces) and returns H_{j+1}, so a learner can keep history.
@@ -52,12 +53,13 @@ class HypothesisSpace(ABC):
 
     @abstractmethod
     def best_instance(self) -> Instance:
-        """An instance with the highest support (ties broken by value-set order)."""
+        """Return an instance with the highest support (ties broken by value-set order)."""
 
 
 @dataclass(frozen=True)
 class UnrestrictedSpace(HypothesisSpace):
-    """Ĥ = 2^I minus the empty set; after demonstrations D, the supersets of D.
+    """
+    Ĥ = 2^I minus the empty set; after demonstrations D, the supersets of D.
 
     |Ĥ_0| = 2^|I| - 1 and |Ĥ_j| = 2^(|I| - |D|) once D (the distinct demonstrated instances)
     is non-empty.

@@ -44,7 +44,7 @@ class SpaceReport:
 
     @property
     def collapsed(self) -> bool:
-        """True when the demonstrations left no hypothesis."""
+        """Tell whether the demonstrations left no hypothesis."""
         return self.ambiguity.collapsed
 
 

@@ -95,7 +95,8 @@ class Primitive:
         return prod(len(v) for v in self.value_sets)
 
     def instance(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]) -> Instance:
-        """Validate named parameter values and return the instance in parameter order.
+        """
+        Validate named parameter values and return the instance in parameter order.
 
         Refuses unknown, missing or duplicated parameters and values outside a value set,
         naming the offending parameter and value.

@@ -1,0 +1,127 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""A real rclpy peer for integration tests: publishes demonstrations, reads latched state."""
+
+import os
+from pathlib import Path
+import subprocess
+import time
+from typing import Callable, Iterable, Optional
+
+from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
+from lfd_ambiguity.launching import ros_environment, start_ambiguity_node, stop
+from lfd_ambiguity_msgs.msg import Ambiguity, Demonstration, Instance, ParameterValue
+from lfd_ambiguity_msgs.srv import ChooseParameters
+import rclpy
+from rclpy.node import Node
+import yaml
+
+
+def write_params(path: Path, parameters: dict, node_name: str = 'ambiguity_node') -> Path:
+    """Write a ROS params file for the node."""
+    path.write_text(yaml.safe_dump({node_name: {'ros__parameters': parameters}}))
+    return path
+
+
+def values(**named: str) -> list[ParameterValue]:
+    """Build a ParameterValue list from keyword arguments."""
+    return [ParameterValue(name=k, value=v) for k, v in named.items()]
+
+
+class NodeProcess:
+    """The ambiguity node running in its own process on this test run's domain."""
+
+    def __init__(self, params_file: Path, log: Path, extra_ros_args: Iterable[str] = ()):
+        self.env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
+        self.log_path = log
+        self._log = open(log, 'wb')
+        self.process = start_ambiguity_node(str(params_file), self.env, list(extra_ros_args),
+                                            stdout=self._log, stderr=subprocess.STDOUT)
+
+    def log(self) -> str:
+        """Everything the node printed so far."""
+        if not self._log.closed:
+            self._log.flush()
+        return self.log_path.read_text(errors='replace')
+
+    def stop(self) -> int:
+        """Stop like Ctrl-C; return the exit code."""
+        code = stop(self.process)
+        if not self._log.closed:
+            self._log.close()
+        return code
+
+
+class Peer(Node):
+    """What a recognition node and a robot controller would do, over DDS."""
+
+    def __init__(self, primitives: Iterable[str] = ('grip',)) -> None:
+        super().__init__(f'test_peer_{os.getpid()}_{time.monotonic_ns()}')
+        self.latest: dict[str, Ambiguity] = {}
+        self.history: dict[str, list[Ambiguity]] = {}
+        for name in primitives:
+            self.create_subscription(Ambiguity, f'ambiguity/{name}', self._on_ambiguity,
+                                     AMBIGUITY_QOS)
+        self.publisher = self.create_publisher(Demonstration, 'demonstrations',
+                                               DEMONSTRATION_QOS)
+        self.client = self.create_client(ChooseParameters, 'choose_parameters')
+        self._count = 0
+
+    def _on_ambiguity(self, msg: Ambiguity) -> None:
+        self.latest[msg.primitive] = msg
+        self.history.setdefault(msg.primitive, []).append(msg)
+
+    def spin_until(self, condition: Callable[[], bool], timeout: float = 15.0) -> bool:
+        """Spin until ``condition()`` holds or the timeout passes."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if condition():
+                return True
+            rclpy.spin_once(self, timeout_sec=0.05)
+        return condition()
+
+    def wait_ready(self, primitive: str = 'grip', timeout: float = 20.0) -> Ambiguity:
+        """Wait for the node: its latched state, the subscription and the service."""
+        assert self.spin_until(lambda: primitive in self.latest
+                               and self.publisher.get_subscription_count() > 0
+                               and self.client.service_is_ready(), timeout), \
+            'node did not come up'
+        return self.latest[primitive]
+
+    def demonstrate(self, primitive: str = 'grip', ident: Optional[str] = None,
+                    **named: str) -> None:
+        """Publish one demonstration."""
+        self._count += 1
+        self.publisher.publish(Demonstration(
+            stamp=self.get_clock().now().to_msg(), id=ident or f'test-{self._count}',
+            primitive=primitive, parameters=values(**named)))
+
+    def wait_demonstrations(self, count: int, primitive: str = 'grip',
+                            timeout: float = 15.0) -> Ambiguity:
+        """Wait until the latched state counts ``count`` demonstrations."""
+        assert self.spin_until(lambda: primitive in self.latest
+                               and self.latest[primitive].demonstrations >= count, timeout), \
+            f'never saw {count} demonstrations of {primitive}'
+        return self.latest[primitive]
+
+    def choose(self, primitive: str = 'grip', candidates: Iterable[dict] = (),
+               timeout: float = 10.0) -> ChooseParameters.Response:
+        """Call choose_parameters and wait for the answer."""
+        request = ChooseParameters.Request(
+            primitive=primitive,
+            candidates=[Instance(parameters=values(**c)) for c in candidates])
+        future = self.client.call_async(request)
+        assert self.spin_until(future.done, timeout), 'choose_parameters did not answer'
+        return future.result()
