@@ -31,8 +31,19 @@ from .core import load_params_file, primitives_config
 from .core.demonstration_script import load_script
 from .launching import PACKAGE_ROOT, ros_environment, start_ambiguity_node, start_teacher, stop
 
-DEFAULT_CONFIG = PACKAGE_ROOT / 'config' / 'grip.yaml'
-DEFAULT_SCRIPT = PACKAGE_ROOT / 'config' / 'grip_demonstrations.yaml'
+
+
+def _shipped(name: str) -> Path:
+    """Find a shipped config file in the source tree, else in the installed share/ folder."""
+    source = PACKAGE_ROOT / 'config' / name
+    if source.exists():
+        return source
+    from ament_index_python.packages import get_package_share_directory
+    return Path(get_package_share_directory('lfd_ambiguity')) / 'config' / name
+
+
+DEFAULT_CONFIG = _shipped('grip.yaml')
+DEFAULT_SCRIPT = _shipped('grip_demonstrations.yaml')
 
 
 def describe(msg: AmbiguityMsg) -> str:
@@ -79,11 +90,12 @@ class Observer(Node):
         return future.result()
 
 
-def run(config: Path, script_path: Path, timeout: float) -> int:
+def run(config: Path, script_path: Path, timeout: float,
+        domain_id: Optional[int] = None) -> int:
     """Run the whole demo; 0 when every demonstration was counted and the query answered."""
     primitives = list(primitives_config(load_params_file(str(config))))
     script = load_script(str(script_path))
-    env = ros_environment()
+    env = ros_environment(domain_id)
     print(f'ROS_DOMAIN_ID={env["ROS_DOMAIN_ID"]} (localhost only); config {config}', flush=True)
     node = start_ambiguity_node(str(config), env)
     teacher = None
@@ -139,8 +151,11 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument('--script', type=Path, default=DEFAULT_SCRIPT,
                         help='demonstration script of the simulated teacher')
     parser.add_argument('--timeout', type=float, default=60.0, help='seconds before giving up')
+    parser.add_argument('--domain-id', type=int, default=None,
+                        help='ROS_DOMAIN_ID to run on (default: a random one, so the demo '
+                             'never joins a live system)')
     args = parser.parse_args(argv)
-    return run(args.config, args.script, args.timeout)
+    return run(args.config, args.script, args.timeout, args.domain_id)
 
 
 if __name__ == '__main__':
