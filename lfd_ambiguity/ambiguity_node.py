@@ -19,7 +19,6 @@ A thin adapter: it validates nothing itself, it translates messages and delegate
 :mod:`lfd_ambiguity.core`.
 """
 
-from collections import Counter
 import sys
 from typing import Optional
 
@@ -31,7 +30,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .conversion import ambiguity_msg, fill_choice, pairs
-from .core import choose, ConfigError, IntentionLearner, LfdError, primitives_config
+from .core import ConfigError, LfdError, primitives_config, SpaceReport, TeachingSession
 from .parameters import declare_primitives
 
 #: Demonstrations must not be dropped: a bare relay with KEEP_LAST(1000) lost most of a
@@ -50,67 +49,43 @@ class AmbiguityNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('ambiguity_node', **kwargs)
-        configs = primitives_config(declare_primitives(self))
-        self.learners: dict[str, IntentionLearner] = {
-            name: config.learner() for name, config in configs.items()}
-        self.refused: Counter[str] = Counter()
-        self.accepted = 0
+        self.session = TeachingSession(primitives_config(declare_primitives(self)))
         self._ambiguity_publishers = {
             name: self.create_publisher(AmbiguityMsg, f'ambiguity/{name}', AMBIGUITY_QOS)
-            for name in self.learners}
+            for name in self.session.primitives}
         self.create_subscription(Demonstration, 'demonstrations', self._on_demonstration,
                                  DEMONSTRATION_QOS)
         self.create_service(ChooseParameters, 'choose_parameters', self._on_choose)
-        for name in self.learners:
-            self._publish(name)
-        self.get_logger().info(
-            'learning ' + ', '.join(
-                f'{n} ({l.report().space_kind}, ambiguity {l.report().ambiguity})'
-                for n, l in self.learners.items()))
+        for name in self.session.primitives:
+            self._publish(self.session.report(name))
+        self.get_logger().info('learning ' + ', '.join(
+            f'{r.primitive} ({r.space_kind}, ambiguity {r.ambiguity})'
+            for r in map(self.session.report, self.session.primitives)))
 
-    def _publish(self, name: str) -> None:
-        report = self.learners[name].report()
-        self._ambiguity_publishers[name].publish(
+    def _publish(self, report: SpaceReport) -> None:
+        self._ambiguity_publishers[report.primitive].publish(
             ambiguity_msg(report, self.get_clock().now().to_msg()))
-
-    def _refuse(self, what: str, error: LfdError) -> None:
-        self.refused[error.reason] += 1
-        self.get_logger().warning(f'refused {what}: {error}')
-
-    def _learner(self, name: str) -> IntentionLearner:
-        learner = self.learners.get(name)
-        if learner is None:
-            raise LfdError(f'unknown primitive {name!r} (known: {", ".join(self.learners)})',
-                           'unknown_primitive')
-        return learner
 
     def _on_demonstration(self, msg: Demonstration) -> None:
         try:
-            learner = self._learner(msg.primitive)
-            learner.demonstrate(pairs(msg.parameters))
+            report = self.session.demonstrate(msg.primitive, pairs(msg.parameters))
         except LfdError as error:
-            self._refuse(f'demonstration {msg.id!r}', error)
+            self.get_logger().warning(f'refused demonstration {msg.id!r}: {error}')
             return
-        self.accepted += 1
-        self._publish(msg.primitive)
+        self._publish(report)
 
     def _on_choose(self, request: ChooseParameters.Request,
                    response: ChooseParameters.Response) -> ChooseParameters.Response:
         try:
-            learner = self._learner(request.primitive)
-            candidates = []
-            for index, candidate in enumerate(request.candidates):
-                try:
-                    candidates.append(learner.primitive.instance(pairs(candidate.parameters)))
-                except LfdError as error:
-                    raise LfdError(f'candidate {index}: {error}', error.reason) from None
+            choice = self.session.choose(
+                request.primitive, [pairs(c.parameters) for c in request.candidates])
         except LfdError as error:
-            self._refuse('choose_parameters request', error)
+            self.get_logger().warning(f'refused choose_parameters request: {error}')
             response.success = False
             response.message = str(error)
             response.chosen_candidate = -1
             return response
-        fill_choice(response, choose(learner.space, candidates))
+        fill_choice(response, choice)
         return response
 
 

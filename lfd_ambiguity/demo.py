@@ -32,7 +32,6 @@ from .core.demonstration_script import load_script
 from .launching import PACKAGE_ROOT, ros_environment, start_ambiguity_node, start_teacher, stop
 
 
-
 def _shipped(name: str) -> Path:
     """Find a shipped config file in the source tree, else in the installed share/ folder."""
     source = PACKAGE_ROOT / 'config' / name

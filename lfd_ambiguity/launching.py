@@ -14,15 +14,43 @@
 
 """Start and stop our nodes as separate processes (used by the demo, tests and benchmarks)."""
 
+import fcntl
 import os
 from pathlib import Path
 import random
 import signal
 import subprocess
 import sys
+import tempfile
 from typing import Mapping, Optional, Sequence
 
 PACKAGE_ROOT = Path(__file__).resolve().parent.parent
+
+
+_LOCK_DIR = Path(tempfile.gettempdir()) / 'lfd_ambiguity-domains'
+_held: list = []   # open lock files: a reservation lasts as long as this process
+
+
+def reserve_domain_id(first: int = 1, last: int = 101) -> int:
+    """
+    Reserve a ROS domain id no other process of ours holds, for this process's lifetime.
+
+    An exclusive flock on a file per id in the temp dir: concurrent test runs, demos and
+    benchmarks on one machine never share a domain; a crashed holder frees its id.
+    """
+    _LOCK_DIR.mkdir(exist_ok=True)
+    ids = list(range(first, last + 1))
+    random.SystemRandom().shuffle(ids)
+    for domain_id in ids:
+        handle = open(_LOCK_DIR / f'{domain_id}.lock', 'a')
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.close()
+            continue
+        _held.append(handle)
+        return domain_id
+    raise RuntimeError(f'every ROS domain id from {first} to {last} is in use here')
 
 
 def ros_environment(domain_id: Optional[int] = None,
@@ -30,7 +58,7 @@ def ros_environment(domain_id: Optional[int] = None,
     """Return an environment on its own ROS domain, discovery limited to this machine."""
     env = dict(os.environ if base is None else base)
     if domain_id is None:
-        domain_id = random.SystemRandom().randint(1, 101)
+        domain_id = reserve_domain_id()
     env['ROS_DOMAIN_ID'] = str(domain_id)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env['PYTHONPATH'] = os.pathsep.join(

@@ -23,10 +23,15 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
+
+def _reserve_domain() -> int:
+    from lfd_ambiguity.launching import reserve_domain_id  # needs the path above
+    return reserve_domain_id()
+
+
 # Before anything imports rclpy: every node of this run, ours and the tests', shares a domain
 # no other concurrent run is likely to use, and discovery never leaves the machine.
-os.environ.setdefault('LFD_TEST_DOMAIN_ID', str(10 + os.getpid() % 90))
-os.environ['ROS_DOMAIN_ID'] = os.environ['LFD_TEST_DOMAIN_ID']
+os.environ['ROS_DOMAIN_ID'] = str(_reserve_domain())
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 
 

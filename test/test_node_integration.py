@@ -67,9 +67,11 @@ def test_latched_state_reaches_a_late_subscriber(node, peer):
 
 def test_ambiguity_falls_with_each_demonstration(node, peer):
     peer.wait_ready()
-    for colour in ('green', 'red', 'blue'):
+    # One at a time: the latched topic keeps only the latest state (KEEP_LAST 1), so a
+    # burst may legitimately skip intermediate states.
+    for count, colour in enumerate(('green', 'red', 'blue'), start=1):
         peer.demonstrate(type='ball', colour=colour)
-    peer.wait_demonstrations(3)
+        peer.wait_demonstrations(count)
     assert [m.ambiguity for m in peer.history['grip']][-4:] == ['21', '8', '4', '2']
 
 

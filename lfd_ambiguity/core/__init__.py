@@ -22,6 +22,7 @@ from .config import load_params_file, primitive_config, PrimitiveConfig, primiti
 from .errors import ConfigError, DemonstrationError, LfdError
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from .learner import CartSetReport, IntentionLearner, SpaceReport
+from .session import TeachingSession
 from .value_sets import Instance, Primitive, ValueSet
 
 __all__ = [
@@ -29,6 +30,6 @@ __all__ = [
     'choose', 'ConfigError', 'DemonstrationError', 'ExplicitFamily', 'FAMILIES',
     'HypothesisSpace', 'Instance', 'IntentionLearner', 'LfdError', 'load_params_file',
     'ParameterChoice', 'PowerSetFamily', 'Primitive', 'primitive_config', 'PrimitiveConfig',
-    'primitives_config', 'SingletonFamily', 'SpaceReport', 'UnrestrictedSpace',
+    'primitives_config', 'SingletonFamily', 'SpaceReport', 'TeachingSession', 'UnrestrictedSpace',
     'ValueOrWildcardFamily', 'ValueSet',
 ]
