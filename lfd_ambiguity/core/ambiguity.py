@@ -12,10 +12,16 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Ambiguity (paper, Definition 5) as an exact integer, with its log2 and decimal form."""
+"""
+Ambiguity (paper, Definition 5) as an exact integer, with its log2 and decimal form.
 
-from dataclasses import dataclass
-from math import log2
+An ambiguity is held as a product of odd factors times a power of two and multiplied out only
+when its exact value is asked for. Sizes of Cartesian spaces are products of cart-set sizes and
+power-set cart sets have power-of-two sizes once a value is demonstrated, so multiplying 50
+factors of 2^10000 costs a sum of exponents, not a 500 000-bit multiplication per update.
+"""
+
+from math import fsum, log2 as _log2
 import sys
 from typing import Iterable, Optional
 
@@ -26,76 +32,154 @@ MAX_DECIMAL_DIGITS = 40_000
 _LOG10_2 = 0.30102999566398120
 
 
-@dataclass(frozen=True)
+def _product(factors: list[int]) -> int:
+    """Multiply exactly, pairing similar sizes (far faster than left to right for big ints)."""
+    if not factors:
+        return 1
+    while len(factors) > 1:
+        paired = [a * b for a, b in zip(factors[::2], factors[1::2])]
+        factors = paired + factors[len(factors) & ~1:]
+    return factors[0]
+
+
 class Ambiguity:
     """
     The size of a hypothesis space, exact.
 
     ``value`` is the exact integer, or None when it has more than ``MAX_EXACT_BITS`` bits
     (e.g. 2^(10^8) for an unrestricted space over 10^8 instances); ``log2`` is then still
-    exact to float precision because it is computed from the closed form, never rounded
-    from a float approximation of the value.
+    exact to float precision because it is computed from the closed form (exponents and the
+    factors' own log2s), never from a float approximation of the value.
     """
 
-    value: Optional[int]
-    log2: float
+    __slots__ = ('_odd', '_shift', 'log2', '_value')
+
+    def __init__(self, value: Optional[int], log2: Optional[float] = None) -> None:
+        """Wrap an exact ``value``; or, with ``value=None``, an inexact size of known log2."""
+        if value is None:
+            if log2 is None:
+                raise ValueError('an ambiguity needs a value or a log2')
+            self._set(None, 0, float(log2))
+            return
+        if value < 0:
+            raise ValueError(f'ambiguity cannot be negative: {value}')
+        if value == 0:
+            self._set((0,), 0, float('-inf'), 0)
+            return
+        shift = (value & -value).bit_length() - 1
+        odd = value >> shift
+        self._set((odd,) if odd > 1 else (), shift, _log2(value), value)
+
+    def _set(self, odd: Optional[tuple[int, ...]], shift: int, log2: float,
+             value: Optional[int] = None) -> None:
+        self._odd, self._shift, self.log2, self._value = odd, shift, log2, value
+
+    @classmethod
+    def _make(cls, odd: Optional[tuple[int, ...]], shift: int, log2: float) -> 'Ambiguity':
+        made = cls.__new__(cls)
+        made._set(odd, shift, log2)
+        return made
 
     @classmethod
     def of(cls, value: int) -> 'Ambiguity':
         """Wrap an exact non-negative integer."""
-        if value < 0:
-            raise ValueError(f'ambiguity cannot be negative: {value}')
-        return cls(value, log2(value) if value else float('-inf'))
+        return cls(value)
 
     @classmethod
     def power_of_two(cls, exponent: int, minus_one: bool = False) -> 'Ambiguity':
         """Return 2^exponent (or 2^exponent - 1) without building it when it is huge."""
         if exponent < 0:
             raise ValueError('negative exponent')
+        if not minus_one:
+            return cls._make((), exponent, float(exponent))
         if exponent <= MAX_EXACT_BITS:
-            return cls.of((1 << exponent) - (1 if minus_one else 0))
+            return cls((1 << exponent) - 1)
         # 2^e - 1 and 2^e agree in log2 far below float resolution for such e.
         return cls(None, float(exponent))
 
     @classmethod
     def product(cls, factors: Iterable['Ambiguity']) -> 'Ambiguity':
-        """Size of a Cartesian product: multiply exactly, add the log2s."""
+        """Size of a Cartesian product: collect the factors exactly, add the log2s."""
         factors = list(factors)
-        if any(f.value == 0 for f in factors):
-            return cls.of(0)
-        total_log2 = sum(f.log2 for f in factors)
-        if all(f.value is not None for f in factors) and total_log2 <= MAX_EXACT_BITS:
-            result = 1
-            for f in factors:
-                result *= f.value  # type: ignore[operator]
-            return cls.of(result)
-        return cls(None, total_log2)
+        if any(f.collapsed for f in factors):
+            return cls(0)
+        total_log2 = fsum(f.log2 for f in factors)
+        if any(f._odd is None for f in factors):
+            return cls(None, total_log2)
+        odd = tuple(x for f in factors for x in f._odd)  # type: ignore[union-attr]
+        return cls._make(odd, sum(f._shift for f in factors), total_log2)
+
+    @property
+    def exact(self) -> bool:
+        """Tell whether the size is known exactly (always, except 2^e - 1 for huge e)."""
+        return self._odd is not None
+
+    @property
+    def value(self) -> Optional[int]:
+        """Return the exact integer, multiplied out on first use; None above MAX_EXACT_BITS."""
+        if self._value is None and self._odd is not None and self.log2 <= MAX_EXACT_BITS:
+            self._value = _product(list(self._odd)) << self._shift
+        return self._value
 
     @property
     def collapsed(self) -> bool:
         """Tell whether no hypothesis is left."""
-        return self.value == 0
+        return self._odd == (0,)
 
     @property
     def decimal_digits(self) -> int:
-        """Count the decimal digits of the exact value (estimated from log2 when omitted)."""
-        if self.value is not None and self.value < 10 ** 18:
-            return len(str(self.value))
-        return int(self.log2 * _LOG10_2) + 1
+        """Count the decimal digits: exact within MAX_DECIMAL_DIGITS, else from log2 (±1)."""
+        if self.collapsed:
+            return 1
+        text = self.decimal()
+        return len(text) if text is not None else int(self.log2 * _LOG10_2) + 1
 
     def decimal(self, max_digits: int = MAX_DECIMAL_DIGITS) -> Optional[str]:
         """Return the exact decimal string, or None when it would exceed ``max_digits``."""
-        if self.value is None or self.decimal_digits > max_digits:
+        if self.collapsed:
+            return '0'
+        # log2 is accurate to far better than one digit, so this never drops a short number.
+        if self._odd is None or int(self.log2 * _LOG10_2) + 1 > max_digits + 1:
+            return None
+        value = self.value
+        if value is None:
             return None
         limit = sys.get_int_max_str_digits()
-        if limit and self.decimal_digits >= limit:
+        if limit and self.log2 * _LOG10_2 >= limit - 2:
             sys.set_int_max_str_digits(0)
             try:
-                return str(self.value)
+                text = str(value)
             finally:
                 sys.set_int_max_str_digits(limit)
-        return str(self.value)
+        else:
+            text = str(value)
+        return text if len(text) <= max_digits else None
+
+    def _key(self) -> tuple:
+        value = self.value
+        if value is not None:
+            return ('exact', value)
+        if self._odd is not None and not self._odd:
+            return ('power_of_two', self._shift)
+        return ('log2', self._odd is not None, self.log2)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Ambiguity):
+            return NotImplemented
+        return self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+    def __repr__(self) -> str:
+        if self.decimal(60) is not None:
+            return f'Ambiguity({self.decimal(60)})'
+        return f'Ambiguity(log2={self.log2!r}, exact={self.exact})'
 
     def __str__(self) -> str:
         text = self.decimal()
-        return text if text is not None else f'2^{self.log2:.6g} (decimal omitted)'
+        if text is not None:
+            return text
+        if self._odd is not None and not self._odd:
+            return f'2^{self._shift} (decimal omitted)'
+        return f'2^{self.log2:.10g} (approximately; decimal omitted)'

@@ -19,18 +19,26 @@ A cart set C_i is a family of non-empty subsets of the value set V_i. Algorithm 
 each demonstration, only the members that contain the demonstrated value, so after any sequence
 the cart set is exactly "the members of the initial family that contain every value demonstrated
 so far". A family therefore only needs to count (and, when small, list) its members containing
-a given set of values: a power set over 100 values is never enumerated.
+a given set of values: a power set over 10^4 values is never enumerated.
+
+The three named families count from |D| alone (O(1) per update). An explicit family keeps its
+surviving members as a bitmask, narrowed by one AND per new demonstrated value.
 """
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
-from itertools import combinations
-from typing import Iterator, Optional, Sequence
+from collections.abc import Iterator, Set
+from dataclasses import dataclass, field
+from itertools import chain, combinations
+from typing import Any, Optional, Sequence
 
+from .ambiguity import Ambiguity
 from .errors import ConfigError
+from .persistent_sets import PersistentSet
 from .value_sets import ValueSet
 
 Subset = frozenset[str]
+#: What a family is told about the demonstrated values: any set (len, in, iteration).
+Values = Set
 
 
 class CartSetFamily(ABC):
@@ -43,16 +51,35 @@ class CartSetFamily(ABC):
         self.value_set = value_set
 
     @abstractmethod
-    def count_containing(self, required: Subset) -> int:
+    def count_containing(self, required: Values) -> int:
         """Count the members that contain every value in ``required``."""
 
     @abstractmethod
-    def members_containing(self, required: Subset) -> Iterator[Subset]:
+    def members_containing(self, required: Values) -> Iterator[Subset]:
         """Members containing ``required``; may be astronomically many, for small families."""
 
     @abstractmethod
-    def smallest_containing(self, required: Subset) -> Optional[Subset]:
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
         """Return the most specific member containing ``required`` (ties: value-set order)."""
+
+    # Incremental counting. ``survivors`` summarises the members still in the cart set; the
+    # defaults keep none and count from the demonstrated values, which the named families do
+    # in O(1) because their counts depend on |D| only.
+    def start(self) -> Any:
+        """Return the survivors record of the whole family (None: count from the values)."""
+        return None
+
+    def keep_containing(self, survivors: Any, value: str) -> Any:
+        """Algorithm 1 on the survivors record: keep the members that contain ``value``."""
+        return None
+
+    def count(self, survivors: Any, demonstrated: Values) -> int:
+        """Count the members left after ``demonstrated``, given its survivors record."""
+        return self.count_containing(demonstrated)
+
+    def size(self, survivors: Any, demonstrated: Values) -> Ambiguity:
+        """Return the count as an Ambiguity (symbolic where a closed form allows)."""
+        return Ambiguity.of(self.count(survivors, demonstrated))
 
     def __repr__(self) -> str:
         return f'{type(self).__name__}({self.value_set.parameter!r}, n={len(self.value_set)})'
@@ -63,11 +90,16 @@ class PowerSetFamily(CartSetFamily):
 
     name = 'power_set'
 
-    def count_containing(self, required: Subset) -> int:
+    def count_containing(self, required: Values) -> int:
         free = len(self.value_set) - len(required)
         return (1 << free) - (0 if required else 1)
 
-    def members_containing(self, required: Subset) -> Iterator[Subset]:
+    def size(self, survivors: Any, demonstrated: Values) -> Ambiguity:
+        free = len(self.value_set) - len(demonstrated)
+        return Ambiguity.power_of_two(free, minus_one=not demonstrated)
+
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        required = frozenset(required)
         rest = [v for v in self.value_set.values if v not in required]
         for size in range(len(rest) + 1):
             for extra in combinations(rest, size):
@@ -75,8 +107,8 @@ class PowerSetFamily(CartSetFamily):
                 if member:
                     yield member
 
-    def smallest_containing(self, required: Subset) -> Optional[Subset]:
-        return required if required else frozenset(self.value_set.values[:1])
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        return frozenset(required) if required else frozenset(self.value_set.values[:1])
 
 
 class ValueOrWildcardFamily(CartSetFamily):
@@ -89,7 +121,7 @@ class ValueOrWildcardFamily(CartSetFamily):
         singles = [frozenset((v,)) for v in self.value_set.values]
         return singles if len(everything) == 1 else singles + [everything]
 
-    def count_containing(self, required: Subset) -> int:
+    def count_containing(self, required: Values) -> int:
         n = len(self.value_set)
         wildcard = 1 if n > 1 else 0
         if not required:
@@ -98,14 +130,14 @@ class ValueOrWildcardFamily(CartSetFamily):
             return 1 + wildcard
         return 1
 
-    def members_containing(self, required: Subset) -> Iterator[Subset]:
+    def members_containing(self, required: Values) -> Iterator[Subset]:
         if len(required) <= 1:
             return (m for m in self._members() if required <= m)
         return iter([frozenset(self.value_set.values)])
 
-    def smallest_containing(self, required: Subset) -> Optional[Subset]:
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
         if len(required) == 1:
-            return required
+            return frozenset(required)
         if not required:
             return frozenset(self.value_set.values[:1])
         return frozenset(self.value_set.values)
@@ -116,20 +148,20 @@ class SingletonFamily(CartSetFamily):
 
     name = 'singletons'
 
-    def count_containing(self, required: Subset) -> int:
+    def count_containing(self, required: Values) -> int:
         if not required:
             return len(self.value_set)
         return 1 if len(required) == 1 else 0
 
-    def members_containing(self, required: Subset) -> Iterator[Subset]:
+    def members_containing(self, required: Values) -> Iterator[Subset]:
         if not required:
             return (frozenset((v,)) for v in self.value_set.values)
-        return iter([required] if len(required) == 1 else [])
+        return iter([frozenset(required)] if len(required) == 1 else [])
 
-    def smallest_containing(self, required: Subset) -> Optional[Subset]:
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
         if not required:
             return frozenset(self.value_set.values[:1])
-        return required if len(required) == 1 else None
+        return frozenset(required) if len(required) == 1 else None
 
 
 class ExplicitFamily(CartSetFamily):
@@ -143,40 +175,63 @@ class ExplicitFamily(CartSetFamily):
         if not members:
             raise ConfigError(f'explicit cart set of {parameter!r} has no members',
                               'empty_cart_set')
-        seen: list[Subset] = []
-        for member in members:
+        seen: dict[Subset, int] = {}
+        for position, member in enumerate(members):
+            where = f'explicit cart set of {parameter!r}, member {position} {list(member)}'
+            if isinstance(member, str):
+                raise ConfigError(f'{where}: a member must be a list of values, not a string',
+                                  'bad_type')
             subset = frozenset(member)
             if not subset:
-                raise ConfigError(f'explicit cart set of {parameter!r} has an empty member',
-                                  'empty_member')
+                raise ConfigError(f'{where}: a member is empty (Definition 6 allows only '
+                                  'non-empty subsets)', 'empty_member')
             if len(subset) != len(member):
-                raise ConfigError(
-                    f'explicit cart set of {parameter!r}: member {list(member)} repeats a value',
-                    'duplicate_value')
+                raise ConfigError(f'{where}: repeats a value', 'duplicate_value')
             outside = [v for v in member if v not in value_set]
             if outside:
                 raise ConfigError(
-                    f'explicit cart set of {parameter!r}: {", ".join(map(repr, outside))} '
-                    f'not in its value set', 'member_outside_value_set')
+                    f'{where}: {", ".join(map(repr, outside))} not in the value set of '
+                    f'{parameter!r} ({", ".join(value_set.values)})', 'member_outside_value_set')
             if subset in seen:
-                raise ConfigError(
-                    f'explicit cart set of {parameter!r} lists {sorted(subset)} twice',
-                    'duplicate_member')
-            seen.append(subset)
+                raise ConfigError(f'{where}: the same subset as member {seen[subset]}',
+                                  'duplicate_member')
+            seen[subset] = position
         self.members = tuple(seen)
+        #: For each value, a bitmask of the members (by position) that contain it.
+        self._with: dict[str, int] = {}
+        for position, member in enumerate(self.members):
+            for value in member:
+                self._with[value] = self._with.get(value, 0) | (1 << position)
+        self._all = (1 << len(self.members)) - 1
 
-    def count_containing(self, required: Subset) -> int:
-        return sum(1 for m in self.members if required <= m)
+    def _mask(self, required: Values) -> int:
+        mask = self._all
+        for value in required:
+            mask &= self._with.get(value, 0)
+            if not mask:
+                break
+        return mask
 
-    def members_containing(self, required: Subset) -> Iterator[Subset]:
-        return (m for m in self.members if required <= m)
+    def _listed(self, mask: int) -> Iterator[Subset]:
+        return (m for k, m in enumerate(self.members) if mask >> k & 1)
 
-    def smallest_containing(self, required: Subset) -> Optional[Subset]:
-        best: Optional[Subset] = None
-        for m in self.members:
-            if required <= m and (best is None or len(m) < len(best)):
-                best = m
-        return best
+    def count_containing(self, required: Values) -> int:
+        return self._mask(required).bit_count()
+
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        return self._listed(self._mask(required))
+
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        return min(self._listed(self._mask(required)), key=len, default=None)
+
+    def start(self) -> int:
+        return self._all
+
+    def keep_containing(self, survivors: int, value: str) -> int:
+        return survivors & self._with.get(value, 0)
+
+    def count(self, survivors: int, demonstrated: Values) -> int:
+        return survivors.bit_count()
 
 
 #: Families selectable by name in configuration.
@@ -185,30 +240,77 @@ FAMILIES: dict[str, type[CartSetFamily]] = {
 }
 
 
+class _With(Set):
+    """``values`` plus one more value, as a set view (no copy)."""
+
+    __slots__ = ('_values', '_extra')
+
+    def __init__(self, values: Values, extra: str) -> None:
+        self._values, self._extra = values, extra
+
+    def __contains__(self, item: object) -> bool:
+        return item == self._extra or item in self._values
+
+    def __len__(self) -> int:
+        return len(self._values) + (0 if self._extra in self._values else 1)
+
+    def __iter__(self) -> Iterator[str]:
+        if self._extra in self._values:
+            return iter(self._values)
+        return chain(self._values, (self._extra,))
+
+
 @dataclass(frozen=True)
 class CartSet:
-    """The cart set C_{i,j}: the family's members containing every demonstrated value."""
+    """
+    The cart set C_{i,j}: the family's members containing every demonstrated value.
+
+    ``demonstrated`` is a persistent set, so ``successor`` costs O(1) whatever the size of
+    the value set or of what was demonstrated before.
+    """
 
     family: CartSetFamily
-    demonstrated: Subset = frozenset()
+    demonstrated: PersistentSet[str] = field(default_factory=PersistentSet)
+    survivors: Any = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.demonstrated, PersistentSet):
+            object.__setattr__(self, 'demonstrated', PersistentSet(self.demonstrated))
+        if self.survivors is None:
+            survivors = self.family.start()
+            for value in self.demonstrated:
+                survivors = self.family.keep_containing(survivors, value)
+            object.__setattr__(self, 'survivors', survivors)
 
     def successor(self, value: str) -> 'CartSet':
         """Algorithm 1 for one parameter: C_{i,j+1} = {e in C_{i,j} | d_i in e}."""
         if value in self.demonstrated:
             return self
-        return CartSet(self.family, self.demonstrated | {value})
+        return CartSet(self.family, self.demonstrated.add(value),
+                       self.family.keep_containing(self.survivors, value))
 
     def size(self) -> int:
         """|C_{i,j}|, exact."""
-        return self.family.count_containing(self.demonstrated)
+        return self.family.count(self.survivors, self.demonstrated)
+
+    def size_ambiguity(self) -> Ambiguity:
+        """|C_{i,j}| as an Ambiguity: symbolic for power sets (2^(|V|-|D|) is never built)."""
+        return self.family.size(self.survivors, self.demonstrated)
 
     def count_with(self, value: str) -> int:
         """How many members of C_{i,j} also contain ``value``."""
-        return self.family.count_containing(self.demonstrated | {value})
+        if value in self.demonstrated:
+            return self.size()
+        return self.family.count(self.family.keep_containing(self.survivors, value),
+                                 _With(self.demonstrated, value))
 
     def members(self) -> Iterator[Subset]:
         """Enumerate C_{i,j}; only for small families (tests, explanations)."""
         return self.family.members_containing(self.demonstrated)
+
+    def demonstrated_values(self) -> tuple[str, ...]:
+        """Return the demonstrated values in value-set order (O(|D| log |D|), for reports)."""
+        return self.family.value_set.ordered(self.demonstrated)
 
     @property
     def parameter(self) -> str:

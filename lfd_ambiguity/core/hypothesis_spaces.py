@@ -20,12 +20,13 @@ space, Algorithm 1 for Cartesian spaces) and returns H_{j+1}, so a learner can k
 """
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Optional
 
 from .ambiguity import Ambiguity
 from .cart_sets import CartSet, Subset
+from .persistent_sets import PersistentSet
 from .value_sets import Instance, Primitive
 
 
@@ -66,13 +67,17 @@ class UnrestrictedSpace(HypothesisSpace):
     """
 
     primitive: Primitive
-    demonstrated: frozenset[Instance] = frozenset()
+    demonstrated: PersistentSet[Instance] = field(default_factory=PersistentSet)
     kind = 'unrestricted'
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.demonstrated, PersistentSet):
+            object.__setattr__(self, 'demonstrated', PersistentSet(self.demonstrated))
 
     def successor(self, demonstration: Instance) -> 'UnrestrictedSpace':
         if demonstration in self.demonstrated:
             return self
-        return UnrestrictedSpace(self.primitive, self.demonstrated | {demonstration})
+        return UnrestrictedSpace(self.primitive, self.demonstrated.add(demonstration))
 
     def ambiguity(self) -> Ambiguity:
         free = self.primitive.instance_space_size - len(self.demonstrated)
@@ -93,7 +98,7 @@ class UnrestrictedSpace(HypothesisSpace):
         return Fraction(1 << (free - 1), (1 << free) - 1)
 
     def most_specific(self, instance: Instance) -> Optional[tuple[Subset, ...]]:
-        members = self.demonstrated | {instance}
+        members = self.demonstrated.frozen() | {instance}
         return tuple(frozenset(i[k] for i in members) for k in range(len(instance)))
 
     def best_instance(self) -> Instance:
@@ -118,7 +123,7 @@ class CartesianSpace(HypothesisSpace):
             c.successor(d) for c, d in zip(self.cart_sets, demonstration)))
 
     def ambiguity(self) -> Ambiguity:
-        return Ambiguity.product(Ambiguity.of(c.size()) for c in self.cart_sets)
+        return Ambiguity.product(c.size_ambiguity() for c in self.cart_sets)
 
     def support(self, instance: Instance) -> Fraction:
         share = Fraction(1)
@@ -132,7 +137,7 @@ class CartesianSpace(HypothesisSpace):
     def most_specific(self, instance: Instance) -> Optional[tuple[Subset, ...]]:
         chosen = []
         for cart_set, value in zip(self.cart_sets, instance):
-            member = cart_set.family.smallest_containing(cart_set.demonstrated | {value})
+            member = cart_set.family.smallest_containing(cart_set.demonstrated.frozen() | {value})
             if member is None:
                 return None
             chosen.append(member)

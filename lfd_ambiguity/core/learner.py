@@ -80,8 +80,8 @@ class IntentionLearner:
                 CartSetReport(
                     parameter=c.parameter,
                     family=c.family.name,
-                    size=Ambiguity.of(c.size()),
-                    demonstrated_values=c.family.value_set.ordered(c.demonstrated))
+                    size=c.size_ambiguity(),
+                    demonstrated_values=c.demonstrated_values())
                 for c in self.space.cart_sets)
         return SpaceReport(self.primitive.name, self.space.kind, self.demonstrations,
                            self.space.ambiguity(), cart_sets)
