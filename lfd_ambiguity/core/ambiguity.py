@@ -128,11 +128,16 @@ class Ambiguity:
 
     @property
     def decimal_digits(self) -> int:
-        """Count the decimal digits: exact within MAX_DECIMAL_DIGITS, else from log2 (±1)."""
+        """Count the decimal digits: exact up to 10 * MAX_DECIMAL_DIGITS, beyond from log2 (±1)."""
         if self.collapsed:
             return 1
-        text = self.decimal()
-        return len(text) if text is not None else int(self.log2 * _LOG10_2) + 1
+        estimate = int(self.log2 * _LOG10_2) + 1
+        value = self.value if estimate <= 10 * MAX_DECIMAL_DIGITS else None
+        if value is None:
+            return estimate
+        if value >= 10 ** estimate:
+            return estimate + 1
+        return estimate - 1 if value < 10 ** (estimate - 1) else estimate
 
     def decimal(self, max_digits: int = MAX_DECIMAL_DIGITS) -> Optional[str]:
         """Return the exact decimal string, or None when it would exceed ``max_digits``."""
