@@ -67,8 +67,9 @@ def declare_primitives(node: Node) -> dict[str, Any]:
                     node, f'{prefix}.cart_set', Parameter.Type.STRING,
                     f'Cart-set family of {parameter}; empty means the primitive space.', ''),
             }
-            if section[parameter]['cart_set'] == 'explicit':
-                members = _declare(node, f'{prefix}.members', Parameter.Type.STRING_ARRAY,
-                                   f'Explicit cart set of {parameter}: comma-separated subsets.')
-                section[parameter]['members'] = list(members) if members is not None else None
+            # Declared for every parameter, so members set without cart_set: explicit is
+            # refused by the core instead of being silently ignored.
+            members = _declare(node, f'{prefix}.members', Parameter.Type.STRING_ARRAY,
+                               f'Explicit cart set of {parameter}: comma-separated subsets.')
+            section[parameter]['members'] = list(members) if members is not None else None
     return mapping

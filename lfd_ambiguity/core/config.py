@@ -26,7 +26,9 @@ config/grip.yaml)::
       colour: {values: [red, green, blue], cart_set: value_or_wildcard}
 
 A parameter's ``cart_set`` overrides the primitive's ``space`` for that parameter (Cartesian
-spaces only); ``cart_set: explicit`` takes ``members``, each a comma-separated value subset.
+spaces only); ``cart_set: explicit`` takes ``members``, each a comma-separated value subset
+(``members: ['red', 'red, green', 'red, green, blue']``): non-empty, inside the value set, no
+value twice in a member and no member twice.
 """
 
 from dataclasses import dataclass
@@ -78,11 +80,34 @@ def _section(mapping: Mapping[str, Any], key: str, what: str) -> Mapping[str, An
     return section
 
 
+def explicit_members(value_set: ValueSet, raw: Any, where: str) -> ExplicitFamily:
+    """Parse ``members`` (each a comma-separated value subset) into a validated family."""
+    texts = _strings(raw, f'{where}.members')
+    with_comma = [v for v in value_set.values if ',' in v]
+    if with_comma:
+        raise ConfigError(
+            f'{where}.members: value {with_comma[0]!r} contains a comma, so no member can name '
+            'it (members are comma-separated); rename the value', 'comma_in_value')
+    members = []
+    for position, text in enumerate(texts):
+        tokens = [token.strip() for token in text.split(',')]
+        if len(tokens) > 1 and '' in tokens:
+            raise ConfigError(f'{where}.members[{position}] {text!r}: an empty value between '
+                              'commas', 'empty_value_in_member')
+        members.append([] if tokens == [''] else tokens)
+    try:
+        return ExplicitFamily(value_set, members)
+    except ConfigError as error:
+        raise ConfigError(f'{where}.members: {error}', error.reason) from None
+
+
 def _family(value_set: ValueSet, kind: str, section: Mapping[str, Any],
             where: str) -> CartSetFamily:
     if kind == ExplicitFamily.name:
-        raw = _strings(section.get('members'), f'{where}.members')
-        return ExplicitFamily(value_set, [[v.strip() for v in m.split(',')] for m in raw])
+        return explicit_members(value_set, section.get('members'), where)
+    if section.get('members') is not None:
+        raise ConfigError(f'{where}.members is set but the cart set is {kind!r}; set '
+                          f'{where}.cart_set: explicit to use it', 'members_without_explicit')
     if kind not in FAMILIES:
         raise ConfigError(
             f'{where}: unknown cart set {kind!r} (expected one of '
@@ -109,7 +134,7 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
         value_sets.append(value_set)
         override = psection.get('cart_set') or ''
         if space == 'unrestricted':
-            if override:
+            if override or psection.get('members') is not None:
                 raise ConfigError(f'{where}.cart_set: the unrestricted space has no cart sets',
                                   'cart_set_in_unrestricted')
             continue
