@@ -13,13 +13,24 @@ PYTEST_ARGS ?=
 export AMENT_PREFIX_PATH := $(abspath $(VENV))
 export CMAKE_PREFIX_PATH := $(abspath $(VENV))
 
-.PHONY: demo test venv interfaces xmllint clean
+.PHONY: demo test venv interfaces xmllint clean figure2 bench-core
 
 demo: interfaces
 	$(PY) -m lfd_ambiguity.demo
 
 test: interfaces xmllint
 	$(PY) -m pytest $(PYTEST_ARGS) test
+
+# Figure 2 of the paper (Section 3 value sets, four spaces, the 12 demonstrations of
+# config/figure2_demonstrations.yaml): docs/figure2.csv and docs/figure2.png. Pure core, no ROS.
+figure2: venv
+	$(PY) -m lfd_ambiguity.figure2 --csv docs/figure2.csv --png docs/figure2.png \
+	  --unrestricted-offset 100 \
+	  --title 'Figure 2 reproduced (Section 3: 144 instances, 12 demonstrations)'
+
+# A benchmark, not a test: prints Algorithm 1 against Definition 8, and |V|=10 against 10^4.
+bench-core: venv
+	$(PY) benchmarks/bench_core.py
 
 venv: $(VENV_STAMP)
 

@@ -39,6 +39,8 @@ setup(
             'ambiguity_node = lfd_ambiguity.ambiguity_node:main',
             'teacher_node = lfd_ambiguity.teacher_node:main',
             'lfd_demo = lfd_ambiguity.demo:main',
+            'lfd_figure2 = lfd_ambiguity.figure2:main',
+            'lfd_record = lfd_ambiguity.recorder:main',
         ],
     },
 )
