@@ -35,6 +35,8 @@ class TeacherNode(Node):
         self.script_path = self.declare_parameter('script', '').value
         self.period = float(self.declare_parameter('period', 0.2).value)
         self.wait_timeout = float(self.declare_parameter('wait_timeout', 30.0).value)
+        # E.g. 2 when a recorder listens besides the learner: wait for both before teaching.
+        self.min_subscribers = int(self.declare_parameter('min_subscribers', 1).value)
         self.script = load_script(self.script_path)
         self.session = self.declare_parameter('session', uuid.uuid4().hex[:8]).value
         self.publisher = self.create_publisher(Demonstration, 'demonstrations',
@@ -43,9 +45,11 @@ class TeacherNode(Node):
     def run(self) -> bool:
         """Wait for a subscriber, publish the script, wait until it is acknowledged."""
         deadline = self.get_clock().now().nanoseconds + int(self.wait_timeout * 1e9)
-        while self.publisher.get_subscription_count() == 0:
+        while self.publisher.get_subscription_count() < self.min_subscribers:
             if self.get_clock().now().nanoseconds > deadline:
-                self.get_logger().error('no subscriber on demonstrations; giving up')
+                self.get_logger().error(
+                    f'fewer than {self.min_subscribers} subscriber(s) on demonstrations; '
+                    'giving up')
                 return False
             rclpy.spin_once(self, timeout_sec=0.05)
         for index, demo in enumerate(self.script.demonstrations):
