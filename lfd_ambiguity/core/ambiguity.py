@@ -30,6 +30,7 @@ MAX_EXACT_BITS = 1 << 24
 #: Above this many decimal digits the decimal string is omitted (conversion is quadratic).
 MAX_DECIMAL_DIGITS = 40_000
 _LOG10_2 = 0.30102999566398120
+_new = object.__new__
 
 
 def _product(factors: list[int]) -> int:
@@ -100,14 +101,22 @@ class Ambiguity:
     @classmethod
     def product(cls, factors: Iterable['Ambiguity']) -> 'Ambiguity':
         """Size of a Cartesian product: collect the factors exactly, add the log2s."""
-        factors = list(factors)
-        if any(f.collapsed for f in factors):
-            return cls(0)
-        total_log2 = fsum(f.log2 for f in factors)
-        if any(f._odd is None for f in factors):
-            return cls(None, total_log2)
-        odd = tuple(x for f in factors for x in f._odd)  # type: ignore[union-attr]
-        return cls._make(odd, sum(f._shift for f in factors), total_log2)
+        odd: Optional[list[int]] = []
+        logs, shift = [], 0
+        for factor in factors:
+            if factor._odd == (0,):
+                return cls(0)
+            logs.append(factor.log2)
+            if factor._odd is None or odd is None:
+                odd = None
+            else:
+                odd.extend(factor._odd)
+                shift += factor._shift
+        if odd is None:
+            return cls(None, fsum(logs))
+        made = _new(cls)
+        made._odd, made._shift, made.log2, made._value = tuple(odd), shift, fsum(logs), None
+        return made
 
     @property
     def exact(self) -> bool:
@@ -118,7 +127,8 @@ class Ambiguity:
     def value(self) -> Optional[int]:
         """Return the exact integer, multiplied out on first use; None above MAX_EXACT_BITS."""
         if self._value is None and self._odd is not None and self.log2 <= MAX_EXACT_BITS:
-            self._value = _product(list(self._odd)) << self._shift
+            odd = self._odd
+            self._value = (_product(list(odd)) if odd else 1) << self._shift
         return self._value
 
     @property

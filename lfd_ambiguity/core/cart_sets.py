@@ -67,7 +67,7 @@ class CartSetFamily(ABC):
     # in O(1) because their counts depend on |D| only.
     def start(self) -> Any:
         """Return the survivors record of the whole family (None: count from the values)."""
-        return None
+        return None   # and keep_containing is then never needed
 
     def keep_containing(self, survivors: Any, value: str) -> Any:
         """Algorithm 1 on the survivors record: keep the members that contain ``value``."""
@@ -95,8 +95,16 @@ class PowerSetFamily(CartSetFamily):
         return (1 << free) - (0 if required else 1)
 
     def size(self, survivors: Any, demonstrated: Values) -> Ambiguity:
-        free = len(self.value_set) - len(demonstrated)
-        return Ambiguity.power_of_two(free, minus_one=not demonstrated)
+        free = len(self.value_set.values) - len(demonstrated)
+        size = self._sizes.get(free)
+        if size is None:    # at most |V| + 1 sizes ever, each computed once
+            size = Ambiguity.power_of_two(free, minus_one=free == len(self.value_set.values))
+            self._sizes[free] = size
+        return size
+
+    def __init__(self, value_set: ValueSet) -> None:
+        super().__init__(value_set)
+        self._sizes: dict[int, Ambiguity] = {}
 
     def members_containing(self, required: Values) -> Iterator[Subset]:
         required = frozenset(required)
@@ -260,6 +268,11 @@ class _With(Set):
         return chain(self._values, (self._extra,))
 
 
+#: Marks a CartSet whose survivors record is still to be computed from ``demonstrated``.
+_UNSET: Any = object()
+_new, _set = object.__new__, object.__setattr__
+
+
 @dataclass(frozen=True)
 class CartSet:
     """
@@ -271,12 +284,12 @@ class CartSet:
 
     family: CartSetFamily
     demonstrated: PersistentSet[str] = field(default_factory=PersistentSet)
-    survivors: Any = field(default=None, compare=False, repr=False)
+    survivors: Any = field(default=_UNSET, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.demonstrated, PersistentSet):
             object.__setattr__(self, 'demonstrated', PersistentSet(self.demonstrated))
-        if self.survivors is None:
+        if self.survivors is _UNSET:
             survivors = self.family.start()
             for value in self.demonstrated:
                 survivors = self.family.keep_containing(survivors, value)
@@ -284,10 +297,16 @@ class CartSet:
 
     def successor(self, value: str) -> 'CartSet':
         """Algorithm 1 for one parameter: C_{i,j+1} = {e in C_{i,j} | d_i in e}."""
-        if value in self.demonstrated:
+        demonstrated = self.demonstrated.add(value)
+        if demonstrated is self.demonstrated:
             return self
-        return CartSet(self.family, self.demonstrated.add(value),
-                       self.family.keep_containing(self.survivors, value))
+        # Built directly (no __post_init__): every field is already in its final form.
+        following = _new(type(self))
+        _set(following, 'family', self.family)
+        _set(following, 'demonstrated', demonstrated)
+        _set(following, 'survivors', None if self.survivors is None
+             else self.family.keep_containing(self.survivors, value))
+        return following
 
     def size(self) -> int:
         """|C_{i,j}|, exact."""
@@ -295,7 +314,11 @@ class CartSet:
 
     def size_ambiguity(self) -> Ambiguity:
         """|C_{i,j}| as an Ambiguity: symbolic for power sets (2^(|V|-|D|) is never built)."""
-        return self.family.size(self.survivors, self.demonstrated)
+        cached = self.__dict__.get('_size')
+        if cached is None:
+            cached = self.family.size(self.survivors, self.demonstrated)
+            object.__setattr__(self, '_size', cached)   # immutable state: computed once
+        return cached
 
     def count_with(self, value: str) -> int:
         """How many members of C_{i,j} also contain ``value``."""

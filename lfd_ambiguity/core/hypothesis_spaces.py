@@ -119,11 +119,18 @@ class CartesianSpace(HypothesisSpace):
     kind = 'cartesian'
 
     def successor(self, demonstration: Instance) -> 'CartesianSpace':
-        return CartesianSpace(self.primitive, tuple(
-            c.successor(d) for c, d in zip(self.cart_sets, demonstration)))
+        following = object.__new__(type(self))    # the fields need no checking
+        object.__setattr__(following, 'primitive', self.primitive)
+        object.__setattr__(following, 'cart_sets', tuple([
+            c.successor(d) for c, d in zip(self.cart_sets, demonstration)]))
+        return following
 
     def ambiguity(self) -> Ambiguity:
-        return Ambiguity.product(c.size_ambiguity() for c in self.cart_sets)
+        cached = self.__dict__.get('_ambiguity')
+        if cached is None:
+            cached = Ambiguity.product([c.size_ambiguity() for c in self.cart_sets])
+            object.__setattr__(self, '_ambiguity', cached)   # immutable space: computed once
+        return cached
 
     def support(self, instance: Instance) -> Fraction:
         share = Fraction(1)

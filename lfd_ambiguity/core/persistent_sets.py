@@ -30,15 +30,19 @@ from typing import Generic, Optional, TypeVar
 T = TypeVar('T', bound=Hashable)
 
 
+_new = object.__new__
+#: Guards every log's append (held for a few instructions; one lock is plenty).
+_APPEND = threading.Lock()
+
+
 class _Log(Generic[T]):
     """Items in insertion order and their positions, shared by every version."""
 
-    __slots__ = ('items', 'positions', 'lock')
+    __slots__ = ('items', 'positions')
 
     def __init__(self, items: list[T]) -> None:
         self.items = items
         self.positions = {item: k for k, item in enumerate(items)}
-        self.lock = threading.Lock()
 
 
 class PersistentSet(Set, Generic[T]):
@@ -85,19 +89,20 @@ class PersistentSet(Set, Generic[T]):
         return f'PersistentSet({list(self)!r})'
 
     def add(self, item: T) -> 'PersistentSet[T]':
-        """Return this set with ``item`` added; this version is left unchanged."""
-        if item in self:
-            return self
+        """Return this set with ``item`` added (itself if present); this version is unchanged."""
         log, length = self._log, self._length
-        with log.lock:
+        position = log.positions.get(item)
+        if position is not None and position < length:
+            return self
+        with _APPEND:
             if len(log.items) == length:         # the newest version: extend the log
                 log.items.append(item)
                 log.positions[item] = length
-                return self._version(log, length + 1)
-            if log.items[length] == item:        # another version already took this step
-                return self._version(log, length + 1)
-            prefix = log.items[:length]
-        return self._version(_Log(prefix + [item]), length + 1)   # a branch: copy once
+            elif log.items[length] != item:      # else another version took this very step
+                log = _Log(log.items[:length] + [item])   # a branch: copy the prefix once
+        version = _new(type(self))
+        version._log, version._length, version._frozen = log, length + 1, None
+        return version
 
     def frozen(self) -> frozenset[T]:
         """Return the items as a frozenset (built once per version, on demand)."""

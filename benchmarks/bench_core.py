@@ -1,0 +1,235 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Benchmark of the core (not a test): prints two ratios, each against a baseline run alongside.
+
+1. Algorithm 1 (per-demonstration update + exact ambiguity) against Definition 8 explicit
+   elimination over the enumerated H' of Section 3 (19 845 hypotheses). Target >= 1000x.
+2. Algorithm 1 update + exact ambiguity with the power-set family at |V| = 10 against
+   |V| = 10^4 (same primitive shape, same demonstrations). Target <= 2x.
+
+Timings are medians of many repeats, the compared cases interleaved so load on a shared
+machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
+"""
+
+import gc
+from itertools import combinations, product
+import os
+from pathlib import Path
+import platform
+import statistics
+import sys
+import time
+from typing import Callable
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from lfd_ambiguity.core import (CartesianSpace, CartSet, load_params_file,  # noqa: E402
+                                PowerSetFamily, Primitive, primitives_config, ValueSet)
+from lfd_ambiguity.core.demonstration_sources import from_script  # noqa: E402
+
+REPO = Path(__file__).resolve().parent.parent
+REPEATS = int(os.environ.get('BENCH_REPEATS', '41'))
+
+
+def machine() -> str:
+    """Describe the machine: cores and CPU model, for the record."""
+    model = 'unknown CPU'
+    try:
+        for line in Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                model = line.split(':', 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return (f'{os.cpu_count()} CPUs (nproc), {model}; Python {platform.python_version()}; '
+            f'load average {os.getloadavg()[0]:.2f}')
+
+
+def interleaved(cases: dict[str, Callable[[], int]], repeats: int = REPEATS,
+                sample_seconds: float = 0.02) -> dict[str, float]:
+    """
+    Return the median seconds per operation of each case (each call returns its op count).
+
+    Each sample loops a case for about ``sample_seconds`` (so a cold cache after the other
+    case is amortised), and the cases alternate sample by sample, so load on a shared machine
+    hits all of them alike.
+    """
+    loops = {}
+    for name, run in cases.items():
+        start, count = time.perf_counter(), 0
+        while time.perf_counter() - start < sample_seconds / 4:
+            run()
+            count += 1
+        loops[name] = max(1, round(count * 4))
+    samples: dict[str, list[float]] = {name: [] for name in cases}
+    gc.disable()
+    try:
+        for _ in range(repeats):
+            for name, run in cases.items():
+                operations = 0
+                start = time.perf_counter()
+                for _ in range(loops[name]):
+                    operations += run()
+                samples[name].append((time.perf_counter() - start) / operations)
+    finally:
+        gc.enable()
+    return {name: statistics.median(times) for name, times in samples.items()}
+
+
+def section3_demonstrations() -> tuple[CartesianSpace, list[tuple[str, ...]]]:
+    """Return H'_0 of Section 3 and the 12 demonstrations of Figure 2 as instances."""
+    config = primitives_config(load_params_file(str(REPO / 'config' / 'section3.yaml')))['grip']
+    demos = [config.primitive.instance(d.parameters) for d in from_script(
+        str(REPO / 'config' / 'figure2_demonstrations.yaml'))]
+    return config.initial_space, demos
+
+
+def enumerate_h_prime(space: CartesianSpace) -> list[tuple[frozenset, ...]]:
+    """Enumerate every hypothesis of H'_0 from the value sets (the explicit representation)."""
+    def subsets(values):
+        return [frozenset(c) for n in range(1, len(values) + 1)
+                for c in combinations(values, n)]
+    return list(product(*(subsets(v.values) for v in space.primitive.value_sets)))
+
+
+def definition_8(hypotheses: list, demonstration: tuple) -> list:
+    """Definition 8, straightforwardly: keep the hypotheses whose every e_i contains d_i."""
+    return [h for h in hypotheses if all(d in e for d, e in zip(demonstration, h))]
+
+
+def algorithm_1_vs_definition_8() -> None:
+    """Print ratio 1: one demonstration on H'_0, and the whole 12-demonstration sequence."""
+    space, demos = section3_demonstrations()
+    explicit = enumerate_h_prime(space)
+    assert len(explicit) == 19845 == space.ambiguity().value
+
+    def algorithm_1_first() -> int:
+        for d in demos:
+            assert space.successor(d).ambiguity().value is not None
+        return len(demos)
+
+    def definition_8_first() -> int:
+        for d in demos:
+            assert len(definition_8(explicit, d)) >= 0
+        return len(demos)
+
+    def algorithm_1_sequence() -> int:
+        current = space
+        for d in demos:
+            current = current.successor(d)
+            current.ambiguity().value
+        return len(demos)
+
+    def definition_8_sequence() -> int:
+        current = explicit
+        for d in demos:
+            current = definition_8(current, d)
+            len(current)
+        return len(demos)
+
+    # Both give the same numbers (the property tests prove it in general; checked here too).
+    current, hypotheses = space, explicit
+    for d in demos:
+        current, hypotheses = current.successor(d), definition_8(hypotheses, d)
+        assert current.ambiguity().value == len(hypotheses)
+    times = interleaved({'a1_first': algorithm_1_first, 'd8_first': definition_8_first,
+                         'a1_seq': algorithm_1_sequence, 'd8_seq': definition_8_sequence})
+    print("1. Algorithm 1 vs Definition 8 on H' of Section 3 (19 845 hypotheses), "
+          'per demonstration, median')
+    print("   one demonstration on H'_0 (each of the 12 in turn): Algorithm 1 "
+          f'{times["a1_first"] * 1e6:8.2f} us   Definition 8 {times["d8_first"] * 1e6:10.1f} us'
+          f'   ratio {times["d8_first"] / times["a1_first"]:7.0f}x   (target >= 1000x)')
+    print("   the 12-demonstration sequence (H' shrinks to 8):  Algorithm 1 "
+          f'{times["a1_seq"] * 1e6:8.2f} us   Definition 8 {times["d8_seq"] * 1e6:10.1f} us'
+          f'   ratio {times["d8_seq"] / times["a1_seq"]:7.0f}x')
+
+
+def power_set_space(size: int, parameters: int) -> CartesianSpace:
+    """Return a power-set Cartesian space over ``parameters`` value sets of ``size`` values."""
+    values = tuple(f'v{k}' for k in range(size))
+    primitive = Primitive('grip', tuple(ValueSet(f'p{i}', values) for i in range(parameters)))
+    return CartesianSpace(primitive, tuple(CartSet(PowerSetFamily(v))
+                                           for v in primitive.value_sets))
+
+
+def small_vs_large_value_sets(parameters: int = 4) -> None:
+    """Print ratio 2: the same 12 demonstrations (values v0..v9) at |V| = 10 and 10^4."""
+    demos = [tuple(f'v{(3 * j + 7 * i) % 10}' for i in range(parameters)) for j in range(12)]
+    spaces = {size: power_set_space(size, parameters) for size in (10, 10_000)}
+
+    def updates(size: int) -> Callable[[], int]:
+        def run() -> int:
+            current = spaces[size]
+            for d in demos:
+                current = current.successor(d)
+                current.ambiguity().value
+            return len(demos)
+        return run
+
+    def decimals(size: int) -> Callable[[], int]:
+        reports = []
+        current = spaces[size]
+        for d in demos:
+            current = current.successor(d)
+            reports.append(current.ambiguity())
+
+        def run() -> int:
+            for a in reports:
+                a.decimal()
+            return len(reports)
+        return run
+
+    times = interleaved({10: updates(10), 10_000: updates(10_000)})
+    print(f'2. Update + exact ambiguity, power-set family, {parameters} parameters, '
+          '12 demonstrations, per demonstration, median')
+    print(f'   |V| = 10: {times[10] * 1e6:8.2f} us   |V| = 10^4: {times[10_000] * 1e6:8.2f} us'
+          f'   ratio {times[10_000] / times[10]:5.2f}x   (target <= 2x)')
+    final = spaces[10_000]
+    for d in demos:
+        final = final.successor(d)
+    printing = interleaved({10: decimals(10), 10_000: decimals(10_000)}, max(5, REPEATS // 4))
+    print(f'   (for information: printing the exact decimal, {final.ambiguity().decimal_digits} '
+          f'digits at |V| = 10^4, costs {printing[10_000] * 1e6:.0f} us vs '
+          f'{printing[10] * 1e6:.1f} us; the node does it once per publish)')
+
+
+def wide_primitive() -> None:
+    """Print, for information, 50 parameters of 10^4 values each."""
+    space = power_set_space(10_000, 50)
+    demos = [tuple(f'v{(j + i) % 10_000}' for i in range(50)) for j in range(12)]
+
+    def run() -> int:
+        current = space
+        for d in demos:
+            current = current.successor(d)
+            current.ambiguity().log2
+        return len(demos)
+    times = interleaved({'wide': run}, max(5, REPEATS // 4))
+    print(f'3. For information: 50 parameters x 10^4 values, update + ambiguity (log2, exact '
+          f'symbolic): {times["wide"] * 1e6:.1f} us per demonstration')
+
+
+def main() -> int:
+    """Run every benchmark and print the machine."""
+    print(f'bench-core on {machine()}; {REPEATS} repeats, medians')
+    algorithm_1_vs_definition_8()
+    small_vs_large_value_sets()
+    wide_primitive()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
