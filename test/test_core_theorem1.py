@@ -94,8 +94,13 @@ def assert_same_space(space, explicit, instances):
     assert ambiguity.decimal() == str(len(explicit))
     assert set(product(*(c.members() for c in space.cart_sets))) == explicit
     for cart_set in space.cart_sets:
-        assert cart_set.size() == len(set(cart_set.members()))
+        members = set(cart_set.members())
+        assert cart_set.size() == len(members)
         assert cart_set.size_ambiguity().value == cart_set.size()
+        values = cart_set.family.value_set.values
+        counts = [sum(1 for m in members if v in m) for v in values]
+        assert [cart_set.count_with(v) for v in values] == counts
+        assert cart_set.best_value() == values[counts.index(max(counts))]   # first of ties
     for instance in instances:
         containing = [h for h in explicit if contains(h, instance)]
         expected = Fraction(len(containing), len(explicit)) if explicit else Fraction(0)

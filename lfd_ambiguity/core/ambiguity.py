@@ -53,7 +53,7 @@ class Ambiguity:
     factors' own log2s), never from a float approximation of the value.
     """
 
-    __slots__ = ('_odd', '_shift', 'log2', '_value')
+    __slots__ = ('_odd', '_shift', 'log2', '_value', '_text')
 
     def __init__(self, value: Optional[int], log2: Optional[float] = None) -> None:
         """Wrap an exact ``value``; or, with ``value=None``, an inexact size of known log2."""
@@ -74,6 +74,7 @@ class Ambiguity:
     def _set(self, odd: Optional[tuple[int, ...]], shift: int, log2: float,
              value: Optional[int] = None) -> None:
         self._odd, self._shift, self.log2, self._value = odd, shift, log2, value
+        self._text: Optional[str] = None
 
     @classmethod
     def _make(cls, odd: Optional[tuple[int, ...]], shift: int, log2: float) -> 'Ambiguity':
@@ -116,6 +117,7 @@ class Ambiguity:
             return cls(None, fsum(logs))
         made = _new(cls)
         made._odd, made._shift, made.log2, made._value = tuple(odd), shift, fsum(logs), None
+        made._text = None
         return made
 
     @property
@@ -156,6 +158,8 @@ class Ambiguity:
         # log2 is accurate to far better than one digit, so this never drops a short number.
         if self._odd is None or int(self.log2 * _LOG10_2) + 1 > max_digits + 1:
             return None
+        if self._text is not None:       # converted before (cart-set sizes are shared)
+            return self._text if len(self._text) <= max_digits else None
         value = self.value
         if value is None:
             return None
@@ -168,6 +172,7 @@ class Ambiguity:
                 sys.set_int_max_str_digits(limit)
         else:
             text = str(value)
+        self._text = text
         return text if len(text) <= max_digits else None
 
     def _key(self) -> tuple:

@@ -81,6 +81,20 @@ class CartSetFamily(ABC):
         """Return the count as an Ambiguity (symbolic where a closed form allows)."""
         return Ambiguity.of(self.count(survivors, demonstrated))
 
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        """Return the value in most remaining members (ties: value-set order)."""
+        def count_with(value: str) -> int:
+            if value in demonstrated:
+                return self.count(survivors, demonstrated)
+            return self.count(self.keep_containing(survivors, value), _With(demonstrated, value))
+        return max(self.value_set.values, key=count_with)
+
+    def _first_demonstrated(self, demonstrated: Values) -> str:
+        """Return the demonstrated value first in value-set order, else the first value."""
+        if not demonstrated:
+            return self.value_set.values[0]
+        return min(demonstrated, key=self.value_set.position)
+
     def __repr__(self) -> str:
         return f'{type(self).__name__}({self.value_set.parameter!r}, n={len(self.value_set)})'
 
@@ -105,6 +119,10 @@ class PowerSetFamily(CartSetFamily):
     def __init__(self, value_set: ValueSet) -> None:
         super().__init__(value_set)
         self._sizes: dict[int, Ambiguity] = {}
+
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        # A demonstrated value is in every member left, any other value in half of them.
+        return self._first_demonstrated(demonstrated)
 
     def members_containing(self, required: Values) -> Iterator[Subset]:
         required = frozenset(required)
@@ -138,6 +156,10 @@ class ValueOrWildcardFamily(CartSetFamily):
             return 1 + wildcard
         return 1
 
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        # With one value demonstrated it is in both members left; otherwise all values tie.
+        return self._first_demonstrated(demonstrated if len(demonstrated) == 1 else ())
+
     def members_containing(self, required: Values) -> Iterator[Subset]:
         if len(required) <= 1:
             return (m for m in self._members() if required <= m)
@@ -160,6 +182,10 @@ class SingletonFamily(CartSetFamily):
         if not required:
             return len(self.value_set)
         return 1 if len(required) == 1 else 0
+
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        # One value demonstrated: the only member left; none or several: all values tie.
+        return self._first_demonstrated(demonstrated if len(demonstrated) == 1 else ())
 
     def members_containing(self, required: Values) -> Iterator[Subset]:
         if not required:
@@ -326,6 +352,10 @@ class CartSet:
             return self.size()
         return self.family.count(self.family.keep_containing(self.survivors, value),
                                  _With(self.demonstrated, value))
+
+    def best_value(self) -> str:
+        """Return the value in most members of C_{i,j} (ties: value-set order)."""
+        return self.family.best_value(self.survivors, self.demonstrated)
 
     def members(self) -> Iterator[Subset]:
         """Enumerate C_{i,j}; only for small families (tests, explanations)."""

@@ -152,4 +152,4 @@ class CartesianSpace(HypothesisSpace):
 
     def best_instance(self) -> Instance:
         # Support factorises over parameters, so per-parameter maxima give the global one.
-        return tuple(max(c.family.value_set.values, key=c.count_with) for c in self.cart_sets)
+        return tuple(c.best_value() for c in self.cart_sets)
