@@ -36,8 +36,9 @@ from typing import Callable
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from lfd_ambiguity.core import (CartesianSpace, CartSet, load_params_file,  # noqa: E402
-                                PowerSetFamily, Primitive, primitives_config, ValueSet)
+from lfd_ambiguity.core import (Ambiguity, CartesianSpace, CartSet,  # noqa: E402
+                                load_params_file, PowerSetFamily, Primitive, primitives_config,
+                                ValueSet)
 from lfd_ambiguity.core.demonstration_sources import from_script  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
@@ -180,16 +181,16 @@ def small_vs_large_value_sets(parameters: int = 4) -> None:
         return run
 
     def decimals(size: int) -> Callable[[], int]:
-        reports = []
+        values = []
         current = spaces[size]
         for d in demos:
             current = current.successor(d)
-            reports.append(current.ambiguity())
+            values.append(current.ambiguity().value)
 
         def run() -> int:
-            for a in reports:
-                a.decimal()
-            return len(reports)
+            for value in values:
+                Ambiguity.of(value).decimal()     # a fresh object: nothing cached
+            return len(values)
         return run
 
     times = interleaved({10: updates(10), 10_000: updates(10_000)})
