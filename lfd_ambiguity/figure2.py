@@ -33,12 +33,20 @@ from .core.errors import LfdError
 from .core.replay import (CONFIGURED, PAPER_NAMES, PAPER_SPACES, RecordedDemonstration, Replay,
                           replay, write_csv)
 
-CONFIG = Path(__file__).resolve().parent.parent / 'config'
-DEFAULT_PARAMS = CONFIG / 'section3.yaml'
-DEFAULT_DEMONSTRATIONS = CONFIG / 'figure2_demonstrations.yaml'
+SECTION3 = 'section3.yaml'
+FIGURE2_DEMONSTRATIONS = 'figure2_demonstrations.yaml'
 #: Console cells show the decimal up to this length, else 2^log2 (the CSV has every digit).
 CONSOLE_DIGITS = 48
 _LOG2_10 = log2(10)
+
+
+def shipped(name: str) -> str:
+    """Find a shipped config file: the source tree, else the installed share/ folder."""
+    source = Path(__file__).resolve().parent.parent / 'config' / name
+    if source.exists():
+        return str(source)
+    from ament_index_python.packages import get_package_share_directory   # not rclpy
+    return str(Path(get_package_share_directory('lfd_ambiguity')) / 'config' / name)
 
 
 def load_demonstrations(path: str, topic: str = 'demonstrations') -> list[RecordedDemonstration]:
@@ -167,12 +175,12 @@ def parser() -> argparse.ArgumentParser:
     """Return the command-line interface of lfd_figure2."""
     cli = argparse.ArgumentParser(
         prog='lfd_figure2', description=__doc__.strip().split('\n\n')[0])
-    cli.add_argument('--params', default=str(DEFAULT_PARAMS),
+    cli.add_argument('--params',
                      help='ROS params YAML with the primitives and value sets '
                           "(default: config/section3.yaml, the paper's Section 3)")
     cli.add_argument('--node-name', default='ambiguity_node',
                      help='node whose ros__parameters to read (default ambiguity_node)')
-    cli.add_argument('--demonstrations', default=str(DEFAULT_DEMONSTRATIONS),
+    cli.add_argument('--demonstrations',
                      help='teacher script .yaml, .csv, or rosbag2 folder '
                           '(default: config/figure2_demonstrations.yaml, 12 demonstrations)')
     cli.add_argument('--topic', default='demonstrations',
@@ -195,6 +203,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     """Replay, print the table, write the CSV and PNG; exit 2 with a message on bad input."""
     try:
         options = parser().parse_args(argv)
+        options.params = options.params or shipped(SECTION3)
+        options.demonstrations = options.demonstrations or shipped(FIGURE2_DEMONSTRATIONS)
         result = replay(load_params_file(options.params, options.node_name),
                         load_demonstrations(options.demonstrations, options.topic),
                         options.spaces)
