@@ -15,6 +15,7 @@
 """The lfd_figure2 command: Figure 2 from the defaults, and replays of CSV files."""
 
 import csv
+import os
 from pathlib import Path
 import subprocess
 import sys
@@ -33,7 +34,7 @@ def figure2(*args: str, cwd: Path) -> subprocess.CompletedProcess:
     """Run the documented command (python -m lfd_ambiguity.figure2 = lfd_figure2)."""
     return subprocess.run([sys.executable, '-m', 'lfd_ambiguity.figure2', *args], cwd=cwd,
                           capture_output=True, text=True, timeout=300,
-                          env={'PYTHONPATH': str(REPO), 'PATH': '/usr/bin:/bin'})
+                          env=dict(os.environ, PYTHONPATH=str(REPO)))
 
 
 def read_rows(path: Path) -> list[dict]:
@@ -138,5 +139,6 @@ def test_replay_and_figure_never_import_rclpy(tmp_path):
             "assert figure2.main(['--csv', 'a.csv', '--png', 'a.png']) == 0; "
             "assert 'rclpy' not in sys.modules, 'rclpy imported'")
     done = subprocess.run([sys.executable, '-c', code], cwd=tmp_path, capture_output=True,
-                          text=True, timeout=300, env={'PYTHONPATH': str(REPO)})
+                          text=True, timeout=300,
+                          env=dict(os.environ, PYTHONPATH=str(REPO)))
     assert done.returncode == 0, done.stderr

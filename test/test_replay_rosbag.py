@@ -133,7 +133,7 @@ def test_bag_recorded_off_dds_replays_to_what_the_node_published(ros, tmp_path):
          "assert 'rclpy' not in sys.modules; sys.exit(code)",
          '--params', str(PARAMS), '--demonstrations', str(bag), '--spaces', 'configured',
          '--csv', str(tmp_path / 'replay.csv'), '--png', str(tmp_path / 'replay.png')],
-        capture_output=True, text=True, timeout=300, env={'PYTHONPATH': str(REPO)})
+        capture_output=True, text=True, timeout=300, env=dict(os.environ, PYTHONPATH=str(REPO)))
     assert done.returncode == 0, done.stderr
     with open(tmp_path / 'replay.csv', newline='') as stream:
         rows = list(csv.DictReader(stream))
