@@ -17,8 +17,9 @@ Record topics into a rosbag2 (what ``ros2 bag record`` does, for machines withou
 
 Each topic is subscribed raw (the serialized CDR bytes are written as received, never
 re-encoded) with a QoS that matches its publishers: RELIABLE and KEEP_ALL, TRANSIENT_LOCAL
-only when every publisher offers it (the latched ambiguity topics), else VOLATILE (the
-demonstration topic, exactly the node's QoS). Runs until Ctrl-C, then closes the bag.
+when every publisher seen at start offers it (the latched ambiguity topics) or when asked with
+--transient-local (publishers may not be discovered yet), else VOLATILE (the demonstration
+topic, exactly the node's QoS). Runs until Ctrl-C, then closes the bag.
 """
 
 import argparse
@@ -57,21 +58,27 @@ def _bag_qos(qos: QoSProfile) -> Qos:
 class Recorder(Node):
     """Subscribes to each topic once its type is known and writes every message."""
 
-    def __init__(self, writer: Writer, topics: list[str], discovery_timeout: float) -> None:
+    def __init__(self, writer: Writer, topics: list[str], discovery_timeout: float,
+                 latched: tuple[str, ...] = ()) -> None:
         super().__init__('lfd_recorder')
         self.writer = writer
         self.counts: dict[str, int] = {}
-        for requested in topics:
+        latched_topics = {self.resolve_topic_name(t.partition(':')[0]) for t in latched}
+        for requested in list(topics) + [t for t in latched if t not in topics]:
             name, _, msgtype = requested.partition(':')
             topic = self.resolve_topic_name(name)
+            if topic in self.counts:
+                continue
             msgtype = msgtype or self._discover_type(topic, discovery_timeout)
-            qos = self._qos(topic)
+            qos = self._qos(topic, topic in latched_topics)
             connection = writer.add_connection(topic, msgtype, typestore=typestore(),
                                                offered_qos_profiles=[_bag_qos(qos)])
             self.counts[topic] = 0
             self.create_subscription(_message_class(msgtype), topic,
                                      self._writer_for(topic, connection), qos, raw=True)
-            print(f'recording {topic} ({msgtype})', flush=True)
+            durability = ('transient_local' if qos.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                          else 'volatile')
+            print(f'recording {topic} ({msgtype}, {durability})', flush=True)
 
     def _discover_type(self, topic: str, timeout: float) -> str:
         deadline = time.monotonic() + timeout
@@ -83,9 +90,9 @@ class Recorder(Node):
         raise TimeoutError(f'topic {topic} did not appear within {timeout:g} s; give its type '
                            f'as {topic}:package/msg/Type')
 
-    def _qos(self, topic: str) -> QoSProfile:
+    def _qos(self, topic: str, latched: bool) -> QoSProfile:
         publishers = self.get_publishers_info_by_topic(topic)
-        latched = bool(publishers) and all(
+        latched = latched or bool(publishers) and all(
             p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in publishers)
         return QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE,
                           durability=(DurabilityPolicy.TRANSIENT_LOCAL if latched
@@ -107,6 +114,9 @@ def main(args: Optional[list[str]] = None) -> int:
     parser.add_argument('--topic', action='append', dest='topics',
                         help='topic to record, NAME or NAME:package/msg/Type (repeatable; '
                              'default: demonstrations)')
+    parser.add_argument('--transient-local', action='append', default=[], metavar='TOPIC',
+                        help='record TOPIC as latched (TRANSIENT_LOCAL, e.g. ambiguity/grip) '
+                             'whatever publishers are seen when recording starts (repeatable)')
     parser.add_argument('--storage', choices=('sqlite3', 'mcap'), default='sqlite3')
     parser.add_argument('--discovery-timeout', type=float, default=30.0,
                         help='seconds to wait for a topic whose type is not given')
@@ -121,7 +131,8 @@ def main(args: Optional[list[str]] = None) -> int:
     node = None
     try:
         writer.open()
-        node = Recorder(writer, options.topics or ['demonstrations'], options.discovery_timeout)
+        node = Recorder(writer, options.topics or ['demonstrations'], options.discovery_timeout,
+                        tuple(options.transient_local))
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

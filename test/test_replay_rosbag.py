@@ -53,12 +53,13 @@ def ros():
 class Recorder:
     """lfd_record in its own process, its output in a file."""
 
-    def __init__(self, bag: Path, topics: list[str], log: Path) -> None:
+    def __init__(self, bag: Path, topics: list[str], latched: list[str], log: Path) -> None:
         self.log_path = log
         self._log = open(log, 'wb')
         self.process = subprocess.Popen(
             [sys.executable, '-m', 'lfd_ambiguity.recorder', str(bag)]
-            + [a for t in topics for a in ('--topic', t)],
+            + [a for t in topics for a in ('--topic', t)]
+            + [a for t in latched for a in ('--transient-local', t)],
             env=ros_environment(int(os.environ['ROS_DOMAIN_ID'])), start_new_session=True,
             stdout=self._log, stderr=subprocess.STDOUT)
 
@@ -91,11 +92,20 @@ def test_bag_recorded_off_dds_replays_to_what_the_node_published(ros, tmp_path):
     recorder = None
     try:
         assert peer.wait_ready('pick', timeout=60).ambiguity == '280'
-        recorder = Recorder(tmp_path / 'bag', ['demonstrations', 'ambiguity/pick'],
+        # The latched topic is named as such: the recorder may not have discovered the node's
+        # publisher yet (the peer's subscription alone makes the topic known).
+        recorder = Recorder(tmp_path / 'bag', ['demonstrations'], ['ambiguity/pick'],
                             tmp_path / 'recorder.log')
         assert peer.spin_until(lambda: 'recording /ambiguity/pick' in recorder.log(), 60), \
             recorder.log()
-        # The node and the recorder both subscribe; the teacher waits for both.
+        assert 'recording /demonstrations (lfd_ambiguity_msgs/msg/Demonstration, volatile)' \
+            in recorder.log()
+        assert 'recording /ambiguity/pick (lfd_ambiguity_msgs/msg/Ambiguity, transient_local)' \
+            in recorder.log()
+        # The recorder has the initial latched state, and the node and the recorder both
+        # subscribe to demonstrations (the teacher waits for both, too).
+        assert peer.spin_until(lambda: '/ambiguity/pick 1' in recorder.log(), 60), \
+            recorder.log()
         assert peer.spin_until(lambda: peer.publisher.get_subscription_count() >= 2, 30)
         teacher = start_module('lfd_ambiguity.teacher_node', [
             '-p', f'script:={SCRIPT}', '-p', 'period:=0.3', '-p', 'min_subscribers:=2'],
