@@ -29,8 +29,8 @@ from typing import Generic, Optional, TypeVar
 
 T = TypeVar('T', bound=Hashable)
 
-
 _new = object.__new__
+
 #: Guards every log's append (held for a few instructions; one lock is plenty).
 _APPEND = threading.Lock()
 
@@ -55,12 +55,6 @@ class PersistentSet(Set, Generic[T]):
         self._log: _Log[T] = _Log(unique)
         self._length = len(unique)
         self._frozen: Optional[frozenset[T]] = None
-
-    @classmethod
-    def _version(cls, log: _Log[T], length: int) -> 'PersistentSet[T]':
-        version = cls.__new__(cls)
-        version._log, version._length, version._frozen = log, length, None
-        return version
 
     @classmethod
     def _from_iterable(cls, items: Iterable[T]) -> 'PersistentSet[T]':

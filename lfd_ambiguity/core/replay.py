@@ -54,7 +54,7 @@ class RecordedDemonstration:
 
 @dataclass(frozen=True)
 class ReplayRow:
-    """The state of one primitive in one space after ``step`` demonstrations (0: initial)."""
+    """The state of one primitive in one space after input demonstration ``step`` (0: initial)."""
 
     step: int
     demonstration_id: str
