@@ -22,16 +22,20 @@ A thin adapter: it validates nothing itself, it translates messages and delegate
 import sys
 from typing import Optional
 
+from diagnostic_msgs.msg import DiagnosticArray
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
-from lfd_ambiguity_msgs.srv import ChooseParameters
+from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .conversion import ambiguity_msg, fill_choice, pairs
-from .core import ConfigError, LfdError, primitives_config, SpaceReport, TeachingSession
-from .parameters import declare_primitives
+from . import message_handlers
+from .conversion import ambiguity_msg
+from .core import (ConfigError, Journal, JournalError, primitives_config, SpaceReport,
+                   TeachingSession)
+from .diagnostics import diagnostic_array
+from .parameters import declare_node_settings, declare_primitives
 
 #: Demonstrations must not be dropped: a bare relay with KEEP_LAST(1000) lost most of a
 #: 5 000-message burst here, KEEP_ALL none.
@@ -42,6 +46,10 @@ DEMONSTRATION_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL,
 AMBIGUITY_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                            reliability=ReliabilityPolicy.RELIABLE,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: As diagnostic_updater publishes /diagnostics: reliable, volatile, depth 1.
+DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                             reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.VOLATILE)
 
 
 class AmbiguityNode(Node):
@@ -49,53 +57,85 @@ class AmbiguityNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('ambiguity_node', **kwargs)
-        self.session = TeachingSession(primitives_config(declare_primitives(self)))
+        configs = primitives_config(declare_primitives(self))
+        settings = declare_node_settings(self)
+        journal = Journal(settings['journal_path']) if settings['journal_path'] else None
+        try:
+            # Replays the journal: the state every subscriber saw before a crash.
+            self.session = TeachingSession(configs, journal)
+        except BaseException:
+            if journal is not None:
+                journal.close()
+            raise
         self._ambiguity_publishers = {
             name: self.create_publisher(AmbiguityMsg, f'ambiguity/{name}', AMBIGUITY_QOS)
             for name in self.session.primitives}
         self.create_subscription(Demonstration, 'demonstrations', self._on_demonstration,
                                  DEMONSTRATION_QOS)
         self.create_service(ChooseParameters, 'choose_parameters', self._on_choose)
+        self.create_service(Reset, 'reset', self._on_reset)
+        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics',
+                                                  DIAGNOSTICS_QOS)
+        if settings['diagnostics_period'] > 0:
+            self.create_timer(settings['diagnostics_period'], self.publish_diagnostics)
         for name in self.session.primitives:
             self._publish(self.session.report(name))
+        if journal is None:
+            self.get_logger().warning('journal disabled (journal_path is empty): what is '
+                                      'learned is lost when the node stops')
+        else:
+            self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
+                                   'events')
         self.get_logger().info('learning ' + ', '.join(
-            f'{r.primitive} ({r.space_kind}, ambiguity {r.ambiguity})'
+            f'{r.primitive} ({r.space_kind}, demonstrations {r.demonstrations}, '
+            f'ambiguity {r.ambiguity})'
             for r in map(self.session.report, self.session.primitives)))
 
     def _publish(self, report: SpaceReport) -> None:
         self._ambiguity_publishers[report.primitive].publish(
             ambiguity_msg(report, self.get_clock().now().to_msg()))
 
+    def _handled(self, outcome: message_handlers.Outcome) -> None:
+        getattr(self.get_logger(), outcome.level)(outcome.text)
+        if outcome.report is not None:
+            self._publish(outcome.report)   # only after the journal committed the event
+
     def _on_demonstration(self, msg: Demonstration) -> None:
-        try:
-            report = self.session.demonstrate(msg.primitive, pairs(msg.parameters))
-        except LfdError as error:
-            self.get_logger().warning(f'refused demonstration {msg.id!r}: {error}')
-            return
-        self._publish(report)
+        self._handled(message_handlers.on_demonstration(self.session, msg))
 
     def _on_choose(self, request: ChooseParameters.Request,
                    response: ChooseParameters.Response) -> ChooseParameters.Response:
-        try:
-            choice = self.session.choose(
-                request.primitive, [pairs(c.parameters) for c in request.candidates])
-        except LfdError as error:
-            self.get_logger().warning(f'refused choose_parameters request: {error}')
-            response.success = False
-            response.message = str(error)
-            response.chosen_candidate = -1
-            return response
-        fill_choice(response, choice)
+        self._handled(message_handlers.on_choose(self.session, request, response))
         return response
+
+    def _on_reset(self, request: Reset.Request, response: Reset.Response) -> Reset.Response:
+        self._handled(message_handlers.on_reset(self.session, request, response))
+        return response
+
+    def publish_diagnostics(self) -> None:
+        """Publish counters and journal health on /diagnostics."""
+        self._diagnostics.publish(diagnostic_array(
+            self.session, self.get_name(), self.get_clock().now().to_msg()))
+
+    def destroy_node(self) -> None:
+        """Close the journal (releasing its lock) with the node."""
+        if self.session.journal is not None:
+            self.session.journal.close()
+        super().destroy_node()
 
 
 def main(args: Optional[list[str]] = None) -> int:
-    """Run the node until shut down; a configuration error exits 2 with a clear message."""
-    rclpy.init(args=args)
+    """Run the node until shut down; a configuration or journal error exits 2, clearly."""
+    try:
+        rclpy.init(args=args)
+    except RuntimeError as error:   # rcl's RCLError, e.g. a params file that is not YAML
+        print(f'ambiguity_node: cannot start: {error}', file=sys.stderr)
+        return 2
     try:
         node = AmbiguityNode()
-    except ConfigError as error:
-        print(f'ambiguity_node: configuration error: {error}', file=sys.stderr)
+    except (ConfigError, JournalError) as error:
+        what = 'journal error' if isinstance(error, JournalError) else 'configuration error'
+        print(f'ambiguity_node: {what}: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
     try:

@@ -16,7 +16,9 @@
 
 import argparse
 from pathlib import Path
+import shutil
 import sys
+import tempfile
 import time
 from typing import Optional
 
@@ -96,7 +98,10 @@ def run(config: Path, script_path: Path, timeout: float,
     script = load_script(str(script_path))
     env = ros_environment(domain_id)
     print(f'ROS_DOMAIN_ID={env["ROS_DOMAIN_ID"]} (localhost only); config {config}', flush=True)
-    node = start_ambiguity_node(str(config), env)
+    # A fresh journal per demo run, so every run starts from H_0 and leaves nothing behind.
+    journal_dir = tempfile.mkdtemp(prefix='lfd_demo-')
+    node = start_ambiguity_node(str(config), env,
+                                ['-p', f'journal_path:={journal_dir}/journal.sqlite3'])
     teacher = None
     rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))
     try:
@@ -139,6 +144,7 @@ def run(config: Path, script_path: Path, timeout: float,
         if teacher is not None:
             stop(teacher)
         stop(node)
+        shutil.rmtree(journal_dir, ignore_errors=True)
         rclpy.try_shutdown()
 
 

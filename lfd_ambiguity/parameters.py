@@ -17,20 +17,25 @@
 from typing import Any
 
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.exceptions import ParameterUninitializedException
+from rclpy.exceptions import InvalidParameterTypeException, ParameterUninitializedException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
+from .core import ConfigError, default_journal_path
 from .core.config import SPACE_KINDS
 
 
 def _declare(node: Node, name: str, kind: Parameter.Type, description: str,
              default: Any = None, read_only: bool = True) -> Any:
     descriptor = ParameterDescriptor(description=description, read_only=read_only)
-    if default is None:
-        node.declare_parameter(name, kind, descriptor)
-    else:
-        node.declare_parameter(name, default, descriptor)
+    try:
+        if default is None:
+            node.declare_parameter(name, kind, descriptor)
+        else:
+            node.declare_parameter(name, default, descriptor)
+    except InvalidParameterTypeException as error:
+        # The params file gave e.g. an integer where a list of strings belongs.
+        raise ConfigError(f'{name}: wrong type ({error.args[0]})', 'bad_type') from None
     try:
         return node.get_parameter(name).value
     except ParameterUninitializedException:
@@ -72,3 +77,16 @@ def declare_primitives(node: Node) -> dict[str, Any]:
                                    f'Explicit cart set of {parameter}: comma-separated subsets.')
                 section[parameter]['members'] = list(members) if members is not None else None
     return mapping
+
+
+def declare_node_settings(node: Node) -> dict[str, Any]:
+    """Declare where learning is journaled and how often /diagnostics is published."""
+    journal_path = _declare(
+        node, 'journal_path', Parameter.Type.STRING,
+        'SQLite journal of every accepted event, replayed at start; empty disables it '
+        '(learning then dies with the process).', str(default_journal_path()))
+    period = _declare(node, 'diagnostics_period', Parameter.Type.DOUBLE,
+                      'Seconds between /diagnostics messages; 0 disables them.', 1.0)
+    if period < 0:
+        raise ConfigError(f'diagnostics_period: must be >= 0, got {period}', 'bad_value')
+    return {'journal_path': journal_path, 'diagnostics_period': period}

@@ -13,6 +13,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Ambiguity.msg"
   "msg/ParameterChoice.msg"
   "srv/ChooseParameters.srv"
+  "srv/Reset.srv"
   DEPENDENCIES builtin_interfaces
 )
 

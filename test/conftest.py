@@ -17,6 +17,7 @@
 import os
 from pathlib import Path
 import sys
+import tempfile
 
 import pytest
 
@@ -33,6 +34,9 @@ def _reserve_domain() -> int:
 # no other concurrent run is likely to use, and discovery never leaves the machine.
 os.environ['ROS_DOMAIN_ID'] = str(_reserve_domain())
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+# Nodes of this run keep their default journal and logs in a temp ROS_HOME, never in ~/.ros.
+_ROS_HOME = tempfile.TemporaryDirectory(prefix='lfd-test-ros-home-')
+os.environ['ROS_HOME'] = _ROS_HOME.name
 
 
 @pytest.fixture

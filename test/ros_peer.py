@@ -43,12 +43,17 @@ def values(**named: str) -> list[ParameterValue]:
 class NodeProcess:
     """The ambiguity node running in its own process on this test run's domain."""
 
-    def __init__(self, params_file: Path, log: Path, extra_ros_args: Iterable[str] = ()):
+    def __init__(self, params_file: Path, log: Path, extra_ros_args: Iterable[str] = (),
+                 journal: Optional[Path] = None):
         self.env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
         self.log_path = log
-        self._log = open(log, 'wb')
-        self.process = start_ambiguity_node(str(params_file), self.env, list(extra_ros_args),
-                                            stdout=self._log, stderr=subprocess.STDOUT)
+        # Each node its own journal beside its log unless a test shares one on purpose.
+        self.journal = journal if journal is not None else log.with_suffix('.journal.sqlite3')
+        self._log = open(log, 'ab')
+        self.process = start_ambiguity_node(
+            str(params_file), self.env,
+            ['-p', f'journal_path:={self.journal}', *extra_ros_args],
+            stdout=self._log, stderr=subprocess.STDOUT)
 
     def log(self) -> str:
         """Everything the node printed so far."""

@@ -19,13 +19,17 @@ from .cart_sets import (CartSet, CartSetFamily, ExplicitFamily, FAMILIES, PowerS
                         SingletonFamily, ValueOrWildcardFamily)
 from .choosers import Choice, choose, ParameterChoice
 from .config import load_params_file, primitive_config, PrimitiveConfig, primitives_config
-from .errors import ConfigError, DemonstrationError, LfdError
+from .errors import ConfigError, DemonstrationError, JournalError, LfdError
+from .events import Applied, DEMONSTRATION, Event, RESET
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
+from .journal import default_journal_path, Journal, JournalHealth
 from .learner import CartSetReport, IntentionLearner, SpaceReport
 from .session import TeachingSession
 from .value_sets import Instance, Primitive, ValueSet
 
 __all__ = [
+    'Applied', 'DEMONSTRATION', 'default_journal_path', 'Event', 'Journal', 'JournalError',
+    'JournalHealth', 'RESET',
     'Ambiguity', 'CartesianSpace', 'CartSet', 'CartSetFamily', 'CartSetReport', 'Choice',
     'choose', 'ConfigError', 'DemonstrationError', 'ExplicitFamily', 'FAMILIES',
     'HypothesisSpace', 'Instance', 'IntentionLearner', 'LfdError', 'load_params_file',

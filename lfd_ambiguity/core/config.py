@@ -37,6 +37,7 @@ from .cart_sets import CartSet, CartSetFamily, ExplicitFamily, FAMILIES
 from .errors import ConfigError
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from .learner import IntentionLearner
+from .limits import MAX_TEXT
 from .value_sets import Primitive, ValueSet
 
 SPACE_KINDS = ('unrestricted',) + tuple(FAMILIES)
@@ -63,9 +64,9 @@ def _name(text: Any, what: str) -> str:
     return text
 
 
-def _strings(value: Any, what: str) -> list[str]:
+def _strings(value: Any, what: str, hint: str = '') -> list[str]:
     if value is None:
-        raise ConfigError(f'{what} is not set', 'missing_setting')
+        raise ConfigError(f'{what} is not set{hint}', 'missing_setting')
     if not isinstance(value, (list, tuple)) or not all(isinstance(v, str) for v in value):
         raise ConfigError(f'{what} must be a list of strings, got {value!r}', 'bad_type')
     return list(value)
@@ -104,10 +105,19 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
     for parameter in parameters:
         where = f'{name}.{_name(parameter, f"{name}: parameter")}'
         psection = _section(section, parameter, name)
-        value_set = ValueSet(parameter, tuple(_strings(psection.get('values'),
-                                                       f'{where}.values')))
+        values = _strings(psection.get('values'), f'{where}.values',
+                          ' (ROS drops an empty list [] from a params file; a value set needs '
+                          'at least one value)')
+        for value in values:
+            if len(value) > MAX_TEXT:
+                raise ConfigError(f'{where}.values: a value is {len(value)} characters long '
+                                  f'(limit {MAX_TEXT}: it could never be demonstrated)',
+                                  'oversized_string')
+        value_set = ValueSet(parameter, tuple(values))
         value_sets.append(value_set)
         override = psection.get('cart_set') or ''
+        if not isinstance(override, str):
+            raise ConfigError(f'{where}.cart_set must be a string, got {override!r}', 'bad_type')
         if space == 'unrestricted':
             if override:
                 raise ConfigError(f'{where}.cart_set: the unrestricted space has no cart sets',
@@ -126,7 +136,8 @@ def primitives_config(mapping: Any) -> dict[str, PrimitiveConfig]:
     if not isinstance(mapping, Mapping):
         raise ConfigError(f'configuration must be a mapping, got {type(mapping).__name__}',
                           'not_a_mapping')
-    names = _strings(mapping.get('primitives'), 'primitives')
+    names = _strings(mapping.get('primitives'), 'primitives',
+                     ' (a params file needs ambiguity_node: ros__parameters: primitives: [...])')
     if not names:
         raise ConfigError('primitives: no primitive configured', 'no_primitives')
     configs: dict[str, PrimitiveConfig] = {}
@@ -141,8 +152,14 @@ def primitives_config(mapping: Any) -> dict[str, PrimitiveConfig]:
 def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, Any]:
     """Read the ``ros__parameters`` of ``node_name`` (or ``/**``) from a ROS params YAML."""
     import yaml  # local: the pure core needs PyYAML only for this helper
-    with open(path, encoding='utf-8') as stream:
-        document = yaml.safe_load(stream)
+    try:
+        with open(path, encoding='utf-8') as stream:
+            document = yaml.safe_load(stream)
+    except OSError as error:
+        raise ConfigError(f'{path}: cannot read it: {error.strerror}', 'unreadable_file') \
+            from None
+    except (yaml.YAMLError, UnicodeDecodeError) as error:
+        raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
     if not isinstance(document, Mapping):
         raise ConfigError(f'{path}: not a ROS parameters file (top level is not a mapping)',
                           'not_a_mapping')

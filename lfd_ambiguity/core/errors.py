@@ -29,3 +29,7 @@ class ConfigError(LfdError):
 
 class DemonstrationError(LfdError):
     """A demonstration, feedback or candidate instance does not fit its primitive."""
+
+
+class JournalError(LfdError):
+    """The journal cannot be opened, does not match the configuration, or cannot be written."""

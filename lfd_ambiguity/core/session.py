@@ -17,15 +17,22 @@ The node's learning state for every primitive, behind one facade with no ROS in 
 
 The ROS adapter translates messages into these calls and their results back into messages;
 everything that decides (validation, learning, choosing, counting refusals) happens here.
+Every state change is an :class:`Event` that goes through :meth:`TeachingSession.apply`:
+validate, recognise a re-sent id, journal (durably), and only then change the state.
 """
 
 from collections import Counter
-from typing import Mapping, Sequence
+from typing import Any, Callable, Mapping, Optional, Sequence
+import uuid
 
 from .choosers import Choice, choose
 from .config import PrimitiveConfig
-from .errors import LfdError
+from .errors import DemonstrationError, JournalError, LfdError
+from .events import Applied, DEMONSTRATION, Event, RESET
+from .fingerprint import describe
+from .journal import Journal, JournalHealth
 from .learner import IntentionLearner, SpaceReport
+from .limits import check_count, check_pairs, check_text, MAX_CANDIDATES
 
 Pairs = Sequence[tuple[str, str]]
 
@@ -33,21 +40,45 @@ Pairs = Sequence[tuple[str, str]]
 class TeachingSession:
     """All primitives a node learns; refusals raise LfdError and change nothing."""
 
-    def __init__(self, configs: Mapping[str, PrimitiveConfig]) -> None:
+    def __init__(self, configs: Mapping[str, PrimitiveConfig],
+                 journal: Optional[Journal] = None) -> None:
+        self.configs = dict(configs)
         self.learners: dict[str, IntentionLearner] = {
             name: config.learner() for name, config in configs.items()}
-        self.accepted = 0
+        self.journal = journal
+        #: Inputs of this run by ``<kind>.<outcome>``: received, accepted, duplicate, refused.
+        self.tally: Counter[str] = Counter()
+        #: Refusals of this run by reason code.
         self.refused: Counter[str] = Counter()
+        #: Events rebuilt from the journal at start.
+        self.replayed = 0
+        self._seen: dict[tuple[str, str], bytes] = {}
+        #: Per event kind: validate (return the normalised event), then apply.
+        self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], None]]] = {
+            DEMONSTRATION: (self._check_demonstration, self._apply_demonstration),
+            RESET: (self._check_reset, self._apply_reset),
+        }
+        if journal is not None:
+            journal.bind({name: describe(c) for name, c in self.configs.items()})
+            self._replay(journal)
 
     @property
     def primitives(self) -> tuple[str, ...]:
         """Names of the configured primitives, in configuration order."""
         return tuple(self.learners)
 
+    @property
+    def accepted(self) -> int:
+        """Count the demonstrations accepted in this run."""
+        return self.tally[f'{DEMONSTRATION}.accepted']
+
     def learner(self, primitive: str) -> IntentionLearner:
-        """Return the learner of ``primitive``; refuse an unknown name."""
+        """Return the learner of ``primitive``; refuse an unknown or empty name."""
+        check_text(primitive, 'primitive name')
         learner = self.learners.get(primitive)
         if learner is None:
+            if not primitive:
+                raise LfdError('the primitive name is empty', 'empty_name')
             raise LfdError(f'unknown primitive {primitive!r} '
                            f'(known: {", ".join(self.learners)})', 'unknown_primitive')
         return learner
@@ -57,30 +88,145 @@ class TeachingSession:
         self.refused[error.reason] += 1
         return error
 
-    def demonstrate(self, primitive: str, pairs: Pairs) -> SpaceReport:
-        """Apply one demonstration; return the primitive's new state."""
+    # -- the one path that changes state ---------------------------------------------------
+
+    def apply(self, event: Event) -> Applied:
+        """
+        Validate, journal, then apply one event; the only way the learning state changes.
+
+        A re-sent event (same kind and id, same content) changes nothing and is reported as a
+        duplicate; the same id with different content is refused (``id_conflict``).
+        """
+        self.tally[f'{event.kind}.received'] += 1
         try:
-            learner = self.learner(primitive)
-            learner.demonstrate(pairs)
+            event = self._admit(event)
+            key = (event.kind, event.event_id)
+            if key in self._seen:
+                self.tally[f'{event.kind}.duplicate'] += 1
+                return Applied(event, self.report(event.primitive), duplicate=True)
+            sequence = self.journal.append(event) if self.journal is not None else None
         except LfdError as error:
+            self.tally[f'{event.kind}.refused'] += 1
             raise self.refuse(error)
-        self.accepted += 1
-        return learner.report()
+        self._kinds[event.kind][1](event)
+        self._seen[key] = event.digest()
+        self.tally[f'{event.kind}.accepted'] += 1
+        return Applied(event, self.report(event.primitive), sequence=sequence)
+
+    def _admit(self, event: Event) -> Event:
+        """Validate and normalise an event; refuse an id already used for other content."""
+        handlers = self._kinds.get(event.kind)
+        if handlers is None:
+            raise LfdError(f'unknown event kind {event.kind!r}', 'unknown_event_kind')
+        event = handlers[0](event)
+        seen = self._seen.get((event.kind, event.event_id))
+        if seen is not None and seen != event.digest():
+            raise LfdError(f'{event.kind} id {event.event_id!r} was already used with other '
+                           f'content; a re-sent {event.kind} must repeat it exactly',
+                           'id_conflict')
+        return event
+
+    def _replay(self, journal: Journal) -> None:
+        """Rebuild the state from the journal, in order, exactly as it was applied."""
+        for entry in journal.entries():
+            try:
+                event = self._admit(entry.event)
+                if (event.kind, event.event_id) in self._seen:
+                    raise LfdError('its id was journaled twice', 'duplicate_id')
+            except LfdError as error:
+                raise JournalError(
+                    f'journal {journal.path}: event #{entry.sequence} ({entry.event.kind} '
+                    f'{entry.event.event_id!r}) cannot be replayed: {error}',
+                    'journal_corrupt') from None
+            self._kinds[event.kind][1](event)
+            self._seen[(event.kind, event.event_id)] = event.digest()
+            self.replayed += 1
+
+    # -- event kinds -----------------------------------------------------------------------
+
+    def _event_id(self, event: Event, what: str) -> str:
+        check_text(event.event_id, f'{what} id')
+        if not event.event_id:
+            raise LfdError(f'{what} has an empty id (ids make re-sent messages harmless)',
+                           'empty_id')
+        return event.event_id
+
+    def _check_demonstration(self, event: Event) -> Event:
+        learner = self.learner(event.primitive)
+        self._event_id(event, 'demonstration')
+        pairs = _payload_pairs(event.payload, 'parameters')
+        check_pairs(pairs, f'{event.primitive}: demonstration')
+        instance = learner.primitive.instance(pairs)
+        return Event(DEMONSTRATION, event.primitive, event.event_id,
+                     {'parameters': learner.primitive.named(instance)})
+
+    def _apply_demonstration(self, event: Event) -> None:
+        self.learners[event.primitive].demonstrate(event.payload['parameters'])
+
+    def _check_reset(self, event: Event) -> Event:
+        self.learner(event.primitive)
+        self._event_id(event, 'reset')
+        if event.payload:
+            raise LfdError('a reset carries no payload', 'bad_payload')
+        return Event(RESET, event.primitive, event.event_id, {})
+
+    def _apply_reset(self, event: Event) -> None:
+        self.learners[event.primitive].reset()
+
+    # -- entry points ----------------------------------------------------------------------
+
+    def demonstrate(self, primitive: str, pairs: Pairs,
+                    event_id: Optional[str] = None) -> SpaceReport:
+        """Apply one demonstration; return the primitive's new state (None id: anonymous)."""
+        return self.apply(Event(DEMONSTRATION, primitive, _anonymous(event_id),
+                                {'parameters': [list(p) for p in _items(pairs)]})).report
+
+    def reset(self, primitive: str, event_id: Optional[str] = None) -> Applied:
+        """Forget every demonstration of one primitive (journaled like a demonstration)."""
+        return self.apply(Event(RESET, primitive, _anonymous(event_id)))
 
     def choose(self, primitive: str, candidates: Sequence[Pairs] = ()) -> Choice:
         """Answer choose-parameters; candidates are validated, each named by its index."""
+        self.tally['choose.received'] += 1
         try:
             learner = self.learner(primitive)
+            check_count(candidates, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
             instances = []
             for index, candidate in enumerate(candidates):
                 try:
-                    instances.append(learner.primitive.instance(candidate))
+                    items = _items(candidate)
+                    check_pairs(items, f'{primitive}: candidate')
+                    instances.append(learner.primitive.instance(items))
                 except LfdError as error:
-                    raise LfdError(f'candidate {index}: {error}', error.reason) from None
+                    raise type(error)(f'candidate {index}: {error}', error.reason) from None
         except LfdError as error:
+            self.tally['choose.refused'] += 1
             raise self.refuse(error)
         return choose(learner.space, instances)
 
     def report(self, primitive: str) -> SpaceReport:
         """Return the current state of one primitive."""
         return self.learner(primitive).report()
+
+    def journal_health(self) -> Optional[JournalHealth]:
+        """Return the journal's health, or None when running without one."""
+        return self.journal.health() if self.journal is not None else None
+
+
+def _anonymous(event_id: Optional[str]) -> str:
+    """Give an event without an id one nobody else can send, so it is never a duplicate."""
+    return f'anonymous:{uuid.uuid4().hex}' if event_id is None else event_id
+
+
+def _items(pairs: Any) -> list[tuple[str, str]]:
+    return list(pairs.items()) if isinstance(pairs, Mapping) else list(pairs)
+
+
+def _payload_pairs(payload: Mapping[str, Any], key: str) -> list[tuple[str, str]]:
+    """Read named values from a payload: a name-to-value mapping or a list of pairs."""
+    raw = payload.get(key)
+    items = _items(raw) if isinstance(raw, (Mapping, list, tuple)) else None
+    if items is None or not all(isinstance(p, (list, tuple)) and len(p) == 2
+                                and all(isinstance(x, str) for x in p) for p in items):
+        raise DemonstrationError(f'payload {key!r} must be named string values', 'bad_payload')
+    return [(name, value) for name, value in items]

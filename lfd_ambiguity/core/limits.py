@@ -1,0 +1,68 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Size bounds on everything that arrives from outside, checked before any other work.
+
+A message field is unbounded in ROS; without these a single demonstration could carry
+megabytes of names that every error message and log line would then repeat.
+"""
+
+from typing import Sequence
+
+from .errors import LfdError
+
+#: Longest primitive name, parameter name, value or event id accepted, in characters.
+MAX_TEXT = 256
+#: Most parameter entries in one demonstration or candidate instance.
+MAX_PAIRS = 64
+#: Most candidates in one choose-parameters request.
+MAX_CANDIDATES = 1024
+
+
+def check_text(text: str, what: str) -> str:
+    """Refuse a string longer than MAX_TEXT; return it unchanged otherwise."""
+    if not isinstance(text, str):
+        raise LfdError(f'{what} must be a string, got {type(text).__name__}', 'bad_type')
+    if len(text) > MAX_TEXT:
+        raise LfdError(f'{what} is {len(text)} characters long (limit {MAX_TEXT})',
+                       'oversized_string')
+    if '\x00' in text or (not text.isprintable() and _unencodable(text)):
+        raise LfdError(f'{what} is not valid text (NUL or a lone surrogate): {text!r}',
+                       'bad_text')
+    return text
+
+
+def _unencodable(text: str) -> bool:
+    try:
+        text.encode('utf-8')
+    except UnicodeEncodeError:
+        return True
+    return False
+
+
+def check_pairs(pairs: Sequence[tuple[str, str]], what: str) -> None:
+    """Refuse too many parameter entries, or a name or value longer than MAX_TEXT."""
+    if len(pairs) > MAX_PAIRS:
+        raise LfdError(f'{what} has {len(pairs)} parameter entries (limit {MAX_PAIRS})',
+                       'too_many_parameters')
+    for index, (name, value) in enumerate(pairs):
+        check_text(name, f'{what}: name of parameter entry {index}')
+        check_text(value, f'{what}: value of parameter {name!r}')
+
+
+def check_count(items: Sequence[object], limit: int, what: str, reason: str) -> None:
+    """Refuse a list longer than ``limit``."""
+    if len(items) > limit:
+        raise LfdError(f'{what}: {len(items)} given (limit {limit})', reason)

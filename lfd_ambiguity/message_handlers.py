@@ -1,0 +1,97 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+What the node does with each incoming message, without rclpy: translate, delegate, describe.
+
+The node's callbacks only log the returned line and publish the returned state, so these
+functions can be driven (and fuzzed) directly with generated messages.
+"""
+
+from dataclasses import dataclass
+from typing import Optional
+
+from lfd_ambiguity_msgs.msg import Demonstration
+from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
+
+from .conversion import fill_choice, pairs
+from .core import DEMONSTRATION, Event, LfdError, SpaceReport, TeachingSession
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What to log (at ``level``) and, when the state changed, what to publish."""
+
+    level: str
+    text: str
+    report: Optional[SpaceReport] = None
+
+
+def shown(text: str, limit: int = 80) -> str:
+    """Quote untrusted text for a log line, cut to ``limit`` characters."""
+    if len(text) <= limit:
+        return repr(text)
+    return f'{text[:limit]!r}... ({len(text)} characters)'
+
+
+def on_demonstration(session: TeachingSession, msg: Demonstration) -> Outcome:
+    """Apply one demonstration message: journaled and applied, a duplicate, or refused."""
+    try:
+        applied = session.apply(Event(DEMONSTRATION, msg.primitive, msg.id,
+                                      {'parameters': pairs(msg.parameters)}))
+    except LfdError as error:
+        return Outcome('warning', f'refused demonstration {shown(msg.id)}: {error}')
+    if applied.duplicate:
+        return Outcome('info', f'duplicate demonstration {shown(msg.id)} ignored: '
+                               'already applied')
+    return Outcome('debug', f'demonstration {shown(msg.id)} journaled as event '
+                            f'#{applied.sequence}', applied.report)
+
+
+def on_choose(session: TeachingSession, request: ChooseParameters.Request,
+              response: ChooseParameters.Response) -> Outcome:
+    """Fill a choose_parameters response; a bad request gets success false and the reason."""
+    try:
+        choice = session.choose(request.primitive,
+                                [pairs(c.parameters) for c in request.candidates])
+    except LfdError as error:
+        response.success = False
+        response.message = str(error)
+        response.chosen_candidate = -1
+        return Outcome('warning', f'refused choose_parameters request: {error}')
+    fill_choice(response, choice)
+    return Outcome('debug', f'choose_parameters {shown(request.primitive)}: {choice.message}')
+
+
+def on_reset(session: TeachingSession, request: Reset.Request,
+             response: Reset.Response) -> Outcome:
+    """Reset one primitive (journaled); an empty id means the request is not deduplicated."""
+    learner = session.learners.get(request.primitive)
+    before = learner.demonstrations if learner is not None else 0
+    try:
+        applied = session.reset(request.primitive, request.id or None)
+    except LfdError as error:
+        response.success = False
+        response.message = str(error)
+        return Outcome('warning', f'refused reset request: {error}')
+    response.success = True
+    response.duplicate = applied.duplicate
+    if applied.duplicate:
+        response.message = f'reset {shown(request.id)} was already applied; nothing changed'
+        return Outcome('info', response.message)
+    response.demonstrations_cleared = before
+    response.message = (f'{request.primitive}: forgot {before} demonstration(s); ambiguity '
+                        f'{applied.report.ambiguity}')
+    return Outcome('info', f'reset {response.message} (journaled as event '
+                           f'#{applied.sequence})', applied.report)
