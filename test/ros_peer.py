@@ -16,14 +16,16 @@
 
 import os
 from pathlib import Path
+import signal
 import subprocess
 import time
 from typing import Callable, Iterable, Optional
 
-from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
+from diagnostic_msgs.msg import DiagnosticArray
+from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS, DIAGNOSTICS_QOS
 from lfd_ambiguity.launching import ros_environment, start_ambiguity_node, stop
 from lfd_ambiguity_msgs.msg import Ambiguity, Demonstration, Instance, ParameterValue
-from lfd_ambiguity_msgs.srv import ChooseParameters
+from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
 import rclpy
 from rclpy.node import Node
 import yaml
@@ -61,6 +63,15 @@ class NodeProcess:
             self._log.flush()
         return self.log_path.read_text(errors='replace')
 
+    def kill(self) -> int:
+        """SIGKILL the node, as a crash or power cut would end it; return the exit code."""
+        if self.process.poll() is None:
+            os.killpg(self.process.pid, signal.SIGKILL)
+        code = self.process.wait()
+        if not self._log.closed:
+            self._log.close()
+        return code
+
     def stop(self) -> int:
         """Stop like Ctrl-C; return the exit code."""
         code = stop(self.process)
@@ -82,11 +93,43 @@ class Peer(Node):
         self.publisher = self.create_publisher(Demonstration, 'demonstrations',
                                                DEMONSTRATION_QOS)
         self.client = self.create_client(ChooseParameters, 'choose_parameters')
+        self.reset_client = self.create_client(Reset, 'reset')
+        self.diagnostics: dict[str, dict[str, str]] = {}
+        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
+                                 DIAGNOSTICS_QOS)
         self._count = 0
 
     def _on_ambiguity(self, msg: Ambiguity) -> None:
         self.latest[msg.primitive] = msg
         self.history.setdefault(msg.primitive, []).append(msg)
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            values = {kv.key: kv.value for kv in status.values}
+            values['_level'] = str(int.from_bytes(status.level, 'little')
+                                   if isinstance(status.level, bytes) else status.level)
+            values['_message'] = status.message
+            self.diagnostics[status.name] = values
+
+    def wait_diagnostics(self, condition: Callable[[dict[str, dict[str, str]]], bool],
+                         timeout: float = 30.0) -> dict[str, dict[str, str]]:
+        """Wait for a /diagnostics message (a fresh one) that satisfies ``condition``."""
+        self.diagnostics = {}
+        assert self.spin_until(lambda: bool(self.diagnostics) and condition(self.diagnostics),
+                               timeout), f'diagnostics never matched; last: {self.diagnostics}'
+        return self.diagnostics
+
+    def counter(self, key: str, status: str = 'ambiguity_node: learning') -> int:
+        """Return one counter of the latest /diagnostics (0 when absent)."""
+        return int(self.diagnostics.get(status, {}).get(key, '0'))
+
+    def reset(self, primitive: str = 'grip', ident: str = '',
+              timeout: float = 10.0) -> Reset.Response:
+        """Call the reset service and wait for the answer."""
+        assert self.spin_until(self.reset_client.service_is_ready, timeout), 'no reset service'
+        future = self.reset_client.call_async(Reset.Request(primitive=primitive, id=ident))
+        assert self.spin_until(future.done, timeout), 'reset did not answer'
+        return future.result()
 
     def spin_until(self, condition: Callable[[], bool], timeout: float = 15.0) -> bool:
         """Spin until ``condition()`` holds or the timeout passes."""

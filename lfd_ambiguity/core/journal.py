@@ -152,38 +152,36 @@ class Journal:
 
     def _open(self) -> None:
         db = self._db
-        db.execute('PRAGMA locking_mode=EXCLUSIVE')
+        db.execute('PRAGMA locking_mode=EXCLUSIVE')   # the lock is held until close
+        # Identify the file before changing anything: a foreign file is left byte for byte.
+        application = db.execute('PRAGMA application_id').fetchone()[0]
+        tables = db.execute('SELECT count(*) FROM sqlite_master').fetchone()[0]
+        version = db.execute('PRAGMA user_version').fetchone()[0]
+        fresh = application == 0 and tables == 0
+        if not fresh and application != APPLICATION_ID:
+            raise JournalError(f'{self.path} is an SQLite file but not an lfd_ambiguity '
+                               'journal. ' + _way_out(self.path), 'journal_foreign')
+        if not fresh and version != SCHEMA_VERSION:
+            raise JournalError(f'journal {self.path} has schema version {version}, this node '
+                               f'reads version {SCHEMA_VERSION}. ' + _way_out(self.path),
+                               'journal_version')
         mode = db.execute('PRAGMA journal_mode=WAL').fetchone()[0]
         if mode != 'wal':
             raise JournalError(f'journal {self.path}: SQLite refused WAL mode ({mode})',
                                'journal_unavailable')
         db.execute(f'PRAGMA synchronous={SYNCHRONOUS}')
-        db.execute('BEGIN IMMEDIATE')   # takes the exclusive lock, held until close
-        try:
-            application = db.execute('PRAGMA application_id').fetchone()[0]
-            tables = db.execute('SELECT count(*) FROM sqlite_master').fetchone()[0]
-            if application == 0 and tables == 0:
+        if fresh:
+            db.execute('BEGIN IMMEDIATE')
+            try:
                 for statement in _SCHEMA.split(';'):
                     if statement.strip():
                         db.execute(statement)
                 db.execute(f'PRAGMA application_id={APPLICATION_ID}')
                 db.execute(f'PRAGMA user_version={SCHEMA_VERSION}')
-            elif application != APPLICATION_ID:
-                raise JournalError(f'{self.path} is an SQLite file but not an lfd_ambiguity '
-                                   'journal. ' + _way_out(self.path),
-                                   'journal_foreign')
-            else:
-                version = db.execute('PRAGMA user_version').fetchone()[0]
-                if version != SCHEMA_VERSION:
-                    raise JournalError(f'journal {self.path} has schema version {version}, this '
-                                       f'node reads version {SCHEMA_VERSION}. '
-                                       + _way_out(self.path), 'journal_version')
-        except BaseException:
-            if db.in_transaction:
+                db.execute('COMMIT')
+            except BaseException:
                 db.execute('ROLLBACK')
-            raise
-        if db.in_transaction:
-            db.execute('COMMIT')
+                raise
         self._events, self._last_sequence, self.last_commit = db.execute(
             'SELECT count(*), coalesce(max(sequence), 0), max(stamp) FROM events').fetchone()
         self.fingerprint = ''

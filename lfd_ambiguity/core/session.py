@@ -155,7 +155,7 @@ class TeachingSession:
         learner = self.learner(event.primitive)
         self._event_id(event, 'demonstration')
         pairs = _payload_pairs(event.payload, 'parameters')
-        check_pairs(pairs, f'{event.primitive}: demonstration')
+        check_pairs(pairs, event.primitive)
         instance = learner.primitive.instance(pairs)
         return Event(DEMONSTRATION, event.primitive, event.event_id,
                      {'parameters': learner.primitive.named(instance)})
@@ -195,7 +195,7 @@ class TeachingSession:
             for index, candidate in enumerate(candidates):
                 try:
                     items = _items(candidate)
-                    check_pairs(items, f'{primitive}: candidate')
+                    check_pairs(items, primitive)
                     instances.append(learner.primitive.instance(items))
                 except LfdError as error:
                     raise type(error)(f'candidate {index}: {error}', error.reason) from None

@@ -1,0 +1,148 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The catalogue of bad input the node refuses (README, "Bad input"), shared by the tests.
+
+Each entry: a name, what is sent, the refusal reason and a fragment the message must hold.
+State before every entry: the paper's grip example after demonstration ``seed`` (a green ball).
+"""
+
+LONG = 'x' * 300          # past limits.MAX_TEXT (256)
+SEED = ('seed', 'grip', [('type', 'ball'), ('colour', 'green')])
+
+#: Demonstrations: (name, id, primitive, parameter pairs, reason, message fragment).
+DEMONSTRATIONS = [
+    ('unknown primitive', 'b1', 'place', [('type', 'ball'), ('colour', 'red')],
+     'unknown_primitive', "unknown primitive 'place' (known: grip)"),
+    ('empty primitive name', 'b2', '', [('type', 'ball'), ('colour', 'red')],
+     'empty_name', 'the primitive name is empty'),
+    ('unknown parameter', 'b3', 'grip', [('type', 'ball'), ('colour', 'red'), ('weight', 'x')],
+     'unknown_parameter', "unknown parameter 'weight' (expected type, colour)"),
+    ('empty parameter name', 'b4', 'grip', [('type', 'ball'), ('', 'red')],
+     'empty_name', 'a parameter has an empty name'),
+    ('value outside the value set', 'b5', 'grip', [('type', 'ball'), ('colour', 'purple')],
+     'unknown_value', "value 'purple' is not in the value set of 'colour' (red, blue, green)"),
+    ('missing parameter', 'b6', 'grip', [('type', 'ball')],
+     'missing_parameter', 'missing parameter(s) colour'),
+    ('duplicated parameter', 'b7', 'grip',
+     [('type', 'ball'), ('type', 'cube'), ('colour', 'red')],
+     'duplicate_parameter', "parameter 'type' is given twice"),
+    ('empty demonstration id', '', 'grip', [('type', 'ball'), ('colour', 'red')],
+     'empty_id', 'demonstration has an empty id'),
+    ('id re-used for other content', 'seed', 'grip', [('type', 'cube'), ('colour', 'red')],
+     'id_conflict', "demonstration id 'seed' was already used with other content"),
+    ('oversized value', 'b10', 'grip', [('type', 'ball'), ('colour', LONG)],
+     'oversized_string', "value of parameter 'colour' is 300 characters long (limit 256)"),
+    ('oversized primitive name', 'b11', 'p' * 10_000, [('type', 'ball'), ('colour', 'red')],
+     'oversized_string', 'primitive name is 10000 characters long (limit 256)'),
+    ('oversized id', 'i' * 1000, 'grip', [('type', 'ball'), ('colour', 'red')],
+     'oversized_string', 'demonstration id is 1000 characters long (limit 256)'),
+    ('oversized parameter name', 'b13', 'grip', [('type', 'ball'), (LONG, 'red')],
+     'oversized_string', 'name of parameter entry 1 is 300 characters long'),
+    ('too many parameter entries', 'b14', 'grip', [('type', 'ball')] * 65,
+     'too_many_parameters', 'grip has 65 parameter entries (limit 64)'),
+]
+
+#: choose_parameters requests: (name, primitive, candidates, reason, message fragment).
+CHOOSE_REQUESTS = [
+    ('choose: unknown primitive', 'place', [], 'unknown_primitive', "unknown primitive 'place'"),
+    ('choose: empty primitive name', '', [], 'empty_name', 'the primitive name is empty'),
+    ('choose: candidate with a missing parameter', 'grip',
+     [[('type', 'ball'), ('colour', 'red')], [('type', 'ball')]],
+     'missing_parameter', 'candidate 1: grip: missing parameter(s) colour'),
+    ('choose: candidate with an unknown parameter', 'grip',
+     [[('type', 'ball'), ('colour', 'red'), ('size', 'big')]],
+     'unknown_parameter', "candidate 0: grip: unknown parameter 'size'"),
+    ('choose: candidate value outside the value set', 'grip',
+     [[('type', 'pyramid'), ('colour', 'red')]],
+     'unknown_value', "candidate 0: grip: value 'pyramid' is not in the value set of 'type'"),
+    ('choose: too many candidates', 'grip', [[('type', 'ball'), ('colour', 'red')]] * 1025,
+     'too_many_candidates', 'candidates: 1025 given (limit 1024)'),
+    ('choose: oversized candidate value', 'grip', [[('type', LONG), ('colour', 'red')]],
+     'oversized_string', "candidate 0: grip: value of parameter 'type' is 300 characters"),
+]
+
+#: reset requests: (name, primitive, id, reason, message fragment).
+RESET_REQUESTS = [
+    ('reset: unknown primitive', 'place', '', 'unknown_primitive', "unknown primitive 'place'"),
+    ('reset: empty primitive name', '', '', 'empty_name', 'the primitive name is empty'),
+    ('reset: oversized id', 'grip', 'r' * 400, 'oversized_string',
+     'reset id is 400 characters long'),
+]
+
+GRIP = {
+    'primitives': ['grip'],
+    'grip': {'space': 'power_set', 'parameters': ['type', 'colour'],
+             'type': {'values': ['cube', 'ball']},
+             'colour': {'values': ['red', 'blue', 'green']}},
+}
+
+
+def _with(path: str, value) -> dict:
+    """Return a copy of GRIP with the setting at a dotted ``path`` replaced."""
+    import copy
+    config = copy.deepcopy(GRIP)
+    *parents, last = path.split('.')
+    target = config
+    for key in parents:
+        target = target[key]
+    target[last] = value
+    return config
+
+
+#: Configurations: (name, parameter mapping, reason, message fragment).
+CONFIGURATIONS = [
+    ('empty value set', _with('grip.colour.values', []), 'empty_value_set',
+     "value set of parameter 'colour' is empty"),
+    ('duplicated value in a value set', _with('grip.colour.values', ['red', 'red']),
+     'duplicate_value', "value set of parameter 'colour' lists 'red' twice"),
+    ('unknown space kind', _with('grip.space', 'fancy'), 'unknown_space',
+     "grip.space: unknown hypothesis space 'fancy'"),
+    ('unknown cart-set family', _with('grip.colour.cart_set', 'rainbow'), 'unknown_cart_set',
+     "grip.colour: unknown cart set 'rainbow'"),
+    ('explicit cart set outside its value set',
+     _with('grip.colour', {'values': ['red', 'blue'], 'cart_set': 'explicit',
+                           'members': ['red', 'red,pink']}),
+     'member_outside_value_set', "explicit cart set of 'colour': 'pink' not in its value set"),
+    ('explicit cart set without members',
+     _with('grip.colour', {'values': ['red'], 'cart_set': 'explicit'}),
+     'missing_setting', 'grip.colour.members is not set'),
+    ('wildcard token clashes with a value',
+     _with('grip.colour', {'values': ['red', '?'], 'cart_set': 'value_or_wildcard'}),
+     'wildcard_clash', "grip.colour: value '?' clashes with the wildcard token"),
+    ('cart set in the unrestricted space',
+     _with('grip', {'space': 'unrestricted', 'parameters': ['type'],
+                    'type': {'values': ['a'], 'cart_set': 'power_set'}}),
+     'cart_set_in_unrestricted', 'grip.type.cart_set: the unrestricted space has no cart sets'),
+    ('non-mapping configuration', ['grip'], 'not_a_mapping',
+     'configuration must be a mapping, got list'),
+    ('no primitives listed', _with('primitives', []), 'no_primitives',
+     'primitives: no primitive configured'),
+    ('primitives not set', {'grip': GRIP['grip']}, 'missing_setting', 'primitives is not set'),
+    ('primitive listed twice', _with('primitives', ['grip', 'grip']), 'duplicate_primitive',
+     "primitives: 'grip' is listed twice"),
+    ('invalid primitive name', _with('primitives', ['grip me']), 'bad_name',
+     "primitive 'grip me' is not a valid name"),
+    ('missing parameter section', _with('grip.parameters', ['type', 'colour', 'size']),
+     'missing_section', "grip: missing section 'size'"),
+    ('parameter listed twice', _with('grip.parameters', ['type', 'type']),
+     'duplicate_parameter', "primitive 'grip' lists parameter 'type' twice"),
+    ('value set not a list of strings', _with('grip.type.values', 'cube'), 'bad_type',
+     "grip.type.values must be a list of strings, got 'cube'"),
+    ('oversized value in a value set', _with('grip.type.values', ['v' * 300]),
+     'oversized_string', 'grip.type.values: a value is 300 characters long'),
+    ('cart_set not a string', _with('grip.type.cart_set', ['power_set']), 'bad_type',
+     "grip.type.cart_set must be a string, got ['power_set']"),
+]
