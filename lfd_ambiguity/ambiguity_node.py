@@ -96,7 +96,14 @@ class AmbiguityNode(Node):
             ambiguity_msg(report, self.get_clock().now().to_msg()))
 
     def _handled(self, outcome: message_handlers.Outcome) -> None:
-        getattr(self.get_logger(), outcome.level)(outcome.text)
+        # One call site per severity: rclpy refuses a call site whose severity changes.
+        logger = self.get_logger()
+        if outcome.level == 'warning':
+            logger.warning(outcome.text)
+        elif outcome.level == 'info':
+            logger.info(outcome.text)
+        else:
+            logger.debug(outcome.text)
         if outcome.report is not None:
             self._publish(outcome.report)   # only after the journal committed the event
 

@@ -160,6 +160,9 @@ def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, 
             from None
     except (yaml.YAMLError, UnicodeDecodeError) as error:
         raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
+    except RecursionError:
+        raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \
+            from None
     if not isinstance(document, Mapping):
         raise ConfigError(f'{path}: not a ROS parameters file (top level is not a mapping)',
                           'not_a_mapping')
