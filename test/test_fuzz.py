@@ -61,7 +61,7 @@ def parameter_lists(dds: bool = False) -> st.SearchStrategy[list]:
 
 
 def valid_parameters() -> st.SearchStrategy[list]:
-    """A well-formed grip instance, in either order: accepted unless its id says otherwise."""
+    """Generate a well-formed grip instance, in either order (accepted unless its id clashes)."""
     return st.tuples(st.sampled_from(GRIP['grip']['type']['values']),
                      st.sampled_from(GRIP['grip']['colour']['values']), st.booleans()).map(
         lambda t: [ParameterValue(name='type', value=t[0]),
@@ -78,7 +78,7 @@ def demonstrations(dds: bool = False) -> st.SearchStrategy[Demonstration]:
 
 
 def streams(dds: bool = False, max_size: int = 10) -> st.SearchStrategy[list]:
-    """Generated demonstrations followed by re-sent copies of some of them."""
+    """Generate demonstrations followed by re-sent copies of some of them."""
     return st.lists(demonstrations(dds), max_size=max_size).flatmap(
         lambda sent: st.lists(st.sampled_from(sent), max_size=4).map(lambda again: sent + again)
         if sent else st.just(sent))
@@ -222,7 +222,7 @@ def test_demonstration_script_parser_refuses_cleanly(document):
 
 @pytest.fixture(scope='module')
 def live(tmp_path_factory):
-    """A running node, a peer and an in-process oracle fed the same messages."""
+    """Start a node, a peer and an in-process oracle that is fed the same messages."""
     folder = tmp_path_factory.mktemp('dds_fuzz')
     rclpy.init()
     node = NodeProcess(write_params(folder / 'params.yaml', GRIP), folder / 'node.log',
@@ -256,6 +256,6 @@ def test_node_over_dds_matches_the_oracle_on_generated_messages(live, messages):
         == oracle.refused
     expected = oracle.report('grip')
     state = peer.wait_demonstrations(expected.demonstrations)
-    assert (state.demonstrations, state.ambiguity) == (expected.demonstrations,
-                                                      str(expected.ambiguity))
+    assert (state.demonstrations, state.ambiguity) == \
+        (expected.demonstrations, str(expected.ambiguity))
     assert node.process.poll() is None
