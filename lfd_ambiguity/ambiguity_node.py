@@ -78,14 +78,14 @@ class AmbiguityNode(Node):
                                                   DIAGNOSTICS_QOS)
         if settings['diagnostics_period'] > 0:
             self.create_timer(settings['diagnostics_period'], self.publish_diagnostics)
-        for name in self.session.primitives:
-            self._publish(self.session.report(name))
         if journal is None:
             self.get_logger().warning('journal disabled (journal_path is empty): what is '
                                       'learned is lost when the node stops')
         else:
             self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
                                    'events')
+        for name in self.session.primitives:
+            self._publish(self.session.report(name))
         self.get_logger().info('learning ' + ', '.join(
             f'{r.primitive} ({r.space_kind}, demonstrations {r.demonstrations}, '
             f'ambiguity {r.ambiguity})'
@@ -145,6 +145,9 @@ def main(args: Optional[list[str]] = None) -> int:
         print(f'ambiguity_node: {what}: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
+    except KeyboardInterrupt:      # Ctrl-C while starting (e.g. during a long replay)
+        rclpy.try_shutdown()
+        return 0
     try:
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
