@@ -43,6 +43,11 @@ $(MSGS_STAMP): $(VENV_STAMP) $(MSG_SOURCES)
 	$(PY) -c "import lfd_ambiguity_msgs.msg, lfd_ambiguity_msgs.srv"
 	touch $@
 
+# What journaling costs per event in the core (prints events/s and ratios; not part of test).
+.PHONY: bench-journal
+bench-journal: venv
+	$(PY) tools/journal_throughput.py
+
 # ament_xmllint calls the xmllint program (Debian: libxml2-utils).
 xmllint:
 	@command -v xmllint >/dev/null || { \

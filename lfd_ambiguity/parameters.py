@@ -14,6 +14,7 @@
 
 """Declare the node's ROS parameters and turn them into the core's configuration mapping."""
 
+import os
 from typing import Any
 
 from rcl_interfaces.msg import ParameterDescriptor
@@ -89,4 +90,5 @@ def declare_node_settings(node: Node) -> dict[str, Any]:
                       'Seconds between /diagnostics messages; 0 disables them.', 1.0)
     if period < 0:
         raise ConfigError(f'diagnostics_period: must be >= 0, got {period}', 'bad_value')
-    return {'journal_path': journal_path, 'diagnostics_period': period}
+    return {'journal_path': os.path.expanduser(journal_path) if journal_path else '',
+            'diagnostics_period': period}

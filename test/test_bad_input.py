@@ -28,7 +28,7 @@ from bad_input_catalogue import (CHOOSE_REQUESTS, CONFIGURATIONS, DEMONSTRATIONS
                                  RESET_REQUESTS, SEED)
 from lfd_ambiguity.core import (ConfigError, Journal, LfdError, load_params_file,
                                 primitives_config, TeachingSession)
-from lfd_ambiguity.core.limits import check_text
+from lfd_ambiguity.core.limits import check_known, check_text
 from lfd_ambiguity_msgs.msg import Demonstration, Instance, ParameterValue
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import pytest
@@ -119,6 +119,20 @@ def test_params_file_loader_refuses_what_is_not_a_params_file(tmp_path, text, re
     with pytest.raises(ConfigError) as refused:
         load_params_file(str(path))
     assert refused.value.reason == reason and fragment in str(refused.value), refused.value
+
+
+def test_a_named_choice_in_a_request_is_checked_generically():
+    # The same check refuses an unknown primitive and, in requests that name one, a strategy.
+    strategies = ('most_specific', 'most_supported')
+    assert check_known('most_specific', strategies, 'strategy', 'unknown_strategy')
+    for name, reason, fragment in (
+            ('bayes', 'unknown_strategy',
+             "unknown strategy 'bayes' (known: most_specific, most_supported)"),
+            ('', 'empty_name', 'the strategy name is empty'),
+            ('s' * 257, 'oversized_string', 'strategy name is 257 characters long')):
+        with pytest.raises(LfdError) as refused:
+            check_known(name, strategies, 'strategy', 'unknown_strategy')
+        assert refused.value.reason == reason and fragment in str(refused.value)
 
 
 def test_check_text_accepts_the_limit_exactly():

@@ -22,6 +22,7 @@ synchronous=NORMAL (survives a process crash, not a power cut); prints events/s 
 
 import argparse
 from pathlib import Path
+import statistics
 import sys
 import tempfile
 import time
@@ -55,19 +56,27 @@ def run(events: int, journal_mode: str) -> float:
     return events / elapsed
 
 
+MODES = (('', 'no journal (baseline)'),
+         ('FULL', 'journal as shipped, durable on power loss'),
+         ('NORMAL', 'comparison only, durable on a process crash'))
+
+
 def main() -> int:
-    """Print events/s for each mode and the ratio to the baseline."""
+    """Print the median events/s of each mode over interleaved rounds, and the ratios."""
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--events', type=int, default=5000)
+    parser.add_argument('--rounds', type=int, default=3)
     args = parser.parse_args()
-    baseline = run(args.events, '')
-    print(f'{args.events} demonstrations through TeachingSession.apply in {tempfile.gettempdir()}')
-    print(f'  no journal (baseline)   {baseline:9.0f} events/s')
-    for mode, note in (('FULL', 'as shipped: durable on power loss'),
-                       ('NORMAL', 'comparison only: durable on process crash')):
-        rate = run(args.events, mode)
-        print(f'  journal, synchronous={mode:<6} {rate:9.0f} events/s  '
-              f'({baseline / rate:5.1f}x the baseline time per event; {note})')
+    rates: dict[str, list[float]] = {mode: [] for mode, _ in MODES}
+    for _ in range(args.rounds):          # interleaved, so load changes hit every mode alike
+        for mode, _ in MODES:
+            rates[mode].append(run(args.events, mode))
+    medians = {mode: statistics.median(values) for mode, values in rates.items()}
+    print(f'{args.events} demonstrations through TeachingSession.apply in '
+          f'{tempfile.gettempdir()}, median of {args.rounds} interleaved rounds')
+    for mode, label in MODES:
+        print(f'  {mode or "-":<6} {medians[mode]:9.0f} events/s  '
+              f'{medians[""] / medians[mode]:5.1f}x the baseline time per event  ({label})')
     return 0
 
 

@@ -66,3 +66,13 @@ def check_count(items: Sequence[object], limit: int, what: str, reason: str) -> 
     """Refuse a list longer than ``limit``."""
     if len(items) > limit:
         raise LfdError(f'{what}: {len(items)} given (limit {limit})', reason)
+
+
+def check_known(name: str, known: Sequence[str], what: str, reason: str) -> str:
+    """Refuse a named choice (a primitive, a strategy) that is oversized, empty or unknown."""
+    check_text(name, f'{what} name')
+    if not name:
+        raise LfdError(f'the {what} name is empty', 'empty_name')
+    if name not in known:
+        raise LfdError(f'unknown {what} {name!r} (known: {", ".join(known)})', reason)
+    return name

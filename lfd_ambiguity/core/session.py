@@ -18,7 +18,9 @@ The node's learning state for every primitive, behind one facade with no ROS in 
 The ROS adapter translates messages into these calls and their results back into messages;
 everything that decides (validation, learning, choosing, counting refusals) happens here.
 Every state change is an :class:`Event` that goes through :meth:`TeachingSession.apply`:
-validate, recognise a re-sent id, journal (durably), and only then change the state.
+validate, recognise a re-sent id, journal (durably), and only then change the state. A new
+kind of event (e.g. teacher feedback) adds a (check, apply) pair to ``_kinds`` and an entry
+method that builds its Event; journaling, replay and idempotence then come with it.
 """
 
 from collections import Counter
@@ -32,7 +34,7 @@ from .events import Applied, DEMONSTRATION, Event, RESET
 from .fingerprint import describe
 from .journal import Journal, JournalHealth
 from .learner import IntentionLearner, SpaceReport
-from .limits import check_count, check_pairs, check_text, MAX_CANDIDATES
+from .limits import check_count, check_known, check_pairs, check_text, MAX_CANDIDATES
 
 Pairs = Sequence[tuple[str, str]]
 
@@ -74,14 +76,8 @@ class TeachingSession:
 
     def learner(self, primitive: str) -> IntentionLearner:
         """Return the learner of ``primitive``; refuse an unknown or empty name."""
-        check_text(primitive, 'primitive name')
-        learner = self.learners.get(primitive)
-        if learner is None:
-            if not primitive:
-                raise LfdError('the primitive name is empty', 'empty_name')
-            raise LfdError(f'unknown primitive {primitive!r} '
-                           f'(known: {", ".join(self.learners)})', 'unknown_primitive')
-        return learner
+        return self.learners[check_known(primitive, self.primitives, 'primitive',
+                                         'unknown_primitive')]
 
     def refuse(self, error: LfdError) -> LfdError:
         """Count a refusal by its reason and hand the error back for logging."""
