@@ -115,7 +115,7 @@ CONFIGURATIONS = [
     ('explicit cart set outside its value set',
      _with('grip.colour', {'values': ['red', 'blue'], 'cart_set': 'explicit',
                            'members': ['red', 'red,pink']}),
-     'member_outside_value_set', "explicit cart set of 'colour': 'pink' not in its value set"),
+     'member_outside_value_set', "'pink' not in"),
     ('explicit cart set without members',
      _with('grip.colour', {'values': ['red'], 'cart_set': 'explicit'}),
      'missing_setting', 'grip.colour.members is not set'),

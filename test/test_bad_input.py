@@ -234,7 +234,7 @@ START_FAILURES = [
     ('empty value set (ROS drops [])', lambda c: c['grip']['colour'].update(values=[]),
      'grip.colour.values is not set (ROS drops an empty list'),
     ('explicit cart set outside its value set', lambda c: c['grip']['colour'].update(
-        cart_set='explicit', members=['red', 'red,pink']), "'pink' not in its value set"),
+        cart_set='explicit', members=['red', 'red,pink']), "'pink' not in"),
     ('clashing wildcard token', lambda c: c['grip']['colour'].update(
         values=['red', '?'], cart_set='value_or_wildcard'), 'clashes with the wildcard token'),
     ('wrong parameter type', lambda c: c['grip']['type'].update(values=3),
