@@ -1,0 +1,360 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Posterior weights of one parameter's members, summed in closed form (never enumerated).
+
+A member e of a cart set gets the weight w(e) = prior(e) x likelihood(e):
+
+- prior: the wildcard V (the parameter is irrelevant) has 1 - rho, where rho is the prior
+  belief that the parameter matters; the other members share rho, uniformly over their sizes
+  and then uniformly among members of one size (a family without the wildcard gives them all).
+- likelihood (strong sampling with noise eps): each demonstrated value is drawn uniformly from
+  e with probability 1 - eps, or uniformly from V (recognition noise) with probability eps, so
+  n demonstrations, n_in of them inside e, give ((1 - eps)/|e| + eps/|V|)^n_in (eps/|V|)^(n -
+  n_in). With eps = 0 this is the size principle: (1/|e|)^n for e holding every demonstration.
+
+The weight depends on e only through |e| and n_in, so for the power set the sum over members
+containing R and avoiding X is a binomial sum over sizes, with a subset-sum table over the few
+demonstrated values: polynomial in |V| and n, never 2^|V|.
+"""
+
+from abc import ABC, abstractmethod
+from functools import lru_cache
+from itertools import combinations
+import math
+from typing import Callable, Hashable, Iterator, Mapping, Optional, Sequence
+
+import numpy as np
+
+from .errors import LfdError
+from .negatives import WeightSum
+
+Member = frozenset[Hashable]
+Scored = tuple[float, Member]
+NEG_INF = -math.inf
+#: Most (count inside, size) cells one power-set sum may hold (memory bound, 8 bytes each).
+MAX_GRID_CELLS = 4_000_000
+
+
+class PosteriorUnavailable(LfdError):
+    """No posterior can be given: no hypothesis has weight, or the sums would be too large."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message, 'posterior_unavailable')
+
+
+def log_comb(n: int, k: int) -> float:
+    """Return log C(n, k) (float; exact enough for weights, never used for counts)."""
+    return math.lgamma(n + 1) - math.lgamma(k + 1) - math.lgamma(n - k + 1)
+
+
+def pool(terms: Sequence[tuple[float, float]]) -> WeightSum:
+    """Sum terms (log of count x weight, log weight): total mass and mass-weighted mean log."""
+    live = [t for t in terms if t[0] > NEG_INF]
+    if not live:
+        return WeightSum(NEG_INF, 0.0)
+    top = max(t[0] for t in live)
+    scaled = [math.exp(t[0] - top) for t in live]
+    total = sum(scaled)
+    return WeightSum(top + math.log(total),
+                     sum(s * t[1] for s, t in zip(scaled, live)) / total)
+
+
+class Evidence:
+    """The demonstrations seen on one parameter: value counts, their total, the noise rate."""
+
+    def __init__(self, universe: int, counts: Mapping[Hashable, int], noise: float) -> None:
+        self.universe = universe
+        self.counts = {v: c for v, c in counts.items() if c > 0}
+        self.n = sum(self.counts.values())
+        self.noise = noise
+        self._log_b = math.log(noise / universe) if noise > 0 else NEG_INF
+
+    def log_likelihood(self, size: int, inside: int) -> float:
+        """Log-likelihood of the demonstrations for a member of ``size`` holding ``inside``."""
+        outside = self.n - inside
+        if outside and self.noise == 0:
+            return NEG_INF
+        log_a = math.log((1 - self.noise) / size + self.noise / self.universe)
+        return inside * log_a + (outside * self._log_b if outside else 0.0)
+
+    def inside(self, member: Member) -> int:
+        """How many demonstrations fall inside ``member``."""
+        return sum(c for v, c in self.counts.items() if v in member)
+
+
+class MemberWeights(ABC):
+    """The weighted members of one parameter's cart set."""
+
+    evidence: Evidence
+
+    @abstractmethod
+    def log_prior(self, member: Member) -> float:
+        """Log prior of one member."""
+
+    def log_weight(self, member: Member) -> float:
+        """Log of prior x likelihood of one member."""
+        return self.log_prior(member) + self.evidence.log_likelihood(
+            len(member), self.evidence.inside(member))
+
+    @abstractmethod
+    def measure(self, required: Member, forbidden: Member) -> WeightSum:
+        """Total weight (and mean log weight) of the members containing R and avoiding X."""
+
+    @abstractmethod
+    def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        """Those members, heaviest first, each with its log weight."""
+
+
+class PowerSetWeights(MemberWeights):
+    """
+    All non-empty subsets of a value set, weighted by size and demonstrated count.
+
+    ``log_size_prior(s)`` is the log prior mass of all members of size s together. Sums run
+    over a (demonstrated count, size) grid in NumPy: O(|W| n |V|) for |W| distinct demonstrated
+    values that are free to be in or out, never over members.
+    """
+
+    def __init__(self, universe: int, values: Callable[[], Sequence[Hashable]],
+                 log_size_prior: Callable[[int], float], evidence: Evidence) -> None:
+        self.universe = universe
+        self._values = values
+        self.evidence = evidence
+        sizes = np.arange(universe + 1)
+        log_fact = _log_factorials(universe)
+        size_prior = np.array([-math.inf] + [log_size_prior(k) for k in range(1, universe + 1)])
+        self._log_prior = size_prior - (log_fact[universe] - log_fact - log_fact[::-1])
+        noise = evidence.noise
+        with np.errstate(divide='ignore'):
+            self._log_a = np.log((1 - noise) / np.maximum(sizes, 1) + noise / universe)
+        self._log_a[0] = 0.0    # size 0 is no member: its prior is -inf
+
+    def log_prior(self, member: Member) -> float:
+        return float(self._log_prior[len(member)])
+
+    def _grid(self, required: Member, forbidden: Member):
+        """Log member counts and log weights over (count inside c, size s), with the layout."""
+        counts = self.evidence.counts
+        n = self.evidence.n
+        if required & forbidden or (self.evidence.noise == 0 and any(
+                v in forbidden for v in counts)):
+            return None
+        if self.evidence.noise == 0:
+            required = required | frozenset(counts)
+        free = tuple(sorted(counts[v] for v in counts if v not in required
+                            and v not in forbidden))
+        s0 = len(required)
+        c0 = sum(counts.get(v, 0) for v in required)
+        others = self.universe - len(required) - len(forbidden) - len(free)
+        if (n - c0 + 1) * (self.universe + 1) > MAX_GRID_CELLS:
+            raise PosteriorUnavailable(
+                f'{n} noisy demonstrations over {self.universe} values exceed the posterior '
+                f'grid limit ({MAX_GRID_CELLS} cells)')
+        subsets = _log_subset_table(free, n - c0)
+        log_fact = _log_factorials(others)
+        log_choose = log_fact[others] - log_fact - log_fact[::-1]
+        log_count = np.full((n - c0 + 1, self.universe + 1), -math.inf)
+        for t in range(len(free) + 1):
+            window = log_count[:, s0 + t:s0 + t + others + 1]
+            np.logaddexp(window, subsets[t][:, None] + log_choose[None, :], out=window)
+        log_count[:, 0] = -math.inf     # the empty set is no member
+        inside = c0 + np.arange(n - c0 + 1)[:, None]
+        outside = n - inside
+        log_b = self.evidence._log_b
+        with np.errstate(invalid='ignore'):
+            miss = np.where(outside == 0, 0.0, outside * log_b)
+        log_weight = self._log_prior[None, :] + inside * self._log_a[None, :] + miss
+        return log_count, log_weight, (required, free, s0, others, subsets)
+
+    def measure(self, required: Member, forbidden: Member) -> WeightSum:
+        grid = self._grid(required, forbidden)
+        if grid is None:
+            return WeightSum(NEG_INF, 0.0)
+        log_count, log_weight, _ = grid
+        terms = log_count + log_weight
+        live = np.isfinite(terms)
+        if not live.any():
+            return WeightSum(NEG_INF, 0.0)
+        top = terms[live].max()
+        scaled = np.exp(terms[live] - top)
+        total = scaled.sum()
+        return WeightSum(float(top + math.log(total)),
+                         float((scaled * log_weight[live]).sum() / total))
+
+    def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        grid = self._grid(required, forbidden)
+        if grid is None:
+            return
+        log_count, log_weight, (base, free, s0, others, subsets) = grid
+        counts = self.evidence.counts
+        live = np.isfinite(log_count + log_weight)
+        cs, ss = np.nonzero(live)
+        weights = log_weight[cs, ss]
+        values = self._values()
+        demonstrated = [v for v in values if v in counts and v not in base
+                        and v not in forbidden]
+        demonstrated_counts = tuple(counts[v] for v in demonstrated)
+        anonymous: Optional[list] = None
+        for k in _descending(weights, ss, cs):
+            c, size, log_w = int(cs[k]), int(ss[k]), float(weights[k])
+            for t in range(len(free) + 1):
+                j = size - s0 - t
+                if not 0 <= j <= others or subsets[t][c] == NEG_INF:
+                    continue
+                if anonymous is None and j:
+                    excluded = base | forbidden | set(demonstrated)
+                    anonymous = [v for v in values if v not in excluded]
+                for picked in _subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
+                    for extra in combinations(anonymous or (), j):
+                        yield log_w, base | frozenset(picked) | frozenset(extra)
+
+
+def _descending(weights: np.ndarray, sizes: np.ndarray, inside: np.ndarray) -> Iterator[int]:
+    """Yield indices by weight (heaviest first; ties: smaller size, fewer inside), lazily."""
+    remaining = np.arange(len(weights))
+    batch = 16
+    while remaining.size:
+        k = min(batch, remaining.size)
+        values = weights[remaining]
+        threshold = np.partition(values, remaining.size - k)[remaining.size - k]
+        take = remaining[values >= threshold]
+        yield from take[np.lexsort((inside[take], sizes[take], -weights[take]))].tolist()
+        remaining = remaining[values < threshold]
+        batch *= 4
+
+
+@lru_cache(maxsize=64)
+def _log_factorials(n: int) -> np.ndarray:
+    """Return log k! for k = 0..n."""
+    return np.concatenate(([0.0], np.cumsum(np.log(np.arange(1, n + 1, dtype=float)))))
+
+
+@lru_cache(maxsize=256)
+def _log_subset_table(counts: tuple[int, ...], most: int) -> np.ndarray:
+    """L[t, c] = log of the number of t-subsets of positions whose counts sum to c (c <= most)."""
+    table = np.full((len(counts) + 1, most + 1), -math.inf)
+    table[0, 0] = 0.0
+    for count in counts:
+        shifted = np.full_like(table, -math.inf)
+        shifted[1:, count:] = table[:-1, :most + 1 - count]
+        table = np.logaddexp(table, shifted)
+    return table
+
+
+def _subsets_summing(values: tuple, counts: tuple[int, ...], size: int, total: int
+                     ) -> Iterator[tuple]:
+    """Subsets of ``values`` of ``size`` whose counts sum to ``total``, in value order."""
+    if size == 0:
+        if total == 0:
+            yield ()
+        return
+    for k in range(len(values) - size + 1):
+        if counts[k] <= total:
+            for rest in _subsets_summing(values[k + 1:], counts[k + 1:], size - 1,
+                                         total - counts[k]):
+                yield (values[k],) + rest
+
+
+class SingleOrWildcardWeights(MemberWeights):
+    """Single values, and the wildcard V when ``wildcard`` (the paper's H'' and H''')."""
+
+    def __init__(self, values: Sequence[Hashable], wildcard: bool, relevant: float,
+                 evidence: Evidence) -> None:
+        self.values = tuple(values)
+        self.wildcard = wildcard and len(self.values) > 1
+        self.evidence = evidence
+        n = len(self.values)
+        self._log_single = (math.log(relevant) if self.wildcard else 0.0) - math.log(n)
+        self._log_wildcard = math.log(1 - relevant) if self.wildcard else NEG_INF
+
+    def log_prior(self, member: Member) -> float:
+        if len(member) == 1 and len(self.values) > 0:
+            return self._log_single
+        return self._log_wildcard
+
+    def _single(self, value: Hashable) -> float:
+        return self._log_single + self.evidence.log_likelihood(
+            1, self.evidence.counts.get(value, 0))
+
+    def _parts(self, required: Member, forbidden: Member):
+        """Yield (log count, log weight, values or None for the wildcard) for the members."""
+        if required & forbidden:
+            return
+        if len(required) == 1:
+            (value,) = required
+            yield 0.0, self._single(value), (value,)
+        elif not required:
+            counted = [v for v in self.values if v in self.evidence.counts and v not in forbidden]
+            for v in counted:
+                yield 0.0, self._single(v), (v,)
+            others = len(self.values) - len(forbidden) - len(counted)
+            if others:
+                excluded = forbidden | set(counted)
+                yield (math.log(others), self._single(None),
+                       tuple(v for v in self.values if v not in excluded))
+        if self.wildcard and not forbidden:
+            yield 0.0, self._log_wildcard + self.evidence.log_likelihood(
+                len(self.values), self.evidence.n), None
+
+    def measure(self, required: Member, forbidden: Member) -> WeightSum:
+        return pool([(lc + lw, lw) for lc, lw, _ in self._parts(required, forbidden)])
+
+    def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        parts = sorted(self._parts(required, forbidden), key=lambda p: -p[1])
+        for _, log_w, values in parts:
+            if log_w == NEG_INF:
+                continue
+            if values is None:
+                yield log_w, frozenset(self.values)
+            else:
+                for v in values:
+                    yield log_w, frozenset((v,))
+
+
+class ListedWeights(MemberWeights):
+    """A short explicit list of members (an explicit cart set), weighted one by one."""
+
+    def __init__(self, members: Sequence[Member], universe: int, relevant: float,
+                 evidence: Evidence) -> None:
+        self.members = tuple(members)
+        self.evidence = evidence
+        others = [m for m in self.members if len(m) != universe]
+        has_wildcard = len(others) < len(self.members)
+        sizes = {len(m) for m in others}
+        by_size = {s: sum(1 for m in others if len(m) == s) for s in sizes}
+        rest = relevant if has_wildcard else 1.0
+        self._priors = {}
+        for m in self.members:
+            if len(m) == universe:
+                self._priors[m] = math.log(1 - relevant) if others else 0.0
+            else:
+                self._priors[m] = math.log(rest) - math.log(len(sizes)) - math.log(
+                    by_size[len(m)])
+
+    def log_prior(self, member: Member) -> float:
+        return self._priors.get(member, NEG_INF)
+
+    def _fitting(self, required: Member, forbidden: Member) -> list[Member]:
+        return [m for m in self.members if required <= m and not m & forbidden]
+
+    def measure(self, required: Member, forbidden: Member) -> WeightSum:
+        weights = [self.log_weight(m) for m in self._fitting(required, forbidden)]
+        return pool([(w, w) for w in weights])
+
+    def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        scored = [(self.log_weight(m), m) for m in self._fitting(required, forbidden)]
+        for log_w, member in sorted(scored, key=lambda s: -s[0]):
+            if log_w > NEG_INF:
+                yield log_w, member
