@@ -22,6 +22,7 @@ the global best); the chosen hypothesis is the most specific remaining hypothesi
 """
 
 from dataclasses import dataclass
+from numbers import Real
 from typing import Optional, Sequence
 
 from .hypothesis_spaces import HypothesisSpace
@@ -38,6 +39,15 @@ class ParameterChoice:
 
 
 @dataclass(frozen=True)
+class CandidateScore:
+    """One candidate's confidence under the strategy, and whether the strategy accepts it."""
+
+    index: int
+    confidence: float
+    acceptable: bool
+
+
+@dataclass(frozen=True)
 class Choice:
     """The answer to "which parameters should I use now?"."""
 
@@ -46,6 +56,16 @@ class Choice:
     assignment: tuple[ParameterChoice, ...] = ()
     chosen_candidate: int = -1
     confidence: float = 0.0
+    #: Every candidate, best first: acceptable ones by confidence, then the others.
+    ranking: tuple[CandidateScore, ...] = ()
+    strategy: str = 'support'
+
+
+def rank(confidences: Sequence[Real], acceptable: Sequence[bool]) -> tuple[CandidateScore, ...]:
+    """Order candidates: acceptable first, then by (exact) confidence, then by index."""
+    order = sorted(range(len(confidences)),
+                   key=lambda k: (not acceptable[k], -confidences[k], k))
+    return tuple(CandidateScore(k, float(confidences[k]), acceptable[k]) for k in order)
 
 
 def _assignment(space: HypothesisSpace, instance: Instance) -> tuple[ParameterChoice, ...]:
@@ -68,9 +88,10 @@ def choose(space: HypothesisSpace,
         return Choice(True, f'most supported instance of {name!r}',
                       _assignment(space, instance), -1, float(space.support(instance)))
     shares = [space.support(c) for c in candidates]
+    ranking = rank(shares, [s > 0 for s in shares])
     best = max(range(len(candidates)), key=lambda k: (shares[k], -k))
     if shares[best] == 0:
         return Choice(True, f'none of the {len(candidates)} candidates is contained in any '
-                            f'remaining hypothesis of {name!r}', (), -1, 0.0)
+                            f'remaining hypothesis of {name!r}', (), -1, 0.0, ranking)
     return Choice(True, f'candidate {best} of {len(candidates)} has the highest support',
-                  _assignment(space, candidates[best]), best, float(shares[best]))
+                  _assignment(space, candidates[best]), best, float(shares[best]), ranking)

@@ -25,11 +25,14 @@ config/grip.yaml)::
       type: {values: [cube, ball]}
       colour: {values: [red, green, blue], cart_set: value_or_wildcard}
 
+Preference bias (optional, :mod:`preference`): ``noise``, ``noun_parameter`` and per
+parameter ``prior_relevant``.
+
 A parameter's ``cart_set`` overrides the primitive's ``space`` for that parameter (Cartesian
 spaces only); ``cart_set: explicit`` takes ``members``, each a comma-separated value subset.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import re
 from typing import Any, Mapping
 
@@ -37,6 +40,7 @@ from .cart_sets import CartSet, CartSetFamily, ExplicitFamily, FAMILIES
 from .errors import ConfigError
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from .learner import IntentionLearner
+from .preference import Preference, preference_config
 from .value_sets import Primitive, ValueSet
 
 SPACE_KINDS = ('unrestricted',) + tuple(FAMILIES)
@@ -50,10 +54,11 @@ class PrimitiveConfig:
 
     primitive: Primitive
     initial_space: HypothesisSpace
+    preference: Preference = field(default_factory=Preference)
 
     def learner(self) -> IntentionLearner:
         """Return a fresh learner for this primitive."""
-        return IntentionLearner(self.primitive, self.initial_space)
+        return IntentionLearner(self.primitive, self.initial_space, preference=self.preference)
 
 
 def _name(text: Any, what: str) -> str:
@@ -115,10 +120,11 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
             continue
         families.append(_family(value_set, override or space, psection, where))
     primitive = Primitive(name, tuple(value_sets))
+    preference = preference_config(name, section, parameters)
     if space == 'unrestricted':
-        return PrimitiveConfig(primitive, UnrestrictedSpace(primitive))
+        return PrimitiveConfig(primitive, UnrestrictedSpace(primitive), preference)
     return PrimitiveConfig(primitive, CartesianSpace(
-        primitive, tuple(CartSet(f) for f in families)))
+        primitive, tuple(CartSet(f) for f in families)), preference)
 
 
 def primitives_config(mapping: Any) -> dict[str, PrimitiveConfig]:

@@ -14,11 +14,18 @@
 
 """One primitive's learning state: its hypothesis space and what has been demonstrated."""
 
+from collections import Counter
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+import math
+from typing import Mapping, Optional, Sequence
 
 from .ambiguity import Ambiguity
+from .errors import DemonstrationError
+from .explanations import explain
+from .feedback_space import with_negatives
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace
+from .posterior import Observations, Posterior, PosteriorUnavailable
+from .preference import Preference
 from .value_sets import Instance, Primitive
 
 
@@ -33,6 +40,18 @@ class CartSetReport:
 
 
 @dataclass(frozen=True)
+class PosteriorReport:
+    """The posterior beside the paper's count: its entropy and most probable intention."""
+
+    available: bool
+    entropy_bits: float = math.nan
+    effective_hypotheses: float = math.nan
+    most_probable: str = ''
+    most_probable_probability: float = math.nan
+    note: str = ''
+
+
+@dataclass(frozen=True)
 class SpaceReport:
     """What the node publishes about one primitive after each accepted demonstration."""
 
@@ -41,6 +60,10 @@ class SpaceReport:
     demonstrations: int
     ambiguity: Ambiguity
     cart_sets: tuple[CartSetReport, ...]
+    positive_feedback: int = 0
+    negative_feedback: int = 0
+    negatives: int = 0
+    posterior: PosteriorReport = PosteriorReport(False, note='not computed')
 
     @property
     def collapsed(self) -> bool:
@@ -56,24 +79,134 @@ class IntentionLearner:
     initial_space: HypothesisSpace
     space: HypothesisSpace = field(init=False)
     demonstrations: int = 0
+    preference: Preference = field(default_factory=Preference)
+    #: Teacher demonstrations with repeats (strong samples, for the posterior).
+    demonstrated: Counter = field(init=False)
+    #: Robot attempts the teacher called right (positives) and wrong (negatives).
+    confirmed: frozenset[Instance] = field(init=False)
+    negatives: frozenset[Instance] = field(init=False)
+    positive_feedback: int = field(init=False)
+    negative_feedback: int = field(init=False)
 
     def __post_init__(self) -> None:
-        self.space = self.initial_space
+        self.reset()
 
     def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]) -> Instance:
         """Validate a demonstration and apply it; on refusal nothing changes."""
         instance = self.primitive.instance(pairs)
+        if instance in self.negatives:
+            raise DemonstrationError(
+                f'{self.primitive.name}: {self._show(instance)} was marked wrong by feedback; '
+                'a demonstration of it contradicts that (reset to relearn)',
+                'contradicts_feedback')
         self.space = self.space.successor(instance)
+        self.demonstrated = self.demonstrated + Counter([instance])
         self.demonstrations += 1
+        self._changed()
+        return instance
+
+    def feedback(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
+                 correct: bool) -> Instance:
+        """
+        Apply the teacher's verdict on an attempt; on refusal nothing changes.
+
+        Right: a positive example (Algorithm 1, like a demonstration). Wrong: every hypothesis
+        containing the instance goes. A verdict contradicting an earlier one is refused.
+        """
+        instance = self.primitive.instance(pairs)
+        if correct:
+            if instance in self.negatives:
+                raise DemonstrationError(
+                    f'{self.primitive.name}: {self._show(instance)} was marked wrong before; '
+                    'marking it right contradicts that (reset to relearn)',
+                    'contradicts_feedback')
+            self.space = self.space.successor(instance)
+            self.confirmed = self.confirmed | {instance}
+            self.positive_feedback += 1
+        else:
+            if instance in self.demonstrated or instance in self.confirmed:
+                raise DemonstrationError(
+                    f'{self.primitive.name}: {self._show(instance)} was demonstrated or '
+                    'confirmed; it cannot also be wrong (reset to relearn)',
+                    'contradicts_demonstration')
+            negatives = self.negatives | {instance}
+            # Count first: a ComplexityError refuses the feedback before anything changes.
+            with_negatives(self.space, negatives).ambiguity()
+            candidate = self._checked_posterior(self._observations(negatives=negatives))
+            self.negatives = negatives
+            self.negative_feedback += 1
+            self._changed()
+            self._posterior = candidate
+            return instance
+        self._changed()
         return instance
 
     def reset(self) -> None:
-        """Forget every demonstration of this primitive."""
+        """Forget every demonstration and every feedback of this primitive."""
         self.space = self.initial_space
         self.demonstrations = 0
+        self.demonstrated = Counter()
+        self.confirmed = frozenset()
+        self.negatives = frozenset()
+        self.positive_feedback = 0
+        self.negative_feedback = 0
+        self._changed()
+
+    @property
+    def hypotheses(self) -> HypothesisSpace:
+        """Return the space after positives minus the hypotheses holding a negative."""
+        return with_negatives(self.space, self.negatives)
+
+    @property
+    def positives(self) -> frozenset[Instance]:
+        """Every instance known to be in the intention (demonstrated or confirmed)."""
+        return frozenset(self.demonstrated) | self.confirmed
+
+    def posterior(self, observations: Optional[Observations] = None) -> Posterior:
+        """Return the posterior of the current state (or of ``observations``); may refuse."""
+        if observations is not None:
+            return Posterior(self.primitive, self.initial_space, self.preference, observations)
+        if self._posterior is None:
+            self._posterior = Posterior(self.primitive, self.initial_space, self.preference,
+                                        self._observations())
+        return self._posterior
+
+    def _checked_posterior(self, observations: Observations) -> Optional[Posterior]:
+        """Build and evaluate a posterior; None when unavailable, ComplexityError propagates."""
+        try:
+            posterior = self.posterior(observations)
+            posterior.entropy_bits()
+        except PosteriorUnavailable:
+            return None
+        return posterior
+
+    def _observations(self, negatives: Optional[frozenset[Instance]] = None) -> Observations:
+        return Observations(dict(self.demonstrated), self.confirmed,
+                            self.negatives if negatives is None else negatives)
+
+    def _changed(self) -> None:
+        self._posterior: Optional[Posterior] = None
+        self._report: Optional[SpaceReport] = None
+
+    def _show(self, instance: Instance) -> str:
+        return '(' + ', '.join(f'{k}={v}' for k, v in self.primitive.named(instance).items()) + ')'
+
+    def _posterior_report(self, observations: Optional[Observations] = None) -> PosteriorReport:
+        try:
+            posterior = self.posterior(observations)
+            entropy = posterior.entropy_bits()
+            top = explain(posterior, 1).hypotheses
+        except PosteriorUnavailable as error:
+            return PosteriorReport(False, note=str(error))
+        best = top[0] if top else None
+        return PosteriorReport(True, entropy, posterior.effective_hypotheses(),
+                               best.phrase if best else '',
+                               best.probability if best else math.nan)
 
     def report(self) -> SpaceReport:
-        """Summarise the current space: exact ambiguity and per-parameter cart sets."""
+        """Summarise the current space: exact ambiguity, cart sets, feedback and posterior."""
+        if self._report is not None:
+            return self._report
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
             cart_sets = tuple(
@@ -83,5 +216,8 @@ class IntentionLearner:
                     size=Ambiguity.of(c.size()),
                     demonstrated_values=c.family.value_set.ordered(c.demonstrated))
                 for c in self.space.cart_sets)
-        return SpaceReport(self.primitive.name, self.space.kind, self.demonstrations,
-                           self.space.ambiguity(), cart_sets)
+        self._report = SpaceReport(
+            self.primitive.name, self.space.kind, self.demonstrations,
+            self.hypotheses.ambiguity(), cart_sets, self.positive_feedback,
+            self.negative_feedback, len(self.negatives), self._posterior_report())
+        return self._report
