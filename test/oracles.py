@@ -37,6 +37,11 @@ def initial_members(space) -> list[list[frozenset]]:
     return [list(c.family.members_containing(frozenset())) for c in space.cart_sets]
 
 
+def all_instances(space) -> list[tuple]:
+    """List the instance space in value-set order."""
+    return list(product(*(v.values for v in space.primitive.value_sets)))
+
+
 def contains(space, hypothesis: Hypothesis, instance: tuple) -> bool:
     """Tell whether a hypothesis contains an instance."""
     if isinstance(space, UnrestrictedSpace):

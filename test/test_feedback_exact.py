@@ -87,8 +87,16 @@ def test_most_specific_and_best_instance_after_negatives(case):
         return
     best = remaining.best_instance()
     assert remaining.support(best) == max(remaining.support(x) for x in instances)
+    if negatives:
+        # With negatives, ties prefer demonstrated values, then value-set order.
+        def order(x):
+            return tuple((v not in c.demonstrated, c.family.value_set.position(v))
+                         for v, c in zip(x, space.cart_sets)) if hasattr(space, 'cart_sets') \
+                else (x not in demos, instances.index(x))
+    else:
+        order = instances.index
     first_best = min((x for x in instances if remaining.support(x) == remaining.support(best)),
-                     key=instances.index)
+                     key=order)
     assert best == first_best
     if isinstance(space, CartesianSpace):
         for x in instances:

@@ -22,14 +22,15 @@ exact programme of :mod:`negatives`. Support, the most specific hypothesis and t
 account for the negatives exactly.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import product
+from math import prod
 from typing import Iterable, Optional
 
 from .ambiguity import Ambiguity
 from .cart_sets import PowerSetFamily, SingletonFamily, Subset, ValueOrWildcardFamily
-from .hypothesis_search import best_first, contains_any, members_by_size
+from .hypothesis_search import best_by_bound, best_first, contains_any, members_by_size
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from .member_counts import count_members
 from .negatives import ComplexityError, constrained_total, CountSemiring, normalise, \
@@ -72,6 +73,8 @@ class UnrestrictedFeedbackSpace(HypothesisSpace):
                                          self.negatives)
 
     def ambiguity(self) -> Ambiguity:
+        if self.base.demonstrated & self.negatives:
+            return Ambiguity.of(0)    # a hypothesis cannot hold and avoid the same instance
         return Ambiguity.power_of_two(self._free, minus_one=not self.base.demonstrated)
 
     def support(self, instance: Instance) -> Fraction:
@@ -107,6 +110,7 @@ class CartesianFeedbackSpace(HypothesisSpace):
     primitive: Primitive
     base: CartesianSpace
     negatives: frozenset[Instance]
+    _counts: dict = field(default_factory=dict, compare=False, hash=False, repr=False)
     kind = 'cartesian'
 
     def _terms(self, extra: Optional[Instance] = None) -> list[ParameterTerms[int]]:
@@ -121,7 +125,10 @@ class CartesianFeedbackSpace(HypothesisSpace):
         return terms
 
     def _count(self, extra: Optional[Instance] = None) -> int:
-        return constrained_total(self._terms(extra), self.negatives, CountSemiring())
+        if extra not in self._counts:
+            self._counts[extra] = constrained_total(self._terms(extra), self.negatives,
+                                                    CountSemiring())
+        return self._counts[extra]
 
     def successor(self, demonstration: Instance) -> 'CartesianFeedbackSpace':
         return CartesianFeedbackSpace(self.primitive, self.base.successor(demonstration),
@@ -148,35 +155,38 @@ class CartesianFeedbackSpace(HypothesisSpace):
 
     def best_instance(self) -> Instance:
         choices = [self._representatives(k) for k in range(len(self.base.cart_sets))]
-        best: Optional[tuple[Fraction, Instance]] = None
-        for tried, candidate in enumerate(product(*choices)):
-            if tried >= BEST_INSTANCE_BUDGET:
-                raise ComplexityError('too many distinct values in the negatives to find the '
-                                      'most supported instance; give candidates instead')
-            share = self.support(candidate)
-            if best is None or share > best[0]:
-                best = (share, candidate)
-            if share == 1:
-                break
-        assert best is not None
-        return best[1]
+        if prod(len(c) for c in choices) > BEST_INSTANCE_BUDGET:
+            raise ComplexityError('too many distinct values in the negatives to find the '
+                                  'most supported instance; give candidates instead')
+        terms = self._terms()
+        norm = normalise(terms, self.negatives)
+        total = self._count()
+        if not total:
+            return self.base.best_instance()
+
+        def upper(x: Instance) -> Fraction:
+            # Dropping the joint negatives can only add hypotheses: a bound on the support.
+            return min(Fraction(1), Fraction(prod(count_members(
+                c.family, t.hard | {v}, f) for c, t, v, f in zip(
+                    self.base.cart_sets, terms, x, norm.forbidden)), total))
+        return best_by_bound(list(product(*choices)), upper, self.support)[0]
 
     def _representatives(self, k: int) -> list[str]:
-        """One value per class of values with equal support, in value-set order."""
+        """One value per class of equally supported values: demonstrated first, then in order."""
         cart_set = self.base.cart_sets[k]
         values = cart_set.family.value_set.values
         if not isinstance(cart_set.family, _SYMMETRIC):
-            return list(values)
+            return sorted(values, key=lambda v: v not in cart_set.demonstrated)
         marked = {n[k] for n in self.negatives}
-        picked, hard_seen, anonymous_seen = [], False, False
+        hard_first, picked, hard_seen, anonymous_seen = [], [], False, False
         for v in values:
             if v in cart_set.demonstrated:
                 if not hard_seen:
-                    picked.append(v)
+                    hard_first.append(v)
                 hard_seen = True
             elif v in marked:
                 picked.append(v)
             elif not anonymous_seen:
                 picked.append(v)
                 anonymous_seen = True
-        return picked
+        return hard_first + picked

@@ -30,6 +30,7 @@ from typing import Callable, Hashable, Iterator, Optional, Sequence
 
 from .cart_sets import (CartSetFamily, ExplicitFamily, PowerSetFamily, SingletonFamily,
                         ValueOrWildcardFamily)
+from .negatives import ComplexityError
 
 Member = frozenset[Hashable]
 Scored = tuple[float, Member]
@@ -133,3 +134,33 @@ def members_by_size(family: CartSetFamily, required: frozenset,
 def contains_any(members: Sequence[Member], negatives: Sequence[Sequence[Hashable]]) -> bool:
     """Tell whether the hypothesis (one member per parameter) contains one of the negatives."""
     return any(all(v in m for v, m in zip(n, members)) for n in negatives)
+
+
+def best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
+                  evaluations: int = 32, slack: float = 1e-12):
+    """
+    Return (candidate, score) maximising ``exact`` (ties: earliest candidate), bound-pruned.
+
+    ``upper(c) >= exact(c)`` must hold (within ``slack``); candidates are scored exactly in
+    order of their bound, and the search stops once no bound can beat or tie the best.
+    """
+    bounds = [float(upper(c)) for c in candidates]
+    order = sorted(range(len(candidates)), key=lambda k: (-bounds[k], k))
+    best: Optional[tuple[int, object]] = None
+    spent = 0
+    for k in order:
+        if best is not None:
+            top = float(best[1])
+            if bounds[k] < top * (1 - slack) - slack:
+                break       # sorted by bound: nothing after can reach the best
+            if k > best[0] and bounds[k] <= top * (1 + slack) + slack:
+                continue    # could at most tie, and loses the tie to an earlier candidate
+        spent += 1
+        if spent > evaluations:
+            raise ComplexityError('the negatives leave too many instances to compare exactly; '
+                                  'give candidates instead')
+        score = exact(candidates[k])
+        if best is None or score > best[1] or (score == best[1] and k < best[0]):
+            best = (k, score)
+    assert best is not None, 'no candidates'
+    return candidates[best[0]], best[1]

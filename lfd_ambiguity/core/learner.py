@@ -155,7 +155,9 @@ class IntentionLearner:
     @property
     def hypotheses(self) -> HypothesisSpace:
         """Return the space after positives minus the hypotheses holding a negative."""
-        return with_negatives(self.space, self.negatives)
+        if self._hypotheses is None:
+            self._hypotheses = with_negatives(self.space, self.negatives)
+        return self._hypotheses
 
     @property
     def positives(self) -> frozenset[Instance]:
@@ -185,6 +187,7 @@ class IntentionLearner:
                             self.negatives if negatives is None else negatives)
 
     def _changed(self) -> None:
+        self._hypotheses: Optional[HypothesisSpace] = None
         self._posterior: Optional[Posterior] = None
         self._report: Optional[SpaceReport] = None
 

@@ -140,6 +140,7 @@ class PowerSetWeights(MemberWeights):
         with np.errstate(divide='ignore'):
             self._log_a = np.log((1 - noise) / np.maximum(sizes, 1) + noise / universe)
         self._log_a[0] = 0.0    # size 0 is no member: its prior is -inf
+        self._measures: dict[tuple, WeightSum] = {}
 
     def log_prior(self, member: Member) -> float:
         return float(self._log_prior[len(member)])
@@ -179,6 +180,18 @@ class PowerSetWeights(MemberWeights):
         return log_count, log_weight, (required, free, s0, others, subsets)
 
     def measure(self, required: Member, forbidden: Member) -> WeightSum:
+        # Values no demonstration names are interchangeable: only how many are in or out counts.
+        counted = self.evidence.counts.keys()
+        key = (frozenset(v for v in required if v in counted),
+               frozenset(v for v in forbidden if v in counted),
+               sum(1 for v in required if v not in counted),
+               sum(1 for v in forbidden if v not in counted))
+        cached = self._measures.get(key)
+        if cached is None:
+            cached = self._measures[key] = self._measure(required, forbidden)
+        return cached
+
+    def _measure(self, required: Member, forbidden: Member) -> WeightSum:
         grid = self._grid(required, forbidden)
         if grid is None:
             return WeightSum(NEG_INF, 0.0)

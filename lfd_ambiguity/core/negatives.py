@@ -42,8 +42,8 @@ from .errors import LfdError
 
 M = TypeVar('M')
 Values = frozenset[Hashable]
-#: Groups of members the programme may measure before it gives up (a few seconds at most).
-DEFAULT_BUDGET = 1 << 17
+#: Member groups the programme may visit before it gives up (about a second of work).
+DEFAULT_BUDGET = 1 << 16
 
 
 class ComplexityError(LfdError):
@@ -187,13 +187,13 @@ def constrained_total(terms: Sequence[ParameterTerms[M]], negatives: Iterable[Se
 
     def measure(i: int, required: Values, avoided: Values) -> M:
         nonlocal spent
+        spent += 1
+        if spent > budget:
+            raise ComplexityError(
+                f'{len(joint)} interlocking negative instances would need more than '
+                f'{budget} exact terms to count; give demonstrations instead')
         key = (i, required, avoided)
         if key not in cache:
-            spent += 1
-            if spent > budget:
-                raise ComplexityError(
-                    f'{len(joint)} interlocking negative instances would need more than '
-                    f'{budget} exact terms to count; give demonstrations instead')
             cache[key] = terms[i].measure(required, avoided | norm.forbidden[i])
         return cache[key]
 

@@ -34,13 +34,13 @@ from typing import Hashable, Mapping, Optional, Sequence
 
 from .cart_sets import (CartSetFamily, ExplicitFamily, PowerSetFamily, SingletonFamily,
                         ValueOrWildcardFamily)
-from .errors import LfdError
-from .hypothesis_search import best_first, contains_any, Found
+from .hypothesis_search import best_by_bound, best_first, contains_any, Found
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace
 from .member_counts import count_members, power_set_count
 from .member_weights import (Evidence, ListedWeights, MemberWeights, PosteriorUnavailable,
                              PowerSetWeights, SingleOrWildcardWeights)
-from .negatives import constrained_total, normalise, ParameterTerms, WeightSemiring, WeightSum
+from .negatives import (ComplexityError, constrained_total, normalise, ParameterTerms,
+                        WeightSemiring, WeightSum)
 from .preference import Preference
 from .value_sets import Instance, Primitive
 
@@ -200,7 +200,11 @@ class Posterior:
         return best_first(streams, lambda h: contains_any(h, norm.joint), limit)
 
     def best_instance(self) -> tuple[Instance, float]:
-        """Return the instance most probably in the intention and that probability."""
+        """
+        Return the instance most probably in the intention and that probability.
+
+        Ties prefer values every hypothesis holds (demonstrated), then value-set order.
+        """
         self.normaliser   # refuse early when there is no posterior
         if not self.cartesian:
             candidates = list(self.observations.demonstrated) + list(
@@ -214,35 +218,40 @@ class Posterior:
         else:
             choices = [self._representatives(k) for k in range(len(self.parameters))]
             if math.prod(len(c) for c in choices) > BEST_INSTANCE_BUDGET:
-                raise LfdError('too many distinct values to find the most probable instance '
-                               'exactly; give candidates instead', 'too_complex')
+                raise ComplexityError('too many distinct values to find the most probable '
+                                      'instance exactly; give candidates instead')
             candidates = list(product(*choices))
-        best: Optional[tuple[float, Instance]] = None
-        for candidate in candidates:
-            p = self.predictive(candidate)
-            if best is None or p > best[0]:
-                best = (p, candidate)
-        assert best is not None
-        return best[1], best[0]
+        terms = self._terms(None)
+        norm = normalise(terms, self._negatives())
+        log_z = self.normaliser.log_total
+
+        def upper(x: Instance) -> float:
+            # Dropping the joint negatives can only add mass: a bound on the predictive.
+            key = self._key(x)
+            log_mass = sum(p.weights.measure(t.hard | {v}, f).log_total for p, t, v, f in zip(
+                self.parameters, terms, key, norm.forbidden))
+            return min(1.0, math.exp(log_mass - log_z)) if log_mass > -math.inf else 0.0
+        best, probability = best_by_bound(candidates, upper, self.predictive)
+        return best, probability
 
     def _representatives(self, k: int) -> list[Hashable]:
-        """Values of parameter k that may differ in probability: one per symmetric class."""
+        """Pick one value per class of equally probable values, certain ones first."""
         p = self.parameters[k]
         if not isinstance(p.family, (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily)):
-            return list(p.values)
+            return sorted(p.values, key=lambda v: v not in p.hard)
         marked = set(p.weights.evidence.counts) | {n[k] for n in self.observations.negatives}
-        picked, hard_seen, anonymous_seen = [], False, False
+        hard_first, picked, hard_seen, anonymous_seen = [], [], False, False
         for v in p.values:
             if v in p.hard:
                 if not hard_seen:
-                    picked.append(v)
+                    hard_first.append(v)
                 hard_seen = True
             elif v in marked:
                 picked.append(v)
             elif not anonymous_seen:
                 picked.append(v)
                 anonymous_seen = True
-        return picked
+        return hard_first + picked
 
 
 class _LazyInstances:
