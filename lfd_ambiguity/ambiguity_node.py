@@ -29,9 +29,10 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from .acting_interfaces import ActingInterfaces
 from .conversion import ambiguity_msg, fill_choice, pairs
 from .core import ConfigError, LfdError, primitives_config, SpaceReport, TeachingSession
-from .parameters import declare_primitives
+from .parameters import declare_choose_strategy, declare_primitives
 
 #: Demonstrations must not be dropped: a bare relay with KEEP_LAST(1000) lost most of a
 #: 5 000-message burst here, KEEP_ALL none.
@@ -49,13 +50,15 @@ class AmbiguityNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('ambiguity_node', **kwargs)
-        self.session = TeachingSession(primitives_config(declare_primitives(self)))
+        self.session = TeachingSession(primitives_config(declare_primitives(self)),
+                                       choose_strategy=declare_choose_strategy(self))
         self._ambiguity_publishers = {
             name: self.create_publisher(AmbiguityMsg, f'ambiguity/{name}', AMBIGUITY_QOS)
             for name in self.session.primitives}
         self.create_subscription(Demonstration, 'demonstrations', self._on_demonstration,
                                  DEMONSTRATION_QOS)
         self.create_service(ChooseParameters, 'choose_parameters', self._on_choose)
+        self.acting = ActingInterfaces(self, self.session, self._publish)
         for name in self.session.primitives:
             self._publish(self.session.report(name))
         self.get_logger().info('learning ' + ', '.join(
@@ -78,12 +81,14 @@ class AmbiguityNode(Node):
                    response: ChooseParameters.Response) -> ChooseParameters.Response:
         try:
             choice = self.session.choose(
-                request.primitive, [pairs(c.parameters) for c in request.candidates])
+                request.primitive, [pairs(c.parameters) for c in request.candidates],
+                request.strategy)
         except LfdError as error:
             self.get_logger().warning(f'refused choose_parameters request: {error}')
             response.success = False
             response.message = str(error)
             response.chosen_candidate = -1
+            response.strategy = request.strategy
             return response
         fill_choice(response, choice)
         return response

@@ -17,9 +17,9 @@
 from typing import Sequence
 
 from builtin_interfaces.msg import Time
-from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Instance as
-                                    InstanceMsg, ParameterChoice as ParameterChoiceMsg,
-                                    ParameterValue)
+from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CandidateScore, CartSetState,
+                                    Instance as InstanceMsg,
+                                    ParameterChoice as ParameterChoiceMsg, ParameterValue)
 from lfd_ambiguity_msgs.srv import ChooseParameters
 
 from .core import Choice, SpaceReport
@@ -50,7 +50,16 @@ def ambiguity_msg(report: SpaceReport, stamp: Time) -> AmbiguityMsg:
                                 size=c.size.decimal() or '', log2_size=c.size.log2,
                                 demonstrated_values=list(c.demonstrated_values))
                    for c in report.cart_sets],
-        collapsed=report.collapsed)
+        collapsed=report.collapsed,
+        positive_feedback=report.positive_feedback,
+        negative_feedback=report.negative_feedback,
+        negatives=report.negatives,
+        posterior_available=report.posterior.available,
+        posterior_entropy_bits=report.posterior.entropy_bits,
+        effective_hypotheses=report.posterior.effective_hypotheses,
+        most_probable=report.posterior.most_probable,
+        most_probable_probability=report.posterior.most_probable_probability,
+        posterior_note=report.posterior.note)
 
 
 def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
@@ -62,3 +71,6 @@ def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
                            value=p.value) for p in choice.assignment]
     response.chosen_candidate = choice.chosen_candidate
     response.confidence = choice.confidence
+    response.strategy = choice.strategy
+    response.ranking = [CandidateScore(index=r.index, confidence=r.confidence,
+                                       acceptable=r.acceptable) for r in choice.ranking]

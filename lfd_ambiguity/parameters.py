@@ -22,6 +22,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from .core.config import SPACE_KINDS
+from .core.strategies import DEFAULT_STRATEGY, STRATEGIES
 
 
 def _declare(node: Node, name: str, kind: Parameter.Type, description: str,
@@ -35,6 +36,20 @@ def _declare(node: Node, name: str, kind: Parameter.Type, description: str,
         return node.get_parameter(name).value
     except ParameterUninitializedException:
         return None  # the core reports what is missing, by name
+
+
+def _declare_number(node: Node, name: str, description: str, default: float) -> Any:
+    """Declare a number that may be written 0 or 0.0 in YAML; the core checks its range."""
+    descriptor = ParameterDescriptor(description=description, read_only=True,
+                                     dynamic_typing=True)
+    return node.declare_parameter(name, default, descriptor).value
+
+
+def declare_choose_strategy(node: Node) -> str:
+    """Declare ``choose_strategy``, the strategy of a choose_parameters request without one."""
+    return _declare(node, 'choose_strategy', Parameter.Type.STRING,
+                    f'Default choose_parameters strategy: one of {", ".join(STRATEGIES)}.',
+                    DEFAULT_STRATEGY)
 
 
 def declare_primitives(node: Node) -> dict[str, Any]:
@@ -57,6 +72,12 @@ def declare_primitives(node: Node) -> dict[str, Any]:
         parameters = _declare(node, f'{primitive}.parameters', Parameter.Type.STRING_ARRAY,
                               f'Ordered parameter names of {primitive}.')
         section['parameters'] = list(parameters) if parameters is not None else None
+        section['noise'] = _declare_number(
+            node, f'{primitive}.noise', f'Chance that a demonstrated value of {primitive} is '
+            'recognition noise, in [0, 1); 0 makes demonstrations hard constraints.', 0.0)
+        section['noun_parameter'] = _declare(
+            node, f'{primitive}.noun_parameter', Parameter.Type.STRING,
+            f'Parameter of {primitive} naming the object in explanations (default type).', '')
         for parameter in section['parameters'] or []:
             prefix = f'{primitive}.{parameter}'
             values = _declare(node, f'{prefix}.values', Parameter.Type.STRING_ARRAY,
@@ -67,6 +88,9 @@ def declare_primitives(node: Node) -> dict[str, Any]:
                     node, f'{prefix}.cart_set', Parameter.Type.STRING,
                     f'Cart-set family of {parameter}; empty means the primitive space.', ''),
             }
+            section[parameter]['prior_relevant'] = _declare_number(
+                node, f'{prefix}.prior_relevant', f'Prior probability that {parameter} '
+                'matters (its member is not the wildcard), in (0, 1).', 0.5)
             if section[parameter]['cart_set'] == 'explicit':
                 members = _declare(node, f'{prefix}.members', Parameter.Type.STRING_ARRAY,
                                    f'Explicit cart set of {parameter}: comma-separated subsets.')

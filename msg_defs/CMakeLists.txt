@@ -13,6 +13,14 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Ambiguity.msg"
   "msg/ParameterChoice.msg"
   "srv/ChooseParameters.srv"
+  "msg/Feedback.msg"
+  "msg/CandidateScore.msg"
+  "msg/ParameterSet.msg"
+  "msg/HypothesisExplanation.msg"
+  "msg/SuggestedDemonstration.msg"
+  "srv/GiveFeedback.srv"
+  "srv/ExplainHypotheses.srv"
+  "srv/SuggestDemonstration.srv"
   DEPENDENCIES builtin_interfaces
 )
 
