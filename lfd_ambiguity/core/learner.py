@@ -91,18 +91,51 @@ class IntentionLearner:
     def __post_init__(self) -> None:
         self.reset()
 
-    def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]) -> Instance:
-        """Validate a demonstration and apply it; on refusal nothing changes."""
+    def check_demonstration(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]
+                            ) -> Instance:
+        """Validate a demonstration without applying it; return its instance or refuse."""
         instance = self.primitive.instance(pairs)
         if instance in self.negatives:
             raise DemonstrationError(
                 f'{self.primitive.name}: {self._show(instance)} was marked wrong by feedback; '
                 'a demonstration of it contradicts that (reset to relearn)',
                 'contradicts_feedback')
+        return instance
+
+    def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]) -> Instance:
+        """Validate a demonstration and apply it; on refusal nothing changes."""
+        instance = self.check_demonstration(pairs)
         self.space = self.space.successor(instance)
         self.demonstrated = self.demonstrated + Counter([instance])
         self.demonstrations += 1
         self._changed()
+        return instance
+
+    def check_feedback(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
+                       correct: bool) -> Instance:
+        """
+        Validate a verdict without applying it; return its instance or refuse.
+
+        Refused: a bad instance, a verdict contradicting an earlier one (contradicts_feedback,
+        contradicts_demonstration), or negatives too interlocked to count (too_complex).
+        """
+        instance = self.primitive.instance(pairs)
+        shown = self._show(instance)
+        if correct and instance in self.negatives:
+            raise DemonstrationError(
+                f'{self.primitive.name}: {shown} was marked wrong before; marking it right '
+                'contradicts that (reset to relearn)', 'contradicts_feedback')
+        if not correct and instance not in self.negatives:
+            if instance in self.demonstrated or instance in self.confirmed:
+                raise DemonstrationError(
+                    f'{self.primitive.name}: {shown} was demonstrated or confirmed; it cannot '
+                    'also be wrong (reset to relearn)', 'contradicts_demonstration')
+            negatives = self.negatives | {instance}
+            if self._pending is None or self._pending[0] != negatives:
+                # Count now: a ComplexityError refuses the verdict before anything changes.
+                with_negatives(self.space, negatives).ambiguity()
+                self._pending = (negatives, self._checked_posterior(
+                    self._observations(negatives=negatives)))
         return instance
 
     def feedback(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
@@ -110,35 +143,24 @@ class IntentionLearner:
         """
         Apply the teacher's verdict on an attempt; on refusal nothing changes.
 
-        Right: a positive example (Algorithm 1, like a demonstration). Wrong: every hypothesis
-        containing the instance goes. A verdict contradicting an earlier one is refused.
+        Right: a positive example (Algorithm 1, like a demonstration; for the posterior a
+        membership constraint, not a strong sample). Wrong: every hypothesis containing the
+        instance goes; repeating a wrong verdict changes only the count of verdicts.
         """
-        instance = self.primitive.instance(pairs)
+        instance = self.check_feedback(pairs, correct)
         if correct:
-            if instance in self.negatives:
-                raise DemonstrationError(
-                    f'{self.primitive.name}: {self._show(instance)} was marked wrong before; '
-                    'marking it right contradicts that (reset to relearn)',
-                    'contradicts_feedback')
             self.space = self.space.successor(instance)
             self.confirmed = self.confirmed | {instance}
             self.positive_feedback += 1
-        else:
-            if instance in self.demonstrated or instance in self.confirmed:
-                raise DemonstrationError(
-                    f'{self.primitive.name}: {self._show(instance)} was demonstrated or '
-                    'confirmed; it cannot also be wrong (reset to relearn)',
-                    'contradicts_demonstration')
-            negatives = self.negatives | {instance}
-            # Count first: a ComplexityError refuses the feedback before anything changes.
-            with_negatives(self.space, negatives).ambiguity()
-            candidate = self._checked_posterior(self._observations(negatives=negatives))
-            self.negatives = negatives
-            self.negative_feedback += 1
             self._changed()
-            self._posterior = candidate
             return instance
+        pending = self._pending
+        negatives = self.negatives | {instance}
+        self.negatives = negatives
+        self.negative_feedback += 1
         self._changed()
+        if pending is not None and pending[0] == negatives:
+            self._posterior = pending[1]    # computed by the check: reuse it
         return instance
 
     def reset(self) -> None:
@@ -187,6 +209,7 @@ class IntentionLearner:
                             self.negatives if negatives is None else negatives)
 
     def _changed(self) -> None:
+        self._pending: Optional[tuple] = None
         self._hypotheses: Optional[HypothesisSpace] = None
         self._posterior: Optional[Posterior] = None
         self._report: Optional[SpaceReport] = None

@@ -141,12 +141,19 @@ class PowerSetWeights(MemberWeights):
             self._log_a = np.log((1 - noise) / np.maximum(sizes, 1) + noise / universe)
         self._log_a[0] = 0.0    # size 0 is no member: its prior is -inf
         self._measures: dict[tuple, WeightSum] = {}
+        self._last_grid: tuple = (None, None)
 
     def log_prior(self, member: Member) -> float:
         return float(self._log_prior[len(member)])
 
     def _grid(self, required: Member, forbidden: Member):
         """Log member counts and log weights over (count inside c, size s), with the layout."""
+        key = (required, forbidden)
+        if self._last_grid[0] != key:   # keep one: a report measures, then streams, the same
+            self._last_grid = (key, self._compute_grid(required, forbidden))
+        return self._last_grid[1]
+
+    def _compute_grid(self, required: Member, forbidden: Member):
         counts = self.evidence.counts
         n = self.evidence.n
         if required & forbidden or (self.evidence.noise == 0 and any(
