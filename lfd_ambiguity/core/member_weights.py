@@ -46,6 +46,8 @@ Scored = tuple[float, Member]
 NEG_INF = -math.inf
 #: Most (count inside, size) cells one power-set sum may hold (memory bound, 8 bytes each).
 MAX_GRID_CELLS = 4_000_000
+#: Up to this many free values, a noise-free power-set sum runs in plain Python.
+_SMALL_ROW = 64
 
 
 class PosteriorUnavailable(LfdError):
@@ -122,24 +124,18 @@ class PowerSetWeights(MemberWeights):
     """
     All non-empty subsets of a value set, weighted by size and demonstrated count.
 
-    ``log_size_prior(s)`` is the log prior mass of all members of size s together. Sums run
-    over a (demonstrated count, size) grid in NumPy: O(|W| n |V|) for |W| distinct demonstrated
-    values that are free to be in or out, never over members.
+    ``relevant`` is rho (the wildcard V gets 1 - rho, each other size rho / (|V| - 1)); None
+    gives every size the same mass (the unrestricted space). Sums run over a (demonstrated
+    count, size) grid in NumPy: O(|W| n |V|) for |W| distinct demonstrated values that are free
+    to be in or out, never over members.
     """
 
     def __init__(self, universe: int, values: Callable[[], Sequence[Hashable]],
-                 log_size_prior: Callable[[int], float], evidence: Evidence) -> None:
+                 relevant: Optional[float], evidence: Evidence) -> None:
         self.universe = universe
         self._values = values
         self.evidence = evidence
-        sizes = np.arange(universe + 1)
-        log_fact = _log_factorials(universe)
-        size_prior = np.array([-math.inf] + [log_size_prior(k) for k in range(1, universe + 1)])
-        self._log_prior = size_prior - (log_fact[universe] - log_fact - log_fact[::-1])
-        noise = evidence.noise
-        with np.errstate(divide='ignore'):
-            self._log_a = np.log((1 - noise) / np.maximum(sizes, 1) + noise / universe)
-        self._log_a[0] = 0.0    # size 0 is no member: its prior is -inf
+        self._log_prior, self._log_a = _size_arrays(universe, relevant, evidence.noise)
         self._measures: dict[tuple, WeightSum] = {}
         self._last_grid: tuple = (None, None)
 
@@ -187,6 +183,8 @@ class PowerSetWeights(MemberWeights):
         return log_count, log_weight, (required, free, s0, others, subsets)
 
     def measure(self, required: Member, forbidden: Member) -> WeightSum:
+        if required & forbidden:
+            return WeightSum(NEG_INF, 0.0)
         # Values no demonstration names are interchangeable: only how many are in or out counts.
         counted = self.evidence.counts.keys()
         key = (frozenset(v for v in required if v in counted),
@@ -198,7 +196,34 @@ class PowerSetWeights(MemberWeights):
             cached = self._measures[key] = self._measure(required, forbidden)
         return cached
 
+    def _sizes(self, required: Member, forbidden: Member):
+        """
+        Without noise: (base, others, [(size, log count, log weight)]), else None.
+
+        Every member then holds R and all demonstrated values, so only its size varies: a
+        short row summed in plain Python (cheaper than NumPy for the few sizes of a small set).
+        """
+        if self.evidence.noise != 0:
+            return None
+        counts = self.evidence.counts
+        if required & forbidden or any(v in forbidden for v in counts):
+            return required, 0, []
+        base = required | frozenset(counts)
+        others = self.universe - len(base) - len(forbidden)
+        if others > _SMALL_ROW:
+            return None
+        n, log_prior, log_a = self.evidence.n, self._log_prior, self._log_a
+        row = []
+        for j in range(others + 1):
+            size = len(base) + j
+            if size:
+                row.append((size, log_comb(others, j), float(log_prior[size] + n * log_a[size])))
+        return base, others, row
+
     def _measure(self, required: Member, forbidden: Member) -> WeightSum:
+        small = self._sizes(required, forbidden)
+        if small is not None:
+            return pool([(lc + lw, lw) for _, lc, lw in small[2]])
         grid = self._grid(required, forbidden)
         if grid is None:
             return WeightSum(NEG_INF, 0.0)
@@ -214,6 +239,15 @@ class PowerSetWeights(MemberWeights):
                          float((scaled * log_weight[live]).sum() / total))
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        small = self._sizes(required, forbidden)
+        if small is not None:
+            base, others, row = small
+            excluded = base | forbidden
+            anonymous = [v for v in self._values() if v not in excluded] if others else []
+            for size, _, log_w in sorted(row, key=lambda r: (-r[2], r[0])):
+                for extra in combinations(anonymous, size - len(base)):
+                    yield log_w, base | frozenset(extra)
+            return
         grid = self._grid(required, forbidden)
         if grid is None:
             return
@@ -239,6 +273,27 @@ class PowerSetWeights(MemberWeights):
                 for picked in _subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
                     for extra in combinations(anonymous or (), j):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
+
+
+@lru_cache(maxsize=64)
+def _size_arrays(universe: int, relevant: Optional[float], noise: float):
+    """Log prior of one member of each size, and log((1 - eps)/s + eps/|V|), by size."""
+    sizes = np.arange(universe + 1)
+    log_fact = _log_factorials(universe)
+    size_prior = np.empty(universe + 1)
+    size_prior[0] = -math.inf
+    if relevant is None or universe == 1:
+        size_prior[1:] = -math.log(universe)
+    else:
+        size_prior[1:universe] = math.log(relevant) - math.log(universe - 1)
+        size_prior[universe] = math.log(1 - relevant)
+    log_prior = size_prior - (log_fact[universe] - log_fact - log_fact[::-1])
+    with np.errstate(divide='ignore'):
+        log_a = np.log((1 - noise) / np.maximum(sizes, 1) + noise / universe)
+    log_a[0] = 0.0    # size 0 is no member: its prior is -inf
+    log_prior.flags.writeable = False
+    log_a.flags.writeable = False
+    return log_prior, log_a
 
 
 def _descending(weights: np.ndarray, sizes: np.ndarray, inside: np.ndarray) -> Iterator[int]:

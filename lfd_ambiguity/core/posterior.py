@@ -70,21 +70,10 @@ class _Parameter:
     values: Sequence[Hashable]
 
 
-def _power_set_size_prior(universe: int, relevant: float):
-    def log_size_prior(size: int) -> float:
-        if universe == 1:
-            return 0.0
-        if size == universe:
-            return math.log(1 - relevant)
-        return math.log(relevant) - math.log(universe - 1)
-    return log_size_prior
-
-
 def _weights(family: CartSetFamily, relevant: float, evidence: Evidence) -> MemberWeights:
     values = family.value_set.values
     if isinstance(family, PowerSetFamily):
-        return PowerSetWeights(len(values), lambda: values,
-                               _power_set_size_prior(len(values), relevant), evidence)
+        return PowerSetWeights(len(values), lambda: values, relevant, evidence)
     if isinstance(family, (ValueOrWildcardFamily, SingletonFamily)):
         return SingleOrWildcardWeights(values, isinstance(family, ValueOrWildcardFamily),
                                        relevant, evidence)
@@ -125,8 +114,7 @@ class Posterior:
                     f'{primitive.name}: the unrestricted space over {size} instances is too '
                     f'large for the posterior (limit {POSTERIOR_MAX_UNIVERSE})')
             instances = _LazyInstances(primitive)
-            weights = PowerSetWeights(size, instances.get, lambda s: -math.log(size),
-                                      Evidence(size, demos, noise))
+            weights = PowerSetWeights(size, instances.get, None, Evidence(size, demos, noise))
             hard = set(observations.confirmed) | (set(demos) if noise == 0 else set())
             self.parameters.append(_Parameter(weights, frozenset(hard), None, ()))
         for p in self.parameters:
