@@ -31,11 +31,12 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from . import message_handlers
+from .acting_interfaces import ActingInterfaces
 from .conversion import ambiguity_msg
 from .core import (ConfigError, Journal, JournalError, primitives_config, SpaceReport,
                    TeachingSession)
 from .diagnostics import diagnostic_array
-from .parameters import declare_node_settings, declare_primitives
+from .parameters import declare_choose_strategy, declare_node_settings, declare_primitives
 
 #: Demonstrations must not be dropped: a bare relay with KEEP_LAST(1000) lost most of a
 #: 5 000-message burst here, KEEP_ALL none.
@@ -62,7 +63,8 @@ class AmbiguityNode(Node):
         journal = Journal(settings['journal_path']) if settings['journal_path'] else None
         try:
             # Replays the journal: the state every subscriber saw before a crash.
-            self.session = TeachingSession(configs, journal)
+            self.session = TeachingSession(
+                configs, journal, choose_strategy=declare_choose_strategy(self))
         except BaseException:
             if journal is not None:
                 journal.close()
@@ -84,6 +86,7 @@ class AmbiguityNode(Node):
         else:
             self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
                                    'events')
+        self.acting = ActingInterfaces(self, self.session, self._handled)
         for name in self.session.primitives:
             self._publish(self.session.report(name))
         self.get_logger().info('learning ' + ', '.join(

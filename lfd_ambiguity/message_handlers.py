@@ -21,12 +21,14 @@ functions can be driven (and fuzzed) directly with generated messages.
 
 from dataclasses import dataclass
 from typing import Optional
+import uuid
 
-from lfd_ambiguity_msgs.msg import Demonstration
-from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
+from builtin_interfaces.msg import Time
+from lfd_ambiguity_msgs.msg import Demonstration, Feedback
+from lfd_ambiguity_msgs.srv import ChooseParameters, GiveFeedback, Reset
 
-from .conversion import fill_choice, pairs
-from .core import DEMONSTRATION, Event, LfdError, SpaceReport, TeachingSession
+from .conversion import ambiguity_msg, fill_choice, pairs
+from .core import DEMONSTRATION, Event, FEEDBACK, LfdError, SpaceReport, TeachingSession
 
 
 @dataclass(frozen=True)
@@ -59,16 +61,59 @@ def on_demonstration(session: TeachingSession, msg: Demonstration) -> Outcome:
                             f'#{applied.sequence}', applied.report)
 
 
+def on_feedback(session: TeachingSession, msg: Feedback) -> Outcome:
+    """Apply one verdict of the feedback topic: journaled and applied, a duplicate, or refused."""
+    verdict = 'right' if msg.correct else 'wrong'
+    try:
+        applied = session.apply(Event(FEEDBACK, msg.primitive, msg.id,
+                                      {'parameters': pairs(msg.parameters),
+                                       'correct': bool(msg.correct)}))
+    except LfdError as error:
+        return Outcome('warning', f'refused feedback {shown(msg.id)}: {error}')
+    if applied.duplicate:
+        return Outcome('info', f'duplicate feedback {shown(msg.id)} ignored: already applied')
+    return Outcome('debug', f'feedback {shown(msg.id)} ({verdict}) journaled as event '
+                            f'#{applied.sequence}', applied.report)
+
+
+def on_give_feedback(session: TeachingSession, request: GiveFeedback.Request,
+                     response: GiveFeedback.Response, stamp: Time) -> Outcome:
+    """Apply a verdict given through the service; the response carries the resulting state."""
+    verdict = 'right' if request.correct else 'wrong'
+    try:
+        applied = session.apply(Event(FEEDBACK, request.primitive,
+                                      request.id or f'anonymous:{uuid.uuid4().hex}',
+                                      {'parameters': pairs(request.parameters),
+                                       'correct': bool(request.correct)}))
+    except LfdError as error:
+        response.success = False
+        response.message = str(error)
+        if request.primitive in session.primitives:
+            response.state = ambiguity_msg(session.report(request.primitive), stamp)
+        return Outcome('warning', f'refused give_feedback request: {error}')
+    response.success = True
+    response.state = ambiguity_msg(applied.report, stamp)
+    if applied.duplicate:
+        response.message = f'feedback {shown(request.id)} was already applied; nothing changed'
+        return Outcome('info', response.message)
+    response.message = (f'{applied.report.primitive}: attempt marked {verdict}; ambiguity now '
+                        f'{applied.report.ambiguity}')
+    return Outcome('info', f'{response.message} (journaled as event #{applied.sequence})',
+                   applied.report)
+
+
 def on_choose(session: TeachingSession, request: ChooseParameters.Request,
               response: ChooseParameters.Response) -> Outcome:
     """Fill a choose_parameters response; a bad request gets success false and the reason."""
     try:
         choice = session.choose(request.primitive,
-                                [pairs(c.parameters) for c in request.candidates])
+                                [pairs(c.parameters) for c in request.candidates],
+                                request.strategy)
     except LfdError as error:
         response.success = False
         response.message = str(error)
         response.chosen_candidate = -1
+        response.strategy = request.strategy
         return Outcome('warning', f'refused choose_parameters request: {error}')
     fill_choice(response, choice)
     return Outcome('debug', f'choose_parameters {shown(request.primitive)}: {choice.message}')

@@ -14,6 +14,14 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ParameterChoice.msg"
   "srv/ChooseParameters.srv"
   "srv/Reset.srv"
+  "msg/Feedback.msg"
+  "msg/CandidateScore.msg"
+  "msg/ParameterSet.msg"
+  "msg/HypothesisExplanation.msg"
+  "msg/SuggestedDemonstration.msg"
+  "srv/GiveFeedback.srv"
+  "srv/ExplainHypotheses.srv"
+  "srv/SuggestDemonstration.srv"
   DEPENDENCIES builtin_interfaces
 )
 

@@ -28,6 +28,8 @@ from .learner import SpaceReport
 
 #: A positive example: payload ``{'parameters': {name: value, ...}}`` in parameter order.
 DEMONSTRATION = 'demonstration'
+#: The teacher's verdict on an attempt: ``{'parameters': {...}, 'correct': bool}``.
+FEEDBACK = 'feedback'
 #: Forget one primitive's learning: empty payload.
 RESET = 'reset'
 

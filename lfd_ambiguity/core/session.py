@@ -27,24 +27,35 @@ from collections import Counter
 from typing import Any, Callable, Mapping, Optional, Sequence
 import uuid
 
-from .choosers import Choice, choose
+from .choosers import Choice
 from .config import PrimitiveConfig
-from .errors import DemonstrationError, JournalError, LfdError
-from .events import Applied, DEMONSTRATION, Event, RESET
+from .errors import ConfigError, DemonstrationError, JournalError, LfdError
+from .events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
+from .explanations import explain, Explanations
 from .fingerprint import describe
 from .journal import Journal, JournalHealth
 from .learner import IntentionLearner, SpaceReport
 from .limits import check_count, check_known, check_pairs, check_text, MAX_CANDIDATES
+from .strategies import check_strategy, choose_with, DEFAULT_STRATEGY
+from .suggestions import DEFAULT_CRITERION, suggest, Suggestions
+from .value_sets import Instance
 
 Pairs = Sequence[tuple[str, str]]
+#: Most hypotheses one explanation lists.
+MAX_TOP_N = 1000
 
 
 class TeachingSession:
     """All primitives a node learns; refusals raise LfdError and change nothing."""
 
     def __init__(self, configs: Mapping[str, PrimitiveConfig],
-                 journal: Optional[Journal] = None) -> None:
+                 journal: Optional[Journal] = None,
+                 choose_strategy: str = DEFAULT_STRATEGY) -> None:
         self.configs = dict(configs)
+        try:
+            self.choose_strategy = check_strategy(choose_strategy)
+        except LfdError as error:
+            raise ConfigError(f'choose_strategy: {error}', error.reason) from None
         self.learners: dict[str, IntentionLearner] = {
             name: config.learner() for name, config in configs.items()}
         self.journal = journal
@@ -58,6 +69,7 @@ class TeachingSession:
         #: Per event kind: validate (return the normalised event), then apply.
         self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], None]]] = {
             DEMONSTRATION: (self._check_demonstration, self._apply_demonstration),
+            FEEDBACK: (self._check_feedback, self._apply_feedback),
             RESET: (self._check_reset, self._apply_reset),
         }
         if journal is not None:
@@ -152,12 +164,28 @@ class TeachingSession:
         self._event_id(event, 'demonstration')
         pairs = _payload_pairs(event.payload, 'parameters')
         check_pairs(pairs, event.primitive)
-        instance = learner.primitive.instance(pairs)
+        instance = learner.check_demonstration(pairs)
         return Event(DEMONSTRATION, event.primitive, event.event_id,
                      {'parameters': learner.primitive.named(instance)})
 
     def _apply_demonstration(self, event: Event) -> None:
         self.learners[event.primitive].demonstrate(event.payload['parameters'])
+
+    def _check_feedback(self, event: Event) -> Event:
+        learner = self.learner(event.primitive)
+        self._event_id(event, 'feedback')
+        pairs = _payload_pairs(event.payload, 'parameters')
+        correct = event.payload.get('correct')
+        if not isinstance(correct, bool):
+            raise DemonstrationError('feedback payload needs a boolean "correct"', 'bad_payload')
+        check_pairs(pairs, event.primitive)
+        instance = learner.check_feedback(pairs, correct)
+        return Event(FEEDBACK, event.primitive, event.event_id,
+                     {'parameters': learner.primitive.named(instance), 'correct': correct})
+
+    def _apply_feedback(self, event: Event) -> None:
+        self.learners[event.primitive].feedback(event.payload['parameters'],
+                                                event.payload['correct'])
 
     def _check_reset(self, event: Event) -> Event:
         self.learner(event.primitive)
@@ -181,24 +209,65 @@ class TeachingSession:
         """Forget every demonstration of one primitive (journaled like a demonstration)."""
         return self.apply(Event(RESET, primitive, _anonymous(event_id)))
 
-    def choose(self, primitive: str, candidates: Sequence[Pairs] = ()) -> Choice:
+    def feedback(self, primitive: str, pairs: Pairs, correct: bool,
+                 event_id: Optional[str] = None) -> SpaceReport:
+        """Apply the teacher's verdict on an attempt (right or wrong); return the new state."""
+        return self.apply(Event(FEEDBACK, primitive, _anonymous(event_id),
+                                {'parameters': [list(p) for p in _items(pairs)],
+                                 'correct': correct})).report
+
+    def _instances(self, learner: IntentionLearner, candidates: Sequence[Pairs]
+                   ) -> list[Instance]:
+        """Validate candidate instances, each refusal naming the candidate's index."""
+        check_count(candidates, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
+        instances = []
+        for index, candidate in enumerate(candidates):
+            try:
+                items = _items(candidate)
+                check_pairs(items, learner.primitive.name)
+                instances.append(learner.primitive.instance(items))
+            except LfdError as error:
+                raise type(error)(f'candidate {index}: {error}', error.reason) from None
+        return instances
+
+    def choose(self, primitive: str, candidates: Sequence[Pairs] = (),
+               strategy: str = '') -> Choice:
         """Answer choose-parameters; candidates are validated, each named by its index."""
         self.tally['choose.received'] += 1
         try:
             learner = self.learner(primitive)
-            check_count(candidates, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
-            instances = []
-            for index, candidate in enumerate(candidates):
-                try:
-                    items = _items(candidate)
-                    check_pairs(items, primitive)
-                    instances.append(learner.primitive.instance(items))
-                except LfdError as error:
-                    raise type(error)(f'candidate {index}: {error}', error.reason) from None
+            instances = self._instances(learner, candidates)
+            chosen = check_strategy(strategy or self.choose_strategy)
+            return choose_with(chosen, learner.hypotheses, learner.positives,
+                               learner.posterior, instances)
         except LfdError as error:
             self.tally['choose.refused'] += 1
             raise self.refuse(error)
-        return choose(learner.space, instances)
+
+    def explain(self, primitive: str, top_n: int, containing: Pairs = ()) -> Explanations:
+        """Return the ``top_n`` most probable hypotheses of a primitive with phrases."""
+        try:
+            learner = self.learner(primitive)
+            if not 1 <= top_n <= MAX_TOP_N:
+                raise LfdError(f'top_n must be between 1 and {MAX_TOP_N}, got {top_n}',
+                               'bad_top_n')
+            items = _items(containing)
+            check_pairs(items, primitive)
+            instance = learner.primitive.instance(items) if items else None
+            return explain(learner.posterior(), top_n, instance)
+        except LfdError as error:
+            raise self.refuse(error)
+
+    def suggest(self, primitive: str, candidates: Sequence[Pairs] = (),
+                criterion: str = '') -> Suggestions:
+        """Rank what the teacher could show next by its expected effect (exact)."""
+        try:
+            learner = self.learner(primitive)
+            instances = self._instances(learner, candidates)
+            return suggest(learner, instances, criterion or DEFAULT_CRITERION)
+        except LfdError as error:
+            self.tally['choose.refused'] += 1
+            raise self.refuse(error)
 
     def report(self, primitive: str) -> SpaceReport:
         """Return the current state of one primitive."""
