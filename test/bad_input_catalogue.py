@@ -74,6 +74,30 @@ CHOOSE_REQUESTS = [
      'oversized_string', "candidate 0: grip: value of parameter 'type' is 300 characters"),
 ]
 
+#: choose_parameters strategies: (name, strategy, reason, message fragment).
+STRATEGY_REQUESTS = [
+    ('choose: unknown strategy', 'greedy', 'unknown_strategy',
+     "unknown strategy 'greedy' (expected one of support, most_specific, bayesian)"),
+    ('choose: oversized strategy', 's' * 300, 'oversized_string',
+     'strategy is 300 characters long (limit 256)'),
+]
+
+#: Feedback verdicts: (name, id, primitive, parameter pairs, correct, reason, fragment).
+FEEDBACK = [
+    ('feedback: value outside the value set', 'f1', 'grip',
+     [('type', 'ball'), ('colour', 'purple')], False, 'unknown_value',
+     "value 'purple' is not in the value set of 'colour'"),
+    ('feedback: missing parameter', 'f2', 'grip', [('colour', 'red')], False,
+     'missing_parameter', 'missing parameter(s) type'),
+    ('feedback: unknown primitive', 'f3', 'place', [('type', 'ball'), ('colour', 'red')], True,
+     'unknown_primitive', "unknown primitive 'place'"),
+    ('feedback: wrong on a demonstrated instance', 'f4', 'grip',
+     [('type', 'ball'), ('colour', 'green')], False, 'contradicts_demonstration',
+     'was demonstrated or confirmed; it cannot also be wrong'),
+    ('feedback: empty id', '', 'grip', [('type', 'cube'), ('colour', 'red')], False,
+     'empty_id', 'feedback has an empty id'),
+]
+
 #: reset requests: (name, primitive, id, reason, message fragment).
 RESET_REQUESTS = [
     ('reset: unknown primitive', 'place', '', 'unknown_primitive', "unknown primitive 'place'"),

@@ -24,12 +24,13 @@ import copy
 from pathlib import Path
 import time
 
-from bad_input_catalogue import (CHOOSE_REQUESTS, CONFIGURATIONS, DEMONSTRATIONS, GRIP,
-                                 RESET_REQUESTS, SEED)
-from lfd_ambiguity.core import (ConfigError, Journal, LfdError, load_params_file,
-                                primitives_config, TeachingSession)
+from bad_input_catalogue import (CHOOSE_REQUESTS, CONFIGURATIONS, DEMONSTRATIONS, FEEDBACK,
+                                 GRIP, RESET_REQUESTS, SEED, STRATEGY_REQUESTS)
+from lfd_ambiguity.acting_interfaces import FEEDBACK_QOS
+from lfd_ambiguity.core import (ConfigError, Event, FEEDBACK as FEEDBACK_KIND, Journal,
+                                LfdError, load_params_file, primitives_config, TeachingSession)
 from lfd_ambiguity.core.limits import check_known, check_text
-from lfd_ambiguity_msgs.msg import Demonstration, Instance, ParameterValue
+from lfd_ambiguity_msgs.msg import Demonstration, Feedback, Instance, ParameterValue
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import pytest
 import rclpy
@@ -44,7 +45,8 @@ def seeded() -> TeachingSession:
 
 
 def test_the_catalogue_has_at_least_twelve_kinds_of_bad_input():
-    kinds = len(DEMONSTRATIONS) + len(CHOOSE_REQUESTS) + len(RESET_REQUESTS)
+    kinds = (len(DEMONSTRATIONS) + len(CHOOSE_REQUESTS) + len(RESET_REQUESTS)
+             + len(STRATEGY_REQUESTS) + len(FEEDBACK))
     assert kinds >= 12 and len(CONFIGURATIONS) >= 12
 
 
@@ -72,6 +74,28 @@ def test_core_refuses_bad_choose_request(name, primitive, candidates, reason, fr
         session.choose(primitive, candidates)
     assert refused.value.reason == reason and fragment in str(refused.value)
     assert session.report('grip') == before
+
+
+@pytest.mark.parametrize('name, strategy, reason, fragment', STRATEGY_REQUESTS,
+                         ids=[s[0] for s in STRATEGY_REQUESTS])
+def test_core_refuses_bad_strategy(name, strategy, reason, fragment):
+    session = seeded()
+    with pytest.raises(LfdError) as refused:
+        session.choose('grip', [], strategy)
+    assert refused.value.reason == reason and fragment in str(refused.value)
+    assert len(str(refused.value)) < 600
+
+
+@pytest.mark.parametrize('name, ident, primitive, pairs, correct, reason, fragment', FEEDBACK,
+                         ids=[f[0] for f in FEEDBACK])
+def test_core_refuses_bad_feedback(name, ident, primitive, pairs, correct, reason, fragment):
+    session = seeded()
+    before = session.report('grip')
+    with pytest.raises(LfdError) as refused:
+        session.apply(Event(FEEDBACK_KIND, primitive, ident,
+                            {'parameters': pairs, 'correct': correct}))
+    assert refused.value.reason == reason and fragment in str(refused.value)
+    assert session.report('grip') == before and session.tally['feedback.refused'] == 1
 
 
 @pytest.mark.parametrize('name, primitive, ident, reason, fragment', RESET_REQUESTS,
@@ -164,6 +188,8 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
                        ['-p', 'diagnostics_period:=0.5'])
     try:
         peer.wait_ready()
+        verdicts = peer.create_publisher(Feedback, 'feedback', FEEDBACK_QOS)
+        assert peer.spin_until(lambda: verdicts.get_subscription_count() > 0)
         ident, primitive, pairs = SEED
         peer.publisher.publish(Demonstration(id=ident, primitive=primitive,
                                              parameters=_pairs_msg(pairs)))
@@ -171,6 +197,9 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
         for _, ident, primitive, pairs, _, _ in DEMONSTRATIONS:
             peer.publisher.publish(Demonstration(id=ident, primitive=primitive,
                                                  parameters=_pairs_msg(pairs)))
+        for _, ident, primitive, pairs, correct, _, _ in FEEDBACK:
+            verdicts.publish(Feedback(id=ident, primitive=primitive, correct=correct,
+                                      parameters=_pairs_msg(pairs)))
         peer.demonstrate(ident='after', type='cube', colour='red')
         state = peer.wait_demonstrations(2)
         oracle = seeded()
@@ -188,6 +217,11 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
             answer, entry = future.result(), [c for c in CHOOSE_REQUESTS if c[1] == name
                                               and c[2] == candidates][0]
             assert not answer.success and entry[4] in answer.message, answer.message
+        for _, strategy, _, fragment in STRATEGY_REQUESTS:
+            future = peer.client.call_async(ChooseParameters.Request(primitive='grip',
+                                                                     strategy=strategy))
+            assert peer.spin_until(future.done), 'choose_parameters did not answer'
+            assert not future.result().success and fragment in future.result().message
         for _, primitive, ident, _, fragment in RESET_REQUESTS:
             answer = peer.reset(primitive, ident)
             assert not answer.success and fragment in answer.message, answer.message
@@ -197,19 +231,26 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
         for name, _, _, _, _, fragment in DEMONSTRATIONS:
             assert fragment in log, f'{name}: {fragment!r} not in the log'
         assert log.count('refused demonstration') == len(DEMONSTRATIONS)
-        assert log.count('refused choose_parameters request') == len(CHOOSE_REQUESTS)
+        for name, *_, fragment in FEEDBACK:
+            assert fragment in log, f'{name}: {fragment!r} not in the log'
+        assert log.count('refused feedback') == len(FEEDBACK)
+        assert log.count('refused choose_parameters request') == \
+            len(CHOOSE_REQUESTS) + len(STRATEGY_REQUESTS)
         assert log.count('refused reset request') == len(RESET_REQUESTS)
         assert 'i' * 200 not in log and 'p' * 300 not in log   # oversized input is cut
 
         expected_reasons = Counter(d[4] for d in DEMONSTRATIONS + [
             (None, None, None, None, c[3]) for c in CHOOSE_REQUESTS] + [
-            (None, None, None, None, r[3]) for r in RESET_REQUESTS])
+            (None, None, None, None, r[3]) for r in RESET_REQUESTS] + [
+            (None, None, None, None, s[2]) for s in STRATEGY_REQUESTS] + [
+            (None, None, None, None, f[5]) for f in FEEDBACK])
         peer.wait_diagnostics(lambda d: int(d.get('ambiguity_node: learning', {}).get(
             'reset.refused', 0)) == len(RESET_REQUESTS))
         assert peer.counter('demonstration.received') == len(DEMONSTRATIONS) + 2
         assert peer.counter('demonstration.accepted') == 2
         assert peer.counter('demonstration.refused') == len(DEMONSTRATIONS)
-        assert peer.counter('choose.refused') == len(CHOOSE_REQUESTS)
+        assert peer.counter('choose.refused') == len(CHOOSE_REQUESTS) + len(STRATEGY_REQUESTS)
+        assert peer.counter('feedback.refused') == len(FEEDBACK)
         for reason, count in expected_reasons.items():
             assert peer.counter(f'refused.{reason}') == count, reason
         assert peer.choose().success            # alive, and still answering

@@ -237,7 +237,7 @@ class TeachingSession:
         try:
             learner = self.learner(primitive)
             instances = self._instances(learner, candidates)
-            chosen = check_strategy(strategy or self.choose_strategy)
+            chosen = check_strategy(check_text(strategy, 'strategy') or self.choose_strategy)
             return choose_with(chosen, learner.hypotheses, learner.positives,
                                learner.posterior, instances)
         except LfdError as error:
