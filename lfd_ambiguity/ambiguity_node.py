@@ -29,9 +29,10 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .conversion import ambiguity_msg, fill_choice, pairs
+from .conversion import ambiguity_msg, fill_choice, pairs, request_candidates
 from .core import ConfigError, LfdError, primitives_config, SpaceReport, TeachingSession
-from .parameters import declare_primitives
+from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
+from .spinning import spin
 
 #: Demonstrations must not be dropped: a bare relay with KEEP_LAST(1000) lost most of a
 #: 5 000-message burst here, KEEP_ALL none.
@@ -49,22 +50,54 @@ class AmbiguityNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('ambiguity_node', **kwargs)
-        self.session = TeachingSession(primitives_config(declare_primitives(self)))
+        self.parameters = ParameterGuard(self)
+        settings = self.parameters.declare_all(NODE_PARAMETERS)
+        self.executor_kind: str = settings['executor']
+        self._log_accepted = settings['demonstration_log'] == 'all'
+        self._max_decimal_digits: int = settings['max_decimal_digits']
+        self.session = TeachingSession(primitives_config(
+            declare_primitives(self, self.parameters)))
+        #: Per primitive: the last report's unchanging parts and the message built from them.
+        self._messages: dict[str, tuple[object, object, AmbiguityMsg]] = {}
         self._ambiguity_publishers = {
             name: self.create_publisher(AmbiguityMsg, f'ambiguity/{name}', AMBIGUITY_QOS)
             for name in self.session.primitives}
         self.create_subscription(Demonstration, 'demonstrations', self._on_demonstration,
                                  DEMONSTRATION_QOS)
         self.create_service(ChooseParameters, 'choose_parameters', self._on_choose)
-        for name in self.session.primitives:
-            self._publish(self.session.report(name))
+        self._publish_all()
+        self.parameters.on_change('demonstration_log', self._set_demonstration_log)
+        self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
         self.get_logger().info('learning ' + ', '.join(
             f'{r.primitive} ({r.space_kind}, ambiguity {r.ambiguity})'
             for r in map(self.session.report, self.session.primitives)))
 
     def _publish(self, report: SpaceReport) -> None:
-        self._ambiguity_publishers[report.primitive].publish(
-            ambiguity_msg(report, self.get_clock().now().to_msg()))
+        # A demonstration that changes no cart set leaves the report's ambiguity and cart
+        # sets the same objects: then only the count and the stamp of the message change.
+        cached = self._messages.get(report.primitive)
+        if cached is not None and cached[0] is report.ambiguity \
+                and cached[1] is report.cart_sets:
+            msg = cached[2]
+            msg.demonstrations = report.demonstrations
+            msg.stamp = self.get_clock().now().to_msg()
+        else:
+            msg = ambiguity_msg(report, self.get_clock().now().to_msg(),
+                                self._max_decimal_digits)
+            self._messages[report.primitive] = (report.ambiguity, report.cart_sets, msg)
+        self._ambiguity_publishers[report.primitive].publish(msg)
+
+    def _publish_all(self) -> None:
+        for name in self.session.primitives:
+            self._publish(self.session.report(name))
+
+    def _set_demonstration_log(self, value: str) -> None:
+        self._log_accepted = value == 'all'
+
+    def _set_max_decimal_digits(self, value: int) -> None:
+        self._max_decimal_digits = value
+        self._messages.clear()
+        self._publish_all()
 
     def _on_demonstration(self, msg: Demonstration) -> None:
         try:
@@ -73,12 +106,14 @@ class AmbiguityNode(Node):
             self.get_logger().warning(f'refused demonstration {msg.id!r}: {error}')
             return
         self._publish(report)
+        if self._log_accepted:
+            self.get_logger().info(f'accepted demonstration {msg.id!r}: {report.primitive} '
+                                   f'ambiguity {report.ambiguity}')
 
     def _on_choose(self, request: ChooseParameters.Request,
                    response: ChooseParameters.Response) -> ChooseParameters.Response:
         try:
-            choice = self.session.choose(
-                request.primitive, [pairs(c.parameters) for c in request.candidates])
+            choice = self.session.choose(request.primitive, request_candidates(request))
         except LfdError as error:
             self.get_logger().warning(f'refused choose_parameters request: {error}')
             response.success = False
@@ -99,7 +134,7 @@ def main(args: Optional[list[str]] = None) -> int:
         rclpy.try_shutdown()
         return 2
     try:
-        rclpy.spin(node)
+        spin(node, node.executor_kind)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -22,7 +22,8 @@ from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Ins
                                     ParameterValue)
 from lfd_ambiguity_msgs.srv import ChooseParameters
 
-from .core import Choice, SpaceReport
+from .core import Choice, DemonstrationError, SpaceReport
+from .core.ambiguity import MAX_DECIMAL_DIGITS
 
 
 def pairs(values: Sequence[ParameterValue]) -> list[tuple[str, str]]:
@@ -30,14 +31,46 @@ def pairs(values: Sequence[ParameterValue]) -> list[tuple[str, str]]:
     return [(p.name, p.value) for p in values]
 
 
+def request_candidates(request: ChooseParameters.Request) -> list[list[tuple[str, str]]]:
+    """
+    Return a choose_parameters request's candidates as (name, value) pairs, in either form.
+
+    In the compact form equal rows share one pairs list, so the core validates each distinct
+    perceived instance once. Raise DemonstrationError for a malformed compact form.
+    """
+    names, values = request.candidate_parameters, request.candidate_values
+    if not names and not values:
+        return [pairs(c.parameters) for c in request.candidates]
+    if request.candidates:
+        raise DemonstrationError('give candidates either as Instance[] or in the compact form '
+                                 '(candidate_parameters, candidate_values), not both',
+                                 'mixed_candidates')
+    width = len(names)
+    if width == 0 or len(values) % width:
+        raise DemonstrationError(
+            f'compact candidates: {len(values)} values do not fill rows of the '
+            f'{width} names in candidate_parameters', 'ragged_candidates')
+    names = list(names)
+    rows: dict[tuple[str, ...], list[tuple[str, str]]] = {}
+    out = []
+    flat = iter(values)
+    for row in zip(*([flat] * width)):   # consecutive groups of ``width`` values
+        named = rows.get(row)
+        if named is None:
+            named = rows[row] = list(zip(names, row))
+        out.append(named)
+    return out
+
+
 def instance_msg(named: dict[str, str]) -> InstanceMsg:
     """Build an Instance message from a parameter-name to value mapping."""
     return InstanceMsg(parameters=[ParameterValue(name=k, value=v) for k, v in named.items()])
 
 
-def ambiguity_msg(report: SpaceReport, stamp: Time) -> AmbiguityMsg:
-    """Build the latched ambiguity message of one primitive."""
-    decimal = report.ambiguity.decimal()
+def ambiguity_msg(report: SpaceReport, stamp: Time,
+                  max_digits: int = MAX_DECIMAL_DIGITS) -> AmbiguityMsg:
+    """Build the latched ambiguity message of one primitive (decimals up to ``max_digits``)."""
+    decimal = report.ambiguity.decimal(max_digits)
     return AmbiguityMsg(
         stamp=stamp,
         primitive=report.primitive,
@@ -47,7 +80,7 @@ def ambiguity_msg(report: SpaceReport, stamp: Time) -> AmbiguityMsg:
         decimal_omitted=decimal is None,
         log2_ambiguity=report.ambiguity.log2,
         cart_sets=[CartSetState(parameter=c.parameter, family=c.family,
-                                size=c.size.decimal() or '', log2_size=c.size.log2,
+                                size=c.size.decimal(max_digits) or '', log2_size=c.size.log2,
                                 demonstrated_values=list(c.demonstrated_values))
                    for c in report.cart_sets],
         collapsed=report.collapsed)

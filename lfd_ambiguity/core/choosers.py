@@ -22,6 +22,7 @@ the global best); the chosen hypothesis is the most specific remaining hypothesi
 """
 
 from dataclasses import dataclass
+from fractions import Fraction
 from typing import Optional, Sequence
 
 from .hypothesis_spaces import HypothesisSpace
@@ -67,10 +68,17 @@ def choose(space: HypothesisSpace,
         instance = space.best_instance()
         return Choice(True, f'most supported instance of {name!r}',
                       _assignment(space, instance), -1, float(space.support(instance)))
-    shares = [space.support(c) for c in candidates]
-    best = max(range(len(candidates)), key=lambda k: (shares[k], -k))
-    if shares[best] == 0:
+    # Perceived objects repeat: count each distinct candidate once; the first of the
+    # candidates with the highest share wins.
+    shares: dict[Instance, Fraction] = {}
+    for candidate in candidates:
+        if candidate not in shares:
+            shares[candidate] = space.support(candidate)
+    top = max(shares.values())
+    if top == 0:
         return Choice(True, f'none of the {len(candidates)} candidates is contained in any '
                             f'remaining hypothesis of {name!r}', (), -1, 0.0)
+    winners = {c for c, share in shares.items() if share == top}
+    best = next(k for k, c in enumerate(candidates) if c in winners)
     return Choice(True, f'candidate {best} of {len(candidates)} has the highest support',
-                  _assignment(space, candidates[best]), best, float(shares[best]))
+                  _assignment(space, candidates[best]), best, float(top))

@@ -20,13 +20,16 @@ space, Algorithm 1 for Cartesian spaces) and returns H_{j+1}, so a learner can k
 """
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Optional
 
 from .ambiguity import Ambiguity
 from .cart_sets import CartSet, Subset
 from .value_sets import Instance, Primitive
+
+#: Most instances whose support one space remembers (bounded: instance spaces can be huge).
+SUPPORT_MEMO_SIZE = 4096
 
 
 class HypothesisSpace(ABC):
@@ -112,21 +115,37 @@ class CartesianSpace(HypothesisSpace):
     primitive: Primitive
     cart_sets: tuple[CartSet, ...]
     kind = 'cartesian'
+    #: Exact results already computed for this (immutable) space: it is reused for as long
+    #: as demonstrations change nothing, and robots ask about the same instances again.
+    _ambiguity: list = field(default_factory=list, init=False, repr=False, compare=False)
+    _supports: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def successor(self, demonstration: Instance) -> 'CartesianSpace':
-        return CartesianSpace(self.primitive, tuple(
-            c.successor(d) for c, d in zip(self.cart_sets, demonstration)))
+        cart_sets = tuple(c.successor(d) for c, d in zip(self.cart_sets, demonstration))
+        if all(new is old for new, old in zip(cart_sets, self.cart_sets)):
+            return self   # nothing new demonstrated: H_{j+1} = H_j, and the same object
+        return CartesianSpace(self.primitive, cart_sets)
 
     def ambiguity(self) -> Ambiguity:
-        return Ambiguity.product(Ambiguity.of(c.size()) for c in self.cart_sets)
+        if not self._ambiguity:
+            self._ambiguity.append(
+                Ambiguity.product(Ambiguity.of(c.size()) for c in self.cart_sets))
+        return self._ambiguity[0]
 
     def support(self, instance: Instance) -> Fraction:
+        share = self._supports.get(instance)
+        if share is not None:
+            return share
         share = Fraction(1)
         for cart_set, value in zip(self.cart_sets, instance):
             total = cart_set.size()
             if total == 0:
-                return Fraction(0)
+                share = Fraction(0)
+                break
             share *= Fraction(cart_set.count_with(value), total)
+        if len(self._supports) >= SUPPORT_MEMO_SIZE:
+            self._supports.clear()
+        self._supports[instance] = share
         return share
 
     def most_specific(self, instance: Instance) -> Optional[tuple[Subset, ...]]:

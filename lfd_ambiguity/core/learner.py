@@ -14,8 +14,8 @@
 
 """One primitive's learning state: its hypothesis space and what has been demonstrated."""
 
-from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Mapping, Optional, Sequence
 
 from .ambiguity import Ambiguity
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace
@@ -56,6 +56,9 @@ class IntentionLearner:
     initial_space: HypothesisSpace
     space: HypothesisSpace = field(init=False)
     demonstrations: int = 0
+    #: The last report and the space it describes: reused while the space stays the same.
+    _report: Optional[tuple[HypothesisSpace, SpaceReport]] = field(
+        default=None, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.space = self.initial_space
@@ -73,7 +76,23 @@ class IntentionLearner:
         self.demonstrations = 0
 
     def report(self) -> SpaceReport:
-        """Summarise the current space: exact ambiguity and per-parameter cart sets."""
+        """
+        Summarise the current space: exact ambiguity and per-parameter cart sets.
+
+        While the space is unchanged (a demonstration of already-demonstrated values) the
+        ambiguity and cart-set parts of the previous report are reused, as the same objects.
+        """
+        if self._report is not None and self._report[0] is self.space:
+            previous = self._report[1]
+            if previous.demonstrations != self.demonstrations:
+                previous = replace(previous, demonstrations=self.demonstrations)
+                self._report = (self.space, previous)
+            return previous
+        report = self._summarise()
+        self._report = (self.space, report)
+        return report
+
+    def _summarise(self) -> SpaceReport:
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
             cart_sets = tuple(

@@ -72,11 +72,24 @@ class TeachingSession:
         try:
             learner = self.learner(primitive)
             instances = []
+            # Perceived objects repeat: validate each distinct candidate once, found by
+            # object first (a caller may pass one object for equal candidates), then by value.
+            by_object: dict[int, tuple[str, ...]] = {}
+            by_value: dict[tuple, tuple[str, ...]] = {}
             for index, candidate in enumerate(candidates):
-                try:
-                    instances.append(learner.primitive.instance(candidate))
-                except LfdError as error:
-                    raise LfdError(f'candidate {index}: {error}', error.reason) from None
+                instance = by_object.get(id(candidate))
+                if instance is None:
+                    key = tuple(candidate if isinstance(candidate, (list, tuple))
+                                else dict(candidate).items())
+                    instance = by_value.get(key)
+                    if instance is None:
+                        try:
+                            instance = by_value[key] = learner.primitive.instance(candidate)
+                        except LfdError as error:
+                            raise LfdError(f'candidate {index}: {error}',
+                                           error.reason) from None
+                    by_object[id(candidate)] = instance
+                instances.append(instance)
         except LfdError as error:
             raise self.refuse(error)
         return choose(learner.space, instances)

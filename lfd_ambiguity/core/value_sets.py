@@ -14,6 +14,7 @@
 
 """Value sets, primitives and instances (paper, Definitions 1 and 2)."""
 
+from collections import abc
 from dataclasses import dataclass, field
 from math import prod
 from typing import Iterable, Mapping, Sequence
@@ -72,8 +73,10 @@ class Primitive:
 
     name: str
     value_sets: tuple[ValueSet, ...]
+    _by_name: dict[str, ValueSet] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, '_by_name', {v.parameter: v for v in self.value_sets})
         if not self.name:
             raise ConfigError('a primitive name is empty', 'empty_name')
         if not self.value_sets:
@@ -101,9 +104,9 @@ class Primitive:
         Refuses unknown, missing or duplicated parameters and values outside a value set,
         naming the offending parameter and value.
         """
-        items = list(pairs.items()) if isinstance(pairs, Mapping) else list(pairs)
+        items = list(pairs.items()) if isinstance(pairs, abc.Mapping) else list(pairs)
         by_name: dict[str, str] = {}
-        known = {v.parameter: v for v in self.value_sets}
+        known = self._by_name
         for name, value in items:
             if not name:
                 raise DemonstrationError(

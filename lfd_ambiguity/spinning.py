@@ -1,0 +1,64 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Spin a node on the executor kind a parameter names; shared by our node and the bench relay.
+
+rclpy 7.1's experimental EventsExecutor never runs a callback when it blocks without a timeout
+(``spin()``, ``spin_once()``, ``spin_until_future_complete(f)``): the process sits at 100 % CPU
+and ignores Ctrl-C. Its queue then waits on a condition variable until
+``steady_clock::time_point::max()``; the wheels' old libstdc++ converts that deadline to
+system_clock, which overflows, so the wait fails at once, over and over, and the events the
+DDS threads enqueue are never run. Measured here: a timeout of 7.4e9 s works, 7.6e9 s
+fails, and 2^63 ns minus the current Unix time is 7.43e9 s. So we only spin it in finite slices.
+"""
+
+from typing import Optional
+
+import rclpy
+from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+
+#: Executor kinds a node can run on (the ``executor`` parameter).
+EXECUTOR_KINDS = ('single_threaded', 'events')
+#: Seconds per EventsExecutor slice; anything finite avoids the defect above.
+EVENTS_SLICE = 1.0
+
+
+def make_executor(kind: str, context: Optional[rclpy.Context] = None) -> Executor:
+    """Return a new executor of ``kind`` (one of EXECUTOR_KINDS)."""
+    if kind == 'single_threaded':
+        return SingleThreadedExecutor(context=context)
+    if kind == 'events':
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
+    raise ValueError(f'unknown executor {kind!r} (expected one of {", ".join(EXECUTOR_KINDS)})')
+
+
+def spin(node: Node, kind: str) -> None:
+    """Run ``node`` on a new executor of ``kind`` until the context shuts down."""
+    executor = make_executor(kind, node.context)
+    executor.add_node(node)
+    try:
+        if kind == 'events':
+            while node.context.ok():
+                executor.spin_once(timeout_sec=EVENTS_SLICE)
+        else:
+            while node.context.ok():
+                executor.spin_once()
+    except ExternalShutdownException:
+        pass
+    finally:
+        executor.remove_node(node)
+        executor.shutdown(timeout_sec=1.0)

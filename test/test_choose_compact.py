@@ -1,0 +1,91 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""choose_parameters with the compact candidate form, over DDS: same answers, clear refusals."""
+
+from pathlib import Path
+
+from lfd_ambiguity_msgs.msg import Instance
+from lfd_ambiguity_msgs.srv import ChooseParameters
+import pytest
+import rclpy
+
+from ros_peer import NodeProcess, Peer, values, write_params
+
+
+@pytest.fixture(scope='module')
+def ros():
+    """Initialise rclpy in the test process, on this run's domain."""
+    rclpy.init()
+    yield
+    rclpy.try_shutdown()
+
+
+@pytest.fixture
+def taught(ros, tmp_path: Path, grip_config: dict):
+    """Start a node, teach it a green ball, and yield a peer talking to it."""
+    node = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
+                       tmp_path / 'node.log')
+    peer = Peer()
+    try:
+        peer.wait_ready()
+        peer.demonstrate(type='ball', colour='green')
+        peer.wait_demonstrations(1)
+        yield peer
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+
+
+def ask(peer: Peer, request: ChooseParameters.Request) -> ChooseParameters.Response:
+    future = peer.client.call_async(request)
+    assert peer.spin_until(future.done, 10.0), 'choose_parameters did not answer'
+    return future.result()
+
+
+def test_compact_rows_get_the_same_answer_as_instances(taught):
+    rows = [('cube', 'red'), ('ball', 'blue'), ('ball', 'green'), ('ball', 'blue')] * 25
+    nested = ask(taught, ChooseParameters.Request(primitive='grip', candidates=[
+        Instance(parameters=values(type=t, colour=c)) for t, c in rows]))
+    # Columns in another order than the primitive's parameters: names say which is which.
+    compact = ask(taught, ChooseParameters.Request(
+        primitive='grip', candidate_parameters=['colour', 'type'],
+        candidate_values=[v for t, c in rows for v in (c, t)]))
+    assert nested.success and compact.success
+    assert compact.chosen_candidate == nested.chosen_candidate == 2
+    assert compact.confidence == nested.confidence == 1.0
+    assert [(p.name, p.value) for p in compact.assignment] == \
+        [(p.name, p.value) for p in nested.assignment] == [('type', 'ball'), ('colour', 'green')]
+
+
+@pytest.mark.parametrize('fields, fragment', [
+    ({'candidate_parameters': ['type', 'colour'], 'candidate_values': ['ball', 'red', 'cube']},
+     '3 values do not fill rows of the 2 names'),
+    ({'candidate_parameters': [], 'candidate_values': ['ball']}, 'do not fill rows of the 0'),
+    ({'candidate_parameters': ['type', 'weight'], 'candidate_values': ['ball', 'x']},
+     "candidate 0: grip: unknown parameter 'weight'"),
+    ({'candidate_parameters': ['type', 'colour'], 'candidate_values': ['ball', 'red'],
+      'candidates': True}, 'not both'),
+])
+def test_malformed_compact_candidates_are_refused(taught, fields, fragment):
+    request = ChooseParameters.Request(primitive='grip')
+    for name, value in fields.items():
+        if name == 'candidates':
+            request.candidates = [Instance(parameters=values(type='ball', colour='red'))]
+        else:
+            setattr(request, name, value)
+    answer = ask(taught, request)
+    assert not answer.success and fragment in answer.message, answer.message
+    assert answer.chosen_candidate == -1
+    assert taught.choose().success   # the node keeps answering

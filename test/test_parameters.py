@@ -1,0 +1,156 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Parameters over DDS: descriptors, refused changes with a reason, accepted ones that act."""
+
+from pathlib import Path
+
+import pytest
+from rcl_interfaces.msg import ParameterType
+from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
+import rclpy
+from rclpy.parameter import Parameter, parameter_value_to_python
+
+from ros_peer import NodeProcess, Peer, write_params
+
+
+@pytest.fixture(scope='module')
+def ros():
+    """Initialise rclpy in the test process, on this run's domain."""
+    rclpy.init()
+    yield
+    rclpy.try_shutdown()
+
+
+@pytest.fixture
+def node(ros, tmp_path: Path, grip_config: dict):
+    """Start a fresh node on the paper's grip example (H')."""
+    process = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
+                          tmp_path / 'node.log')
+    yield process
+    assert process.stop() == 0, process.log()
+
+
+@pytest.fixture
+def peer(ros):
+    """Create a test peer with clients for the node's parameter services."""
+    created = Peer()
+    created.parameter_clients = {
+        kind: created.create_client(kind, f'/ambiguity_node/{name}')
+        for kind, name in ((SetParameters, 'set_parameters'),
+                           (GetParameters, 'get_parameters'),
+                           (DescribeParameters, 'describe_parameters'))}
+    yield created
+    created.destroy_node()
+
+
+def call(peer: Peer, kind, request, timeout: float = 15.0):
+    """Call one of the node's parameter services over DDS and wait for the answer."""
+    client = peer.parameter_clients[kind]
+    assert peer.spin_until(client.service_is_ready, 20.0), f'{kind.__name__} not available'
+    future = client.call_async(request)
+    assert peer.spin_until(future.done, timeout), f'{kind.__name__} did not answer'
+    return future.result()
+
+
+def set_one(peer: Peer, name: str, value):
+    """Ask the node to set one parameter; return its SetParametersResult."""
+    request = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+    (result,) = call(peer, SetParameters, request).results
+    return result
+
+
+def get_value(peer: Peer, name: str):
+    """Read one parameter's current value from the node."""
+    (value,) = call(peer, GetParameters, GetParameters.Request(names=[name])).values
+    return parameter_value_to_python(value)
+
+
+def test_descriptors_say_type_meaning_range_and_read_only(node, peer):
+    peer.wait_ready()
+    names = ['grip.space', 'grip.colour.values', 'executor', 'max_decimal_digits',
+             'demonstration_log']
+    described = {d.name: d for d in call(
+        peer, DescribeParameters, DescribeParameters.Request(names=names)).descriptors}
+    space = described['grip.space']
+    assert space.type == ParameterType.PARAMETER_STRING and space.read_only
+    assert 'Hypothesis space of grip' in space.description
+    assert 'power_set' in space.additional_constraints
+    assert described['grip.colour.values'].type == ParameterType.PARAMETER_STRING_ARRAY
+    assert described['grip.colour.values'].read_only
+    assert described['executor'].read_only
+    assert 'events' in described['executor'].additional_constraints
+    digits = described['max_decimal_digits']
+    assert digits.type == ParameterType.PARAMETER_INTEGER and not digits.read_only
+    assert (digits.integer_range[0].from_value, digits.integer_range[0].to_value) == \
+        (1, 1_000_000)
+    assert not described['demonstration_log'].read_only
+
+
+def test_read_only_change_is_refused_and_learning_kept(node, peer):
+    peer.wait_ready()
+    peer.demonstrate(type='ball', colour='green')
+    assert peer.wait_demonstrations(1).ambiguity == '8'
+    result = set_one(peer, 'grip.space', 'singletons')
+    assert not result.successful
+    assert 'read-only' in result.reason and 'grip.space' in result.reason
+    assert get_value(peer, 'grip.space') == 'power_set'
+    peer.demonstrate(type='ball', colour='red')
+    assert peer.wait_demonstrations(2).ambiguity == '4'   # still learning in H'
+
+
+@pytest.mark.parametrize('name, value, fragment', [
+    ('demonstration_log', 'loud', "demonstration_log: 'loud' is not one of refused, all"),
+    ('max_decimal_digits', 0, 'out of range'),
+    ('max_decimal_digits', 'many', 'Wrong parameter type'),
+])
+def test_invalid_change_is_refused_with_a_reason(node, peer, name, value, fragment):
+    peer.wait_ready()
+    before = get_value(peer, name)
+    result = set_one(peer, name, value)
+    assert not result.successful
+    assert fragment in result.reason, result.reason
+    assert get_value(peer, name) == before
+
+
+def test_valid_changes_are_accepted_and_take_effect(node, peer):
+    assert peer.wait_ready().ambiguity == '21'
+    result = set_one(peer, 'max_decimal_digits', 1)
+    assert result.successful, result.reason
+    # The latched state is republished in the new form: 21 has two digits.
+    assert peer.spin_until(lambda: peer.latest['grip'].decimal_omitted)
+    state = peer.latest['grip']
+    assert state.ambiguity == '' and state.log2_ambiguity == pytest.approx(4.392317422778761)
+    assert [c.size for c in state.cart_sets] == ['3', '7']
+    assert set_one(peer, 'demonstration_log', 'all').successful
+    peer.demonstrate(ident='logged-1', type='ball', colour='green')
+    assert peer.wait_demonstrations(1).ambiguity == '8'   # one digit: sent in decimal
+    assert peer.spin_until(lambda: "accepted demonstration 'logged-1'" in node.log()), \
+        node.log()
+
+
+@pytest.mark.parametrize('name, value, fragment', [
+    ('demonstration_log', 'loud', "demonstration_log: 'loud' is not one of refused, all"),
+    ('executor', 'fancy', "executor: 'fancy' is not one of single_threaded, events"),
+    ('max_decimal_digits', -5, 'max_decimal_digits: '),
+])
+def test_invalid_setting_at_start_exits_2_naming_it(
+        ros, tmp_path, grip_config, name, value, fragment):
+    grip_config[name] = value
+    process = NodeProcess(write_params(tmp_path / 'bad.yaml', grip_config), tmp_path / 'n.log')
+    code = process.process.wait(timeout=30)
+    process.stop()
+    log = process.log()
+    assert code == 2, log
+    assert 'configuration error: ' + fragment in log and 'Traceback' not in log
