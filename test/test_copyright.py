@@ -24,7 +24,7 @@ HEADER = re.compile(
     r'\A(#!.*\n)?# Copyright 20\d\d lfd_ambiguity contributors\n#\n'
     r'# Licensed under the Apache License, Version 2\.0 \(the "License"\);\n')
 SOURCES = sorted(
-    p for folder in ('lfd_ambiguity', 'test', 'tools', 'launch') for p in
+    p for folder in ('lfd_ambiguity', 'test', 'tools', 'launch', 'benchmarks') for p in
     (REPO / folder).rglob('*.py')) + [REPO / 'setup.py']
 
 

@@ -18,7 +18,8 @@ from ament_flake8.main import main_with_errors
 import pytest
 
 REPO = Path(__file__).resolve().parent.parent
-PATHS = [str(REPO / p) for p in ('lfd_ambiguity', 'test', 'tools', 'setup.py')]
+PATHS = [str(REPO / p)
+         for p in ('lfd_ambiguity', 'test', 'tools', 'benchmarks', 'launch', 'setup.py')]
 
 
 @pytest.mark.flake8

@@ -23,5 +23,5 @@ REPO = Path(__file__).resolve().parent.parent
 @pytest.mark.linter
 @pytest.mark.pep257
 def test_pep257():
-    rc = main(argv=[str(REPO / 'lfd_ambiguity'), str(REPO / 'test')])
+    rc = main(argv=[str(REPO / p) for p in ('lfd_ambiguity', 'test', 'benchmarks', 'launch')])
     assert rc == 0, 'Found code style errors / warnings'

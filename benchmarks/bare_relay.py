@@ -1,0 +1,97 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The baseline of the benchmark: a bare rclpy relay with our node's names, types, QoS and executor.
+
+It subscribes to ``demonstrations`` and, for each one, publishes a message exactly as large as
+our node's steady-state Ambiguity on the latched ``ambiguity/<primitive>``, counting in
+``demonstrations``; ``trigger`` is a bare std_srvs Trigger service. It learns nothing: the
+difference to our node is what learning, validation and conversion cost.
+"""
+
+import sys
+from typing import Optional
+
+from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
+from lfd_ambiguity.conversion import ambiguity_msg
+from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.spinning import EXECUTOR_KINDS, spin
+from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
+import rclpy
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+
+def saturated_message(params_file: str) -> AmbiguityMsg:
+    """Return our node's message for the first primitive after every instance was shown."""
+    configs = primitives_config(load_params_file(params_file))
+    name, config = next(iter(configs.items()))
+    session = TeachingSession(configs)
+    for instance in steady_cycle(config.primitive.value_sets):
+        session.demonstrate(name, instance)
+    return ambiguity_msg(session.report(name), rclpy.clock.Clock().now().to_msg())
+
+
+def steady_cycle(value_sets) -> list[list[tuple[str, str]]]:
+    """Demonstrations that show every value of every parameter at least once, in order."""
+    longest = max(len(v.values) for v in value_sets)
+    return [[(v.parameter, v.values[k % len(v.values)]) for v in value_sets]
+            for k in range(longest)]
+
+
+class BareRelay(Node):
+    """Demonstration in, a same-size latched message out; a Trigger service beside it."""
+
+    def __init__(self) -> None:
+        super().__init__('bare_relay')
+        self.executor_kind = self.declare_parameter('executor', 'single_threaded').value
+        self.message = saturated_message(self.declare_parameter('config', '').value)
+        self.message.demonstrations = 0
+        self.publisher = self.create_publisher(
+            AmbiguityMsg, f'ambiguity/{self.message.primitive}', AMBIGUITY_QOS)
+        self.create_subscription(Demonstration, 'demonstrations', self._on_demonstration,
+                                 DEMONSTRATION_QOS)
+        self.create_service(Trigger, 'trigger', self._on_trigger)
+        self.publisher.publish(self.message)
+
+    def _on_demonstration(self, msg: Demonstration) -> None:
+        self.message.demonstrations += 1
+        self.publisher.publish(self.message)
+
+    def _on_trigger(self, request: Trigger.Request,
+                    response: Trigger.Response) -> Trigger.Response:
+        response.success = True
+        return response
+
+
+def main(args: Optional[list[str]] = None) -> int:
+    """Run the relay until interrupted."""
+    rclpy.init(args=args)
+    node = BareRelay()
+    if node.executor_kind not in EXECUTOR_KINDS:
+        print(f'bare_relay: unknown executor {node.executor_kind!r}', file=sys.stderr)
+        return 2
+    try:
+        spin(node, node.executor_kind)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

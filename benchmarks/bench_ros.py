@@ -1,0 +1,338 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+`make bench`: our node against a bare rclpy relay, side by side in one run, as ratios.
+
+Both run in their own processes on one private ROS domain, on the same executor kind, with
+the same names, types and QoS; one client process times both with the same code, alternating
+between them in rounds so that load from elsewhere on the machine hits both alike. The ratios
+(ours / bare) are the result; absolute numbers depend on the machine. Writes JSON and a PNG.
+With --aa both slots run the bare relay: the ratios then show the harness's own noise.
+"""
+
+import argparse
+from importlib import metadata
+import json
+import os
+from pathlib import Path
+import platform
+import subprocess
+import sys
+import time
+from typing import Any, Optional
+import uuid
+
+from lfd_ambiguity.core import load_params_file, primitives_config
+from lfd_ambiguity.launching import (PACKAGE_ROOT, ros_environment, start_ambiguity_node,
+                                     start_module, stop)
+from lfd_ambiguity.spinning import EXECUTOR_KINDS
+import numpy
+import rclpy
+import yaml
+
+from .bare_relay import steady_cycle
+from .bench_figure import write_figure
+from .ros_client import BenchClient, demonstration
+
+TARGETS = ('bare', 'ours')
+#: Timed service calls: (label, target, request case). ``ours`` asks with 100 Instance
+#: messages, ``ours_compact`` with the same candidates in the compact form.
+SERVICE_CASES = (('bare', 'bare', 'trigger'), ('ours', 'ours', 'nested'),
+                 ('ours_compact', 'ours', 'compact'))
+AA_SERVICE_CASES = (('bare', 'bare', 'trigger'), ('ours', 'ours', 'trigger'))
+#: The issue's targets for the ratios ours / bare: (ratio, comparison, bound).
+GOALS = (('throughput', '>=', 1.0), ('latency_p50', '<=', 1.1), ('service_p50', '<=', 1.2),
+         ('service_compact_p50', '<=', 1.2))
+
+
+def machine() -> dict[str, Any]:
+    """Describe where the numbers come from."""
+    model = ''
+    try:
+        for line in Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                model = line.split(':', 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {'nproc': os.cpu_count(), 'cpu_model': model, 'platform': platform.platform(),
+            'python': platform.python_version(),
+            'rclpy': metadata.version('ros-jazzy-rclpy'),
+            'rmw': rclpy.utilities.get_rmw_implementation_identifier(),
+            'loadavg_start': os.getloadavg()}
+
+
+def summary(samples: list[float]) -> dict[str, Any]:
+    """Percentiles in microseconds of the samples given in seconds."""
+    if not samples:
+        return {'n': 0}
+    p50, p90, p99 = numpy.percentile(numpy.array(samples) * 1e6, [50, 90, 99])
+    return {'n': len(samples), 'p50_us': float(p50), 'p90_us': float(p90),
+            'p99_us': float(p99), 'mean_us': float(numpy.mean(samples) * 1e6),
+            'max_us': float(max(samples) * 1e6)}
+
+
+def ratios(results: dict[str, Any]) -> dict[str, float]:
+    """Ours / bare for every compared metric; above 1 means ours is bigger (for time: slower)."""
+    bare, ours = results['bare'], results['ours']
+    out = {}
+    if bare['throughput_median'] > 0:
+        out['throughput'] = ours['throughput_median'] / bare['throughput_median']
+    for label, mine in (('latency', 'latency'), ('service', 'service'),
+                        ('service_compact', 'service_compact')):
+        theirs = bare['latency'] if label == 'latency' else bare['service']
+        if mine in ours and ours[mine]['n'] and theirs['n']:
+            for pct in ('p50', 'p90', 'p99'):
+                out[f'{label}_{pct}'] = ours[mine][f'{pct}_us'] / theirs[f'{pct}_us']
+    return out
+
+
+def goals(measured: dict[str, float]) -> list[dict[str, Any]]:
+    """Compare the ratios with the issue's targets."""
+    return [{'ratio': name, 'target': f'{op} {bound}', 'value': measured[name],
+             'met': measured[name] >= bound if op == '>=' else measured[name] <= bound}
+            for name, op, bound in GOALS if name in measured]
+
+
+class Run:
+    """One benchmark run: processes, client, prebuilt messages, collected samples."""
+
+    def __init__(self, args: argparse.Namespace) -> None:
+        self.args = args
+        self.mapping = load_params_file(str(args.config))
+        self.primitive, config = next(iter(primitives_config(self.mapping).items()))
+        self.cycle = steady_cycle(config.primitive.value_sets)
+        self.cases = AA_SERVICE_CASES if args.aa else SERVICE_CASES
+        self.tag = uuid.uuid4().hex[:8]
+        self.serial = dict.fromkeys(TARGETS, 0)
+        self.latency: dict[str, list[float]] = {name: [] for name in TARGETS}
+        self.service: dict[str, list[float]] = {label: [] for label, _, _ in self.cases}
+        self.bursts: dict[str, list[dict[str, float]]] = {name: [] for name in TARGETS}
+        self.timeouts = dict.fromkeys(TARGETS, 0)
+
+    def messages(self, name: str, count: int) -> list:
+        """Prebuilt, uniquely identified demonstrations cycling through every value."""
+        out = []
+        for _ in range(count):
+            k = self.serial[name]
+            self.serial[name] += 1
+            out.append(demonstration(self.primitive, f'bench-{self.tag}-{name}-{k}',
+                                     self.cycle[k % len(self.cycle)]))
+        return out
+
+    def start(self, env: dict[str, str], logs: Path) -> dict[str, subprocess.Popen]:
+        """Start the bare relay and our node, each in its own process and namespace."""
+        kinds = {'bare': self.args.bare_executor or self.args.executor,
+                 'ours': self.args.executor}
+        node_params = [a for p in self.args.node_param for a in ('-p', p)]
+        files = {name: open(logs / f'{name}.log', 'wb') for name in TARGETS}
+        # The node runs in /ours: a params file keyed by its bare name would not match it.
+        params = logs / 'ours_params.yaml'
+        params.write_text(yaml.safe_dump({'/**': {'ros__parameters': self.mapping}}))
+        processes = {}
+        for name in TARGETS:
+            output = {'stdout': files[name], 'stderr': subprocess.STDOUT, 'cwd': PACKAGE_ROOT}
+            common = ['-p', f'executor:={kinds[name]}']
+            if name == 'bare' or self.args.aa:
+                processes[name] = start_module('benchmarks.bare_relay', [
+                    '-r', f'__ns:=/{name}', '-p', f'config:={self.args.config}', *common],
+                    env, **output)
+            else:
+                processes[name] = start_ambiguity_node(
+                    str(params), env, ['-r', '__ns:=/ours', *common, *node_params], **output)
+        return processes
+
+    def latency_chunk(self, client: BenchClient, name: str, count: int, keep: bool) -> None:
+        """Time ``count`` demonstrations one at a time."""
+        for msg in self.messages(name, count):
+            elapsed = client.one_latency(name, msg, self.args.timeout)
+            if elapsed is None:
+                self.timeouts[name] += 1
+                client.spin_until(lambda: False, 0.5)   # let a late answer pass
+            elif keep:
+                self.latency[name].append(elapsed)
+
+    def service_chunk(self, client: BenchClient, case: tuple[str, str, str], count: int,
+                      keep: bool) -> None:
+        """Time ``count`` service round trips of one case."""
+        label, name, request = case
+        for _ in range(count):
+            elapsed = client.one_call(name, request, self.args.timeout)
+            if elapsed is None:
+                self.timeouts[name] += 1
+            elif keep:
+                self.service[label].append(elapsed)
+
+    def measure(self, client: BenchClient) -> None:
+        """Warm up, then interleave latency and service rounds, then alternate bursts."""
+        args = self.args
+        for name in TARGETS:
+            self.latency_chunk(client, name, args.warmup, keep=False)
+        for case in self.cases:
+            self.service_chunk(client, case, max(1, args.warmup // 5), keep=False)
+        rounds = max(1, args.rounds)
+        for r in range(rounds):
+            share = (args.latency_count * (r + 1)) // rounds - (args.latency_count * r) // rounds
+            calls = (args.service_count * (r + 1)) // rounds - (args.service_count * r) // rounds
+            for name in (TARGETS if r % 2 == 0 else TARGETS[::-1]):
+                self.latency_chunk(client, name, share, keep=True)
+            for case in (self.cases if r % 2 == 0 else self.cases[::-1]):
+                self.service_chunk(client, case, calls, keep=True)
+            print(f'  round {r + 1}/{rounds} done', flush=True)
+        for b in range(args.bursts):
+            for name in (TARGETS if b % 2 == 0 else TARGETS[::-1]):
+                messages = self.messages(name, args.burst)
+                client.spin_until(lambda: False, 0.3)    # settle before the burst
+                delivered, seconds = client.burst(name, messages, args.idle_timeout)
+                self.bursts[name].append({
+                    'sent': len(messages), 'delivered': delivered, 'seconds': seconds,
+                    'per_second': delivered / seconds if seconds > 0 else 0.0})
+                print(f'  burst {b + 1}/{args.bursts} {name}: {delivered}/{len(messages)} in '
+                      f'{seconds:.2f} s', flush=True)
+
+    def results(self) -> dict[str, Any]:
+        """Summaries per target."""
+        out: dict[str, Any] = {}
+        for name in TARGETS:
+            rates = [b['per_second'] for b in self.bursts[name]]
+            out[name] = {
+                'latency': summary(self.latency[name]),
+                'service': summary(self.service[name]),
+                'bursts': self.bursts[name],
+                'throughput_median': float(numpy.median(rates)) if rates else 0.0,
+                'lost': sum(b['sent'] - b['delivered'] for b in self.bursts[name]),
+                'timeouts': self.timeouts[name],
+            }
+        if 'ours_compact' in self.service:
+            out['ours']['service_compact'] = summary(self.service['ours_compact'])
+        return out
+
+
+def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
+    """Run everything, stop every process started, return the report."""
+    out = Path(args.out)
+    (out / 'logs').mkdir(parents=True, exist_ok=True)
+    run = Run(args)
+    env = ros_environment(args.domain_id)
+    report: dict[str, Any] = {
+        'command': ' '.join(['python', '-m', 'benchmarks.bench_ros', *argv]),
+        'machine': machine(), 'domain_id': int(env['ROS_DOMAIN_ID']),
+        'settings': {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
+    }
+    if args.bare_executor and args.bare_executor != args.executor:
+        print(f'bench: the relay runs on {args.bare_executor}, ours on {args.executor}: '
+              'a cross comparison, not like for like', flush=True)
+    print(f'bench: ROS_DOMAIN_ID={env["ROS_DOMAIN_ID"]}, executor {args.executor}'
+          f'{" (A/A: bare relay in both slots)" if args.aa else ""}, '
+          f'{report["machine"]["nproc"]} x {report["machine"]["cpu_model"]}', flush=True)
+    processes = run.start(env, out / 'logs')
+    rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))
+    client: Optional[BenchClient] = None
+    try:
+        client = BenchClient(run.primitive, args.client_executor, args.candidates, run.cycle,
+                             ours_is_relay=args.aa)
+        if not client.ready(args.start_timeout):
+            raise RuntimeError('the targets did not come up; see ' + str(out / 'logs'))
+        run.measure(client)
+    finally:
+        if client is not None:
+            client.close()
+        rclpy.try_shutdown()
+        report['exit_codes'] = {name: stop(p) for name, p in processes.items()}
+    report['machine']['loadavg_end'] = os.getloadavg()
+    report['results'] = run.results()
+    report['ratios'] = ratios(report['results'])
+    like_for_like = not args.aa and args.bare_executor in (None, args.executor)
+    report['goals'] = goals(report['ratios']) if like_for_like else []
+    report['samples_us'] = {
+        'latency': {n: [s * 1e6 for s in run.latency[n]] for n in TARGETS},
+        'service': {label: [s * 1e6 for s in samples] for label, samples in run.service.items()}}
+    return report
+
+
+def _line(stats: dict[str, Any]) -> str:
+    if not stats.get('n'):
+        return '      -'
+    return f'{stats["p50_us"]:7.0f} {stats["p90_us"]:7.0f} {stats["p99_us"]:7.0f}'
+
+
+def print_report(report: dict[str, Any]) -> None:
+    """Print the per-target numbers and the ratios with their targets."""
+    print('          latency p50/p90/p99 us   service p50/p90/p99 us   burst msg/s  lost')
+    for name in TARGETS:
+        r = report['results'][name]
+        print(f'{name:>12}: {_line(r["latency"])}  {_line(r["service"])}  '
+              f'{r["throughput_median"]:11.0f}  {r["lost"]:4d}  (timeouts {r["timeouts"]})')
+    if 'service_compact' in report['results']['ours']:
+        print(f'{"ours compact":>12}: {"":23}  '
+              f'{_line(report["results"]["ours"]["service_compact"])}')
+    print('ratios ours/bare: ' + ', '.join(f'{k} {v:.3f}' for k, v in report['ratios'].items()))
+    for goal in report['goals']:
+        print(f'  {goal["ratio"]:<20} {goal["value"]:6.3f}  target {goal["target"]:<7} '
+              f'{"met" if goal["met"] else "NOT met"}')
+
+
+def parser() -> argparse.ArgumentParser:
+    """Command-line options; the defaults are the issue's counts."""
+    p = argparse.ArgumentParser(description=__doc__.split('\n\n')[1].split('\n')[0])
+    p.add_argument('--config', type=Path, default=PACKAGE_ROOT / 'config' / 'grip.yaml',
+                   help='params file of our node; the relay mirrors its message size')
+    p.add_argument('--executor', choices=EXECUTOR_KINDS, default='single_threaded',
+                   help='executor kind of both targets')
+    p.add_argument('--bare-executor', choices=EXECUTOR_KINDS, default=None,
+                   help='executor of the relay only, for a cross comparison (default: the '
+                        'same as --executor; differing kinds are not like for like)')
+    p.add_argument('--client-executor', choices=EXECUTOR_KINDS, default='events',
+                   help='executor of the measuring client (the same for both targets)')
+    p.add_argument('--node-param', action='append', default=[], metavar='NAME:=VALUE',
+                   help='extra ROS parameter for our node only (repeatable), '
+                        'e.g. journal_path:=/tmp/j.sqlite')
+    p.add_argument('--aa', action='store_true',
+                   help='A/A run: the bare relay in both slots, to see the harness noise')
+    p.add_argument('--latency-count', type=int, default=1000)
+    p.add_argument('--burst', type=int, default=5000, help='messages per burst')
+    p.add_argument('--bursts', type=int, default=5, help='bursts per target (median rate)')
+    p.add_argument('--service-count', type=int, default=300, help='calls per service case')
+    p.add_argument('--candidates', type=int, default=100, help='candidates per request')
+    p.add_argument('--rounds', type=int, default=10, help='interleaving rounds')
+    p.add_argument('--warmup', type=int, default=30)
+    p.add_argument('--timeout', type=float, default=10.0, help='seconds per single answer')
+    p.add_argument('--idle-timeout', type=float, default=10.0,
+                   help='seconds without progress that end a burst')
+    p.add_argument('--start-timeout', type=float, default=60.0)
+    p.add_argument('--domain-id', type=int, default=None)
+    p.add_argument('--out', type=Path, default=PACKAGE_ROOT / 'artifacts' / 'bench')
+    return p
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Run the benchmark; 0 when it ran to the end (meeting the targets is reported)."""
+    argv = sys.argv[1:] if argv is None else argv
+    args = parser().parse_args(argv)
+    started = time.monotonic()
+    report = execute(args, argv)
+    report['seconds'] = time.monotonic() - started
+    print_report(report)
+    (args.out / 'bench_ros.json').write_text(json.dumps(report, indent=1))
+    write_figure(report, args.out / 'bench_ros.png')
+    print(f'wrote {args.out / "bench_ros.json"} and {args.out / "bench_ros.png"}')
+    failed = {n: c for n, c in report['exit_codes'].items() if c != 0}
+    if failed:
+        print(f'bench: processes exited with {failed}', file=sys.stderr)
+    return 1 if failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

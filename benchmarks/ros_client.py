@@ -1,0 +1,163 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The measuring side of the benchmark: one rclpy node talking to both targets over DDS.
+
+Each target lives in its own namespace (``/bare``, ``/ours``) with the same relative names, so
+the client publishes identical prebuilt demonstrations to each and times, with the same code:
+one demonstration until its ambiguity arrives, a burst until the count stops, a service call.
+"""
+
+from dataclasses import dataclass
+import time
+from typing import Any, Callable, Optional
+
+from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
+from lfd_ambiguity.spinning import make_executor
+from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Instance
+from lfd_ambiguity_msgs.msg import ParameterValue
+from lfd_ambiguity_msgs.srv import ChooseParameters
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+Pairs = list[tuple[str, str]]
+
+
+@dataclass
+class TargetLink:
+    """What the client holds for one target: its topics, its service and what it last saw."""
+
+    name: str
+    publisher: Any
+    client: Any
+    requests: dict[str, Any]       # service case -> prebuilt request
+    count: int = -1                # demonstrations in the latest ambiguity seen
+    seen_ns: int = 0               # perf_counter_ns() when it arrived
+    sent: int = 0
+
+
+def demonstration(primitive: str, ident: str, pairs: Pairs) -> Demonstration:
+    """Build one demonstration message."""
+    return Demonstration(id=ident, primitive=primitive,
+                         parameters=[ParameterValue(name=n, value=v) for n, v in pairs])
+
+
+def candidates_request(primitive: str, cycle: list[Pairs], count: int,
+                       compact: bool = False) -> Any:
+    """Return a ChooseParameters request with ``count`` candidates, cycling through ``cycle``."""
+    rows = [cycle[k % len(cycle)] for k in range(count)]
+    if compact:
+        return ChooseParameters.Request(
+            primitive=primitive, candidate_parameters=[n for n, _ in cycle[0]],
+            candidate_values=[v for row in rows for _, v in row])
+    return ChooseParameters.Request(primitive=primitive, candidates=[
+        Instance(parameters=[ParameterValue(name=n, value=v) for n, v in row]) for row in rows])
+
+
+class BenchClient(Node):
+    """Publishes to and times both targets; spins its own executor only while it waits."""
+
+    def __init__(self, primitive: str, executor_kind: str, candidates: int,
+                 cycle: list[Pairs], ours_is_relay: bool = False) -> None:
+        super().__init__('bench_client')
+        self.primitive = primitive
+        self.links: dict[str, TargetLink] = {}
+        relay = (Trigger, 'trigger', {'trigger': Trigger.Request()})
+        node = (ChooseParameters, 'choose_parameters', {
+            'nested': candidates_request(primitive, cycle, candidates),
+            'compact': candidates_request(primitive, cycle, candidates, True)})
+        for name, (service_type, service, requests) in (
+                ('bare', relay), ('ours', relay if ours_is_relay else node)):
+            link = TargetLink(
+                name, self.create_publisher(Demonstration, f'/{name}/demonstrations',
+                                            DEMONSTRATION_QOS),
+                self.create_client(service_type, f'/{name}/{service}'), requests)
+            self.create_subscription(AmbiguityMsg, f'/{name}/ambiguity/{primitive}',
+                                     self._receiver(link), AMBIGUITY_QOS)
+            self.links[name] = link
+        self.executor_kind = executor_kind
+        self.spinner = make_executor(executor_kind, self.context)
+        self.spinner.add_node(self)
+
+    def _receiver(self, link: TargetLink) -> Callable[[AmbiguityMsg], None]:
+        def receive(msg: AmbiguityMsg) -> None:
+            link.seen_ns = time.perf_counter_ns()
+            link.count = msg.demonstrations
+        return receive
+
+    def spin_until(self, condition: Callable[[], bool], timeout: float) -> bool:
+        """Spin until ``condition()`` holds; False when ``timeout`` seconds pass first."""
+        deadline = time.monotonic() + timeout
+        while not condition():
+            if time.monotonic() > deadline:
+                return False
+            self.spinner.spin_once(timeout_sec=0.2)
+        return True
+
+    def ready(self, timeout: float) -> bool:
+        """Wait until both targets' latched state, subscriptions and services are there."""
+        return self.spin_until(lambda: all(
+            link.count >= 0 and link.publisher.get_subscription_count() > 0
+            and link.client.service_is_ready() for link in self.links.values()), timeout)
+
+    def one_latency(self, name: str, msg: Demonstration, timeout: float) -> Optional[float]:
+        """Publish one demonstration; return seconds until its ambiguity arrived, or None."""
+        link = self.links[name]
+        expected = link.count + 1
+        start = time.perf_counter_ns()
+        link.publisher.publish(msg)
+        link.sent += 1
+        if not self.spin_until(lambda: link.count >= expected, timeout):
+            return None
+        return (link.seen_ns - start) * 1e-9
+
+    def burst(self, name: str, messages: list[Demonstration],
+              idle_timeout: float) -> tuple[int, float]:
+        """Publish ``messages`` back to back; return (delivered, seconds until the last one)."""
+        link = self.links[name]
+        base = link.count
+        target = base + len(messages)
+        start = time.perf_counter_ns()
+        for msg in messages:
+            link.publisher.publish(msg)
+        link.sent += len(messages)
+        last_count, last_change = link.count, time.monotonic()
+        while link.count < target:
+            self.spinner.spin_once(timeout_sec=0.2)
+            if link.count != last_count:
+                last_count, last_change = link.count, time.monotonic()
+            elif time.monotonic() - last_change > idle_timeout:
+                break
+        return link.count - base, (link.seen_ns - start) * 1e-9
+
+    def one_call(self, name: str, case: str, timeout: float) -> Optional[float]:
+        """Call the target's service once; return the round trip in seconds, or None."""
+        link = self.links[name]
+        start = time.perf_counter_ns()
+        future = link.client.call_async(link.requests[case])
+        if not self.spin_until(future.done, timeout):
+            link.client.remove_pending_request(future)
+            return None
+        elapsed = (time.perf_counter_ns() - start) * 1e-9
+        result = future.result()
+        if not result.success:
+            raise RuntimeError(f'{name}: service answered success=false: {result.message}')
+        return elapsed
+
+    def close(self) -> None:
+        """Drop the executor and the node."""
+        self.spinner.remove_node(self)
+        self.spinner.shutdown(timeout_sec=1.0)
+        self.destroy_node()
