@@ -13,13 +13,39 @@ PYTEST_ARGS ?=
 export AMENT_PREFIX_PATH := $(abspath $(VENV))
 export CMAKE_PREFIX_PATH := $(abspath $(VENV))
 
-.PHONY: demo test venv interfaces xmllint clean
+.PHONY: demo test venv interfaces xmllint clean bench colcon-build colcon-test
 
 demo: interfaces
 	$(PY) -m lfd_ambiguity.demo
 
 test: interfaces xmllint
 	$(PY) -m pytest $(PYTEST_ARGS) test
+
+# Not a test: our node against a bare rclpy relay, side by side; prints ours/bare ratios and
+# writes artifacts/bench/bench_ros.{json,png}. E.g. make bench BENCH_ARGS='--executor events'
+# or BENCH_ARGS='--node-param journal_path:=/tmp/j.sqlite'.
+BENCH_ARGS ?=
+bench: interfaces
+	$(PY) -m benchmarks.bench_ros $(BENCH_ARGS)
+
+# The ROS developer's path: colcon builds and tests both packages (the repository root is an
+# ament_python package, msg_defs/ the interfaces; colcon does not descend into a package, so
+# both are named) into colcon/ with the venv as the underlay.
+COLCON_BASE ?= colcon
+COLCON := $(VENV)/bin/colcon --log-base $(COLCON_BASE)/log
+COLCON_PATHS := --base-paths . msg_defs
+COLCON_DIRS := --build-base $(COLCON_BASE)/build --install-base $(COLCON_BASE)/install
+colcon-build: interfaces
+	PATH="$(abspath $(VENV))/bin:$$PATH" $(COLCON) build $(COLCON_PATHS) $(COLCON_DIRS) \
+	  --event-handlers console_cohesion- summary+ \
+	  --cmake-args -DCMAKE_PROJECT_INCLUDE=$(abspath tools/pypi_wheel_include_fix.cmake) \
+	  -DPython3_EXECUTABLE=$(abspath $(PY)) -DBUILD_TESTING=OFF
+
+colcon-test: colcon-build xmllint
+	PATH="$(abspath $(VENV))/bin:$$PATH" $(COLCON) test $(COLCON_PATHS) $(COLCON_DIRS) \
+	  --packages-select lfd_ambiguity --event-handlers console_direct+ \
+	  --pytest-args $(PYTEST_ARGS)
+	$(COLCON) test-result --test-result-base $(COLCON_BASE)/build --verbose
 
 venv: $(VENV_STAMP)
 
@@ -51,4 +77,4 @@ xmllint:
 	  else echo "xmllint missing: install libxml2-utils" >&2; exit 1; fi; }
 
 clean:
-	rm -rf $(BUILD) $(VENV)
+	rm -rf $(BUILD) $(VENV) $(COLCON_BASE) artifacts

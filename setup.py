@@ -21,13 +21,14 @@ package_name = 'lfd_ambiguity'
 setup(
     name=package_name,
     version='0.1.0',
-    packages=find_packages(exclude=['test']),
+    packages=find_packages(exclude=['test', 'benchmarks', 'benchmarks.*']),
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
     ],
-    install_requires=['setuptools', 'PyYAML'],
+    install_requires=['setuptools', 'PyYAML', 'matplotlib'],
     zip_safe=True,
     maintainer='lfd_ambiguity maintainers',
     maintainer_email='maintainers@lfd-ambiguity.org',
@@ -39,6 +40,7 @@ setup(
             'ambiguity_node = lfd_ambiguity.ambiguity_node:main',
             'teacher_node = lfd_ambiguity.teacher_node:main',
             'lfd_demo = lfd_ambiguity.demo:main',
+            'lfd_plot = lfd_ambiguity.plot:main',
         ],
     },
 )
