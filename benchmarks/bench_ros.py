@@ -17,8 +17,9 @@
 
 Both run in their own processes on one private ROS domain, on the same executor kind, with
 the same names, types and QoS; one client process times both with the same code, alternating
-between them in rounds so that load from elsewhere on the machine hits both alike. The ratios
-(ours / bare) are the result; absolute numbers depend on the machine. Writes JSON and a PNG.
+between them sample by sample so that load from elsewhere on the machine hits both alike. The
+ratios (ours / bare) are the result; absolute numbers depend on the machine. Writes JSON and
+a PNG.
 With --aa both slots run the bare relay: the ratios then show the harness's own noise.
 """
 
@@ -186,10 +187,16 @@ class Run:
         for r in range(rounds):
             share = (args.latency_count * (r + 1)) // rounds - (args.latency_count * r) // rounds
             calls = (args.service_count * (r + 1)) // rounds - (args.service_count * r) // rounds
-            for name in (TARGETS if r % 2 == 0 else TARGETS[::-1]):
-                self.latency_chunk(client, name, share, keep=True)
-            for case in (self.cases if r % 2 == 0 else self.cases[::-1]):
-                self.service_chunk(client, case, calls, keep=True)
+            # Sample by sample, ABAB..., the order flipping each round: a load spike from
+            # elsewhere on the machine lands on both targets alike.
+            targets = TARGETS if r % 2 == 0 else TARGETS[::-1]
+            for _ in range(share):
+                for name in targets:
+                    self.latency_chunk(client, name, 1, keep=True)
+            cases = self.cases if r % 2 == 0 else self.cases[::-1]
+            for _ in range(calls):
+                for case in cases:
+                    self.service_chunk(client, case, 1, keep=True)
             print(f'  round {r + 1}/{rounds} done', flush=True)
         for b in range(args.bursts):
             for name in (TARGETS if b % 2 == 0 else TARGETS[::-1]):
