@@ -17,9 +17,9 @@
 from fractions import Fraction
 
 from hypothesis import given, settings, strategies as st
-from lfd_ambiguity.core import (CartesianSpace, CartSet, choose, IntentionLearner,
-                                PowerSetFamily, Primitive, primitives_config, TeachingSession,
-                                ValueOrWildcardFamily, ValueSet)
+from lfd_ambiguity.core import (CartesianSpace, CartSet, choose, DemonstrationError,
+                                IntentionLearner, PowerSetFamily, Primitive, primitives_config,
+                                TeachingSession, ValueOrWildcardFamily, ValueSet)
 from lfd_ambiguity.core.hypothesis_spaces import SUPPORT_MEMO_SIZE
 import pytest
 
@@ -103,3 +103,15 @@ def test_session_validates_repeated_candidates_once_and_names_the_bad_one(grip_c
     assert str(refused.value).startswith('candidate 1:') and refused.value.reason == \
         'unknown_value'
     assert session.refused['unknown_value'] == 1
+
+
+def test_validation_memo_returns_the_same_instance_and_still_refuses():
+    pairs = [('colour', 'red'), ('type', 'ball')]
+    first = GRIP.instance(pairs)
+    assert first == ('ball', 'red') and GRIP.instance(list(pairs)) is first
+    assert GRIP.instance({'type': 'ball', 'colour': 'red'}) == first
+    for _ in range(2):   # a refusal is never remembered as valid
+        with pytest.raises(DemonstrationError, match="value 'pink' is not in the value set"):
+            GRIP.instance([('type', 'ball'), ('colour', 'pink')])
+    with pytest.raises(DemonstrationError, match="parameter 'type' is given twice"):
+        GRIP.instance([('type', 'ball'), ('type', 'ball'), ('colour', 'red')])

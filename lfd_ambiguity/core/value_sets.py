@@ -23,6 +23,8 @@ from .errors import ConfigError, DemonstrationError
 
 #: An instance: one value per parameter, in the primitive's parameter order.
 Instance = tuple[str, ...]
+#: Most validated (named values, instance) pairs one primitive remembers.
+VALIDATED_MEMO_SIZE = 4096
 
 
 @dataclass(frozen=True)
@@ -74,9 +76,12 @@ class Primitive:
     name: str
     value_sets: tuple[ValueSet, ...]
     _by_name: dict[str, ValueSet] = field(init=False, repr=False, compare=False)
+    #: Named values already validated, with their instance (bounded: see ``instance``).
+    _valid: dict[tuple, Instance] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, '_by_name', {v.parameter: v for v in self.value_sets})
+        object.__setattr__(self, '_valid', {})
         if not self.name:
             raise ConfigError('a primitive name is empty', 'empty_name')
         if not self.value_sets:
@@ -104,7 +109,20 @@ class Primitive:
         Refuses unknown, missing or duplicated parameters and values outside a value set,
         naming the offending parameter and value.
         """
-        items = list(pairs.items()) if isinstance(pairs, abc.Mapping) else list(pairs)
+        items = tuple(pairs.items()) if isinstance(pairs, abc.Mapping) else tuple(pairs)
+        try:
+            known_instance = self._valid.get(items)
+        except TypeError:   # unhashable pieces: validate (and refuse) without the memo
+            return self._validate(items)
+        if known_instance is not None:   # teachers repeat themselves: validated before
+            return known_instance
+        instance = self._validate(items)
+        if len(self._valid) >= VALIDATED_MEMO_SIZE:
+            self._valid.clear()
+        self._valid[items] = instance
+        return instance
+
+    def _validate(self, items: tuple) -> Instance:
         by_name: dict[str, str] = {}
         known = self._by_name
         for name, value in items:
