@@ -29,8 +29,9 @@ from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .conversion import ambiguity_msg, fill_choice, pairs, request_candidates
-from .core import ConfigError, LfdError, primitives_config, SpaceReport, TeachingSession
+from .conversion import ambiguity_msg, fill_choice, pairs
+from .core import (ConfigError, DemonstrationError, LfdError, primitives_config, SpaceReport,
+                   TeachingSession)
 from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin
 
@@ -113,7 +114,17 @@ class AmbiguityNode(Node):
     def _on_choose(self, request: ChooseParameters.Request,
                    response: ChooseParameters.Response) -> ChooseParameters.Response:
         try:
-            choice = self.session.choose(request.primitive, request_candidates(request))
+            if not (request.candidate_parameters or request.candidate_values):
+                choice = self.session.choose(
+                    request.primitive, [pairs(c.parameters) for c in request.candidates])
+            elif request.candidates:
+                raise self.session.refuse(DemonstrationError(
+                    'give candidates either as Instance[] or in the compact form '
+                    '(candidate_parameters, candidate_values), not both', 'mixed_candidates'))
+            else:
+                choice = self.session.choose_rows(request.primitive,
+                                                  request.candidate_parameters,
+                                                  request.candidate_values)
         except LfdError as error:
             self.get_logger().warning(f'refused choose_parameters request: {error}')
             response.success = False

@@ -22,44 +22,13 @@ from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Ins
                                     ParameterValue)
 from lfd_ambiguity_msgs.srv import ChooseParameters
 
-from .core import Choice, DemonstrationError, SpaceReport
+from .core import Choice, SpaceReport
 from .core.ambiguity import MAX_DECIMAL_DIGITS
 
 
 def pairs(values: Sequence[ParameterValue]) -> list[tuple[str, str]]:
     """Named values of a message as (name, value) pairs, duplicates kept for validation."""
     return [(p.name, p.value) for p in values]
-
-
-def request_candidates(request: ChooseParameters.Request) -> list[list[tuple[str, str]]]:
-    """
-    Return a choose_parameters request's candidates as (name, value) pairs, in either form.
-
-    In the compact form equal rows share one pairs list, so the core validates each distinct
-    perceived instance once. Raise DemonstrationError for a malformed compact form.
-    """
-    names, values = request.candidate_parameters, request.candidate_values
-    if not names and not values:
-        return [pairs(c.parameters) for c in request.candidates]
-    if request.candidates:
-        raise DemonstrationError('give candidates either as Instance[] or in the compact form '
-                                 '(candidate_parameters, candidate_values), not both',
-                                 'mixed_candidates')
-    width = len(names)
-    if width == 0 or len(values) % width:
-        raise DemonstrationError(
-            f'compact candidates: {len(values)} values do not fill rows of the '
-            f'{width} names in candidate_parameters', 'ragged_candidates')
-    names = list(names)
-    rows: dict[tuple[str, ...], list[tuple[str, str]]] = {}
-    out = []
-    flat = iter(values)
-    for row in zip(*([flat] * width)):   # consecutive groups of ``width`` values
-        named = rows.get(row)
-        if named is None:
-            named = rows[row] = list(zip(names, row))
-        out.append(named)
-    return out
 
 
 def instance_msg(named: dict[str, str]) -> InstanceMsg:

@@ -115,3 +115,17 @@ def test_validation_memo_returns_the_same_instance_and_still_refuses():
             GRIP.instance([('type', 'ball'), ('colour', 'pink')])
     with pytest.raises(DemonstrationError, match="parameter 'type' is given twice"):
         GRIP.instance([('type', 'ball'), ('type', 'ball'), ('colour', 'red')])
+
+
+def test_compact_rows_choose_like_pairs_and_count_refusals(grip_config):
+    session = TeachingSession(primitives_config(grip_config))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+    rows = session.choose_rows('grip', ['colour', 'type'],
+                               ['red', 'cube', 'green', 'ball', 'green', 'ball'])
+    pairs = session.choose('grip', [[('colour', 'red'), ('type', 'cube')],
+                                    [('colour', 'green'), ('type', 'ball')]])
+    assert (rows.chosen_candidate, rows.confidence) == (pairs.chosen_candidate,
+                                                        pairs.confidence) == (1, 1.0)
+    with pytest.raises(DemonstrationError, match='3 values do not fill rows of the 2 names'):
+        session.choose_rows('grip', ['type', 'colour'], ['ball', 'red', 'cube'])
+    assert session.refused['ragged_candidates'] == 1

@@ -24,7 +24,7 @@ from typing import Mapping, Sequence
 
 from .choosers import Choice, choose
 from .config import PrimitiveConfig
-from .errors import LfdError
+from .errors import DemonstrationError, LfdError
 from .learner import IntentionLearner, SpaceReport
 
 Pairs = Sequence[tuple[str, str]]
@@ -93,6 +93,30 @@ class TeachingSession:
         except LfdError as error:
             raise self.refuse(error)
         return choose(learner.space, instances)
+
+    def choose_rows(self, primitive: str, names: Sequence[str],
+                    values: Sequence[str]) -> Choice:
+        """
+        Answer choose-parameters for candidates given as rows of values (the compact form).
+
+        ``values`` holds one value per name in ``names`` for each candidate, row after row.
+        Equal rows become one shared pairs list, so each distinct instance is validated once.
+        """
+        width = len(names)
+        if width == 0 or len(values) % width:
+            raise self.refuse(DemonstrationError(
+                f'compact candidates: {len(values)} values do not fill rows of the '
+                f'{width} names in candidate_parameters', 'ragged_candidates'))
+        names = list(names)
+        shared: dict[tuple[str, ...], list[tuple[str, str]]] = {}
+        candidates = []
+        flat = iter(values)
+        for row in zip(*([flat] * width)):   # consecutive groups of ``width`` values
+            named = shared.get(row)
+            if named is None:
+                named = shared[row] = list(zip(names, row))
+            candidates.append(named)
+        return self.choose(primitive, candidates)
 
     def report(self, primitive: str) -> SpaceReport:
         """Return the current state of one primitive."""
