@@ -45,7 +45,6 @@ class TargetLink:
     requests: dict[str, Any]       # service case -> prebuilt request
     count: int = -1                # demonstrations in the latest ambiguity seen
     seen_ns: int = 0               # perf_counter_ns() when it arrived
-    sent: int = 0
 
 
 def demonstration(primitive: str, ident: str, pairs: Pairs) -> Demonstration:
@@ -118,7 +117,6 @@ class BenchClient(Node):
         expected = link.count + 1
         start = time.perf_counter_ns()
         link.publisher.publish(msg)
-        link.sent += 1
         if not self.spin_until(lambda: link.count >= expected, timeout):
             return None
         return (link.seen_ns - start) * 1e-9
@@ -132,7 +130,6 @@ class BenchClient(Node):
         start = time.perf_counter_ns()
         for msg in messages:
             link.publisher.publish(msg)
-        link.sent += len(messages)
         last_count, last_change = link.count, time.monotonic()
         while link.count < target:
             self.spinner.spin_once(timeout_sec=0.2)
