@@ -21,13 +21,14 @@ package_name = 'lfd_ambiguity'
 setup(
     name=package_name,
     version='0.1.0',
-    packages=find_packages(exclude=['test']),
+    packages=find_packages(exclude=['test', 'benchmarks', 'benchmarks.*']),
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
     ],
-    install_requires=['setuptools', 'PyYAML'],
+    install_requires=['setuptools', 'PyYAML', 'matplotlib'],
     zip_safe=True,
     maintainer='lfd_ambiguity maintainers',
     maintainer_email='maintainers@lfd-ambiguity.org',
@@ -41,6 +42,7 @@ setup(
             'lfd_demo = lfd_ambiguity.demo:main',
             'lfd_figure2 = lfd_ambiguity.figure2:main',
             'lfd_record = lfd_ambiguity.recorder:main',
+            'lfd_plot = lfd_ambiguity.plot:main',
         ],
     },
 )

@@ -19,6 +19,7 @@ A thin adapter: it validates nothing itself, it translates messages and delegate
 :mod:`lfd_ambiguity.core`.
 """
 
+import os
 import sys
 from typing import Optional
 
@@ -36,7 +37,8 @@ from .conversion import ambiguity_msg
 from .core import (ConfigError, Journal, JournalError, primitives_config, SpaceReport,
                    TeachingSession)
 from .diagnostics import diagnostic_array
-from .parameters import declare_choose_strategy, declare_node_settings, declare_primitives
+from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
+from .spinning import spin
 
 #: Demonstrations must not be dropped: a bare relay with KEEP_LAST(1000) lost most of a
 #: 5 000-message burst here, KEEP_ALL none.
@@ -58,13 +60,18 @@ class AmbiguityNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__('ambiguity_node', **kwargs)
-        configs = primitives_config(declare_primitives(self))
-        settings = declare_node_settings(self)
-        journal = Journal(settings['journal_path']) if settings['journal_path'] else None
+        self.parameters = ParameterGuard(self)
+        settings = self.parameters.declare_all(NODE_PARAMETERS)
+        self.executor_kind: str = settings['executor']
+        self._log_accepted = settings['demonstration_log'] == 'all'
+        self._max_decimal_digits: int = settings['max_decimal_digits']
+        configs = primitives_config(declare_primitives(self, self.parameters))
+        journal_path = os.path.expanduser(settings['journal_path'])
+        journal = Journal(journal_path) if journal_path else None
         try:
             # Replays the journal: the state every subscriber saw before a crash.
-            self.session = TeachingSession(
-                configs, journal, choose_strategy=declare_choose_strategy(self))
+            self.session = TeachingSession(configs, journal,
+                                           choose_strategy=settings['choose_strategy'])
         except BaseException:
             if journal is not None:
                 journal.close()
@@ -87,16 +94,33 @@ class AmbiguityNode(Node):
             self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
                                    'events')
         self.acting = ActingInterfaces(self, self.session, self._handled)
-        for name in self.session.primitives:
-            self._publish(self.session.report(name))
+        self._publish_all()
+        self.parameters.on_change('demonstration_log', self._set_demonstration_log)
+        self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
+        self.parameters.on_change('choose_strategy', self._set_choose_strategy)
         self.get_logger().info('learning ' + ', '.join(
             f'{r.primitive} ({r.space_kind}, demonstrations {r.demonstrations}, '
             f'ambiguity {r.ambiguity})'
             for r in map(self.session.report, self.session.primitives)))
 
     def _publish(self, report: SpaceReport) -> None:
+        # Built afresh each time: the posterior part changes even when the count does not.
         self._ambiguity_publishers[report.primitive].publish(
-            ambiguity_msg(report, self.get_clock().now().to_msg()))
+            ambiguity_msg(report, self.get_clock().now().to_msg(), self._max_decimal_digits))
+
+    def _publish_all(self) -> None:
+        for name in self.session.primitives:
+            self._publish(self.session.report(name))
+
+    def _set_demonstration_log(self, value: str) -> None:
+        self._log_accepted = value == 'all'
+
+    def _set_max_decimal_digits(self, value: int) -> None:
+        self._max_decimal_digits = value
+        self._publish_all()
+
+    def _set_choose_strategy(self, value: str) -> None:
+        self.session.choose_strategy = value
 
     def _handled(self, outcome: message_handlers.Outcome) -> None:
         # One call site per severity: rclpy refuses a call site whose severity changes.
@@ -111,7 +135,8 @@ class AmbiguityNode(Node):
             self._publish(outcome.report)   # only after the journal committed the event
 
     def _on_demonstration(self, msg: Demonstration) -> None:
-        self._handled(message_handlers.on_demonstration(self.session, msg))
+        self._handled(message_handlers.on_demonstration(self.session, msg,
+                                                        self._log_accepted))
 
     def _on_choose(self, request: ChooseParameters.Request,
                    response: ChooseParameters.Response) -> ChooseParameters.Response:
@@ -152,7 +177,7 @@ def main(args: Optional[list[str]] = None) -> int:
         rclpy.try_shutdown()
         return 0
     try:
-        rclpy.spin(node)
+        spin(node, node.executor_kind)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

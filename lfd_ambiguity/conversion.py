@@ -23,6 +23,7 @@ from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CandidateScore, C
 from lfd_ambiguity_msgs.srv import ChooseParameters
 
 from .core import Choice, SpaceReport
+from .core.ambiguity import MAX_DECIMAL_DIGITS
 
 
 def pairs(values: Sequence[ParameterValue]) -> list[tuple[str, str]]:
@@ -35,9 +36,10 @@ def instance_msg(named: dict[str, str]) -> InstanceMsg:
     return InstanceMsg(parameters=[ParameterValue(name=k, value=v) for k, v in named.items()])
 
 
-def ambiguity_msg(report: SpaceReport, stamp: Time) -> AmbiguityMsg:
-    """Build the latched ambiguity message of one primitive."""
-    decimal = report.ambiguity.decimal()
+def ambiguity_msg(report: SpaceReport, stamp: Time,
+                  max_digits: int = MAX_DECIMAL_DIGITS) -> AmbiguityMsg:
+    """Build the latched ambiguity message of one primitive (decimals up to ``max_digits``)."""
+    decimal = report.ambiguity.decimal(max_digits)
     return AmbiguityMsg(
         stamp=stamp,
         primitive=report.primitive,
@@ -47,7 +49,7 @@ def ambiguity_msg(report: SpaceReport, stamp: Time) -> AmbiguityMsg:
         decimal_omitted=decimal is None,
         log2_ambiguity=report.ambiguity.log2,
         cart_sets=[CartSetState(parameter=c.parameter, family=c.family,
-                                size=c.size.decimal() or '', log2_size=c.size.log2,
+                                size=c.size.decimal(max_digits) or '', log2_size=c.size.log2,
                                 demonstrated_values=list(c.demonstrated_values))
                    for c in report.cart_sets],
         collapsed=report.collapsed,

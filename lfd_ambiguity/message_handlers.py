@@ -28,7 +28,8 @@ from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 from lfd_ambiguity_msgs.srv import ChooseParameters, GiveFeedback, Reset
 
 from .conversion import ambiguity_msg, fill_choice, pairs
-from .core import DEMONSTRATION, Event, FEEDBACK, LfdError, SpaceReport, TeachingSession
+from .core import (DEMONSTRATION, DemonstrationError, Event, FEEDBACK, LfdError, SpaceReport,
+                   TeachingSession)
 
 
 @dataclass(frozen=True)
@@ -47,8 +48,13 @@ def shown(text: str, limit: int = 80) -> str:
     return f'{text[:limit]!r}... ({len(text)} characters)'
 
 
-def on_demonstration(session: TeachingSession, msg: Demonstration) -> Outcome:
-    """Apply one demonstration message: journaled and applied, a duplicate, or refused."""
+def on_demonstration(session: TeachingSession, msg: Demonstration,
+                     log_accepted: bool = False) -> Outcome:
+    """
+    Apply one demonstration message: journaled and applied, a duplicate, or refused.
+
+    An accepted one is logged at info when ``log_accepted`` (demonstration_log: all).
+    """
     try:
         applied = session.apply(Event(DEMONSTRATION, msg.primitive, msg.id,
                                       {'parameters': pairs(msg.parameters)}))
@@ -57,8 +63,10 @@ def on_demonstration(session: TeachingSession, msg: Demonstration) -> Outcome:
     if applied.duplicate:
         return Outcome('info', f'duplicate demonstration {shown(msg.id)} ignored: '
                                'already applied')
-    return Outcome('debug', f'demonstration {shown(msg.id)} journaled as event '
-                            f'#{applied.sequence}', applied.report)
+    return Outcome('info' if log_accepted else 'debug',
+                   f'accepted demonstration {shown(msg.id)} (journaled as event '
+                   f'#{applied.sequence}): {applied.report.primitive} ambiguity '
+                   f'{applied.report.ambiguity}', applied.report)
 
 
 def on_feedback(session: TeachingSession, msg: Feedback) -> Outcome:
@@ -106,9 +114,19 @@ def on_choose(session: TeachingSession, request: ChooseParameters.Request,
               response: ChooseParameters.Response) -> Outcome:
     """Fill a choose_parameters response; a bad request gets success false and the reason."""
     try:
-        choice = session.choose(request.primitive,
-                                [pairs(c.parameters) for c in request.candidates],
-                                request.strategy)
+        if not (request.candidate_parameters or request.candidate_values):
+            choice = session.choose(request.primitive,
+                                    [pairs(c.parameters) for c in request.candidates],
+                                    request.strategy)
+        elif request.candidates:
+            session.tally['choose.received'] += 1
+            session.tally['choose.refused'] += 1
+            raise session.refuse(DemonstrationError(
+                'give candidates either as Instance[] or in the compact form '
+                '(candidate_parameters, candidate_values), not both', 'mixed_candidates'))
+        else:
+            choice = session.choose_rows(request.primitive, request.candidate_parameters,
+                                         request.candidate_values, request.strategy)
     except LfdError as error:
         response.success = False
         response.message = str(error)

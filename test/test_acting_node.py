@@ -246,7 +246,9 @@ def test_default_strategy_parameter_and_bad_preference_settings(ros, tmp_path, g
     finally:
         peer.destroy_node()
         assert process.stop() == 0, process.log()
-    for key, value, fragment in [('choose_strategy', 'greedy', "unknown strategy 'greedy'"),
+    for key, value, fragment in [('choose_strategy', 'greedy',
+                                  "choose_strategy: 'greedy' is not one of support, "
+                                  'most_specific, bayesian'),
                                  ('noise', 1.5, 'grip.noise must lie in [0, 1)')]:
         bad = dict(grip_config)
         bad['choose_strategy'] = 'support'

@@ -279,7 +279,7 @@ START_FAILURES = [
     ('clashing wildcard token', lambda c: c['grip']['colour'].update(
         values=['red', '?'], cart_set='value_or_wildcard'), 'clashes with the wildcard token'),
     ('wrong parameter type', lambda c: c['grip']['type'].update(values=3),
-     "grip.type.values: wrong type (Trying to set parameter 'grip.type.values' to '3'"),
+     "grip.type.values: Trying to set parameter 'grip.type.values' to '3' of type 'INTEGER'"),
 ]
 
 

@@ -87,7 +87,10 @@ def choose(space: HypothesisSpace,
         instance = space.best_instance()
         return Choice(True, f'most supported instance of {name!r}',
                       _assignment(space, instance), -1, float(space.support(instance)))
-    shares = [space.support(c) for c in candidates]
+    # Perceived objects repeat: each distinct candidate is counted once.
+    known: dict[Instance, Real] = {}
+    shares = [known[c] if c in known else known.setdefault(c, space.support(c))
+              for c in candidates]
     ranking = rank(shares, [s > 0 for s in shares])
     best = max(range(len(candidates)), key=lambda k: (shares[k], -k))
     if shares[best] == 0:

@@ -29,6 +29,9 @@ from .cart_sets import CartSet, Subset
 from .persistent_sets import PersistentSet
 from .value_sets import Instance, Primitive
 
+#: Most instances whose support one space remembers (bounded: instance spaces can be huge).
+SUPPORT_MEMO_SIZE = 4096
+
 
 class HypothesisSpace(ABC):
     """The current hypothesis space H_j of one primitive."""
@@ -119,10 +122,12 @@ class CartesianSpace(HypothesisSpace):
     kind = 'cartesian'
 
     def successor(self, demonstration: Instance) -> 'CartesianSpace':
+        cart_sets = tuple([c.successor(d) for c, d in zip(self.cart_sets, demonstration)])
+        if all(new is old for new, old in zip(cart_sets, self.cart_sets)):
+            return self   # nothing new demonstrated: H_{j+1} = H_j, and the same object
         following = object.__new__(type(self))    # the fields need no checking
         object.__setattr__(following, 'primitive', self.primitive)
-        object.__setattr__(following, 'cart_sets', tuple([
-            c.successor(d) for c, d in zip(self.cart_sets, demonstration)]))
+        object.__setattr__(following, 'cart_sets', cart_sets)
         return following
 
     def ambiguity(self) -> Ambiguity:
@@ -133,12 +138,25 @@ class CartesianSpace(HypothesisSpace):
         return cached
 
     def support(self, instance: Instance) -> Fraction:
+        # Exact shares already computed for this (immutable) space, which is reused for as
+        # long as demonstrations change nothing: robots ask about the same instances again.
+        supports = self.__dict__.get('_supports')
+        if supports is None:
+            supports = {}
+            object.__setattr__(self, '_supports', supports)
+        share = supports.get(instance)
+        if share is not None:
+            return share
         share = Fraction(1)
         for cart_set, value in zip(self.cart_sets, instance):
             total = cart_set.size()
             if total == 0:
-                return Fraction(0)
+                share = Fraction(0)
+                break
             share *= Fraction(cart_set.count_with(value), total)
+        if len(supports) >= SUPPORT_MEMO_SIZE:
+            supports.clear()
+        supports[instance] = share
         return share
 
     def most_specific(self, instance: Instance) -> Optional[tuple[Subset, ...]]:

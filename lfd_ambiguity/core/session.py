@@ -221,13 +221,18 @@ class TeachingSession:
         """Validate candidate instances, each refusal naming the candidate's index."""
         check_count(candidates, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
         instances = []
+        # Perceived objects repeat: each distinct candidate is validated once.
+        known: dict[tuple[tuple[str, str], ...], Instance] = {}
         for index, candidate in enumerate(candidates):
-            try:
-                items = _items(candidate)
-                check_pairs(items, learner.primitive.name)
-                instances.append(learner.primitive.instance(items))
-            except LfdError as error:
-                raise type(error)(f'candidate {index}: {error}', error.reason) from None
+            items = tuple(_items(candidate))
+            instance = known.get(items)
+            if instance is None:
+                try:
+                    check_pairs(items, learner.primitive.name)
+                    instance = known[items] = learner.primitive.instance(items)
+                except LfdError as error:
+                    raise type(error)(f'candidate {index}: {error}', error.reason) from None
+            instances.append(instance)
         return instances
 
     def choose(self, primitive: str, candidates: Sequence[Pairs] = (),
@@ -243,6 +248,24 @@ class TeachingSession:
         except LfdError as error:
             self.tally['choose.refused'] += 1
             raise self.refuse(error)
+
+    def choose_rows(self, primitive: str, names: Sequence[str], values: Sequence[str],
+                    strategy: str = '') -> Choice:
+        """
+        Answer choose-parameters for candidates given as rows of values (the compact form).
+
+        ``values`` holds one value per name in ``names`` for each candidate, row after row.
+        """
+        width = len(names)
+        if width == 0 or len(values) % width:
+            self.tally['choose.received'] += 1
+            self.tally['choose.refused'] += 1
+            raise self.refuse(DemonstrationError(
+                f'compact candidates: {len(values)} values do not fill rows of the '
+                f'{width} names in candidate_parameters', 'ragged_candidates'))
+        flat = iter(values)
+        rows = zip(*([flat] * width))   # consecutive groups of ``width`` values
+        return self.choose(primitive, [list(zip(names, row)) for row in rows], strategy)
 
     def explain(self, primitive: str, top_n: int, containing: Pairs = ()) -> Explanations:
         """Return the ``top_n`` most probable hypotheses of a primitive with phrases."""
