@@ -16,8 +16,8 @@
 Where ambiguity histories come from: (primitive, demonstrations, log2 ambiguity) points.
 
 Every source is an iterable of :data:`Point`, so the plot does not care whether the points come
-from a running system (:func:`live_points`), a CSV file (:func:`csv_points`) or, once there is
-one, a journal reader with the same shape.
+from a running system (:func:`live_points`), a CSV file (:func:`csv_points`) or a node's journal
+replayed through the core (:func:`journal_points`).
 """
 
 import csv
@@ -65,6 +65,35 @@ def csv_points(path: str) -> Iterator[Point]:
             if not row['primitive']:
                 raise SourceError(f'{where}: empty primitive')
             yield row['primitive'], demonstrations, log2
+
+
+def journal_points(journal_path: str, params_file: str) -> Iterator[Point]:
+    """
+    Replay a stopped node's journal through the core, one point per state-changing event.
+
+    The params file must be the node's: the journal refuses another configuration, as the
+    node does (it records primitives the journal does not know yet, as the node would).
+    """
+    from pathlib import Path
+
+    from .core import (ConfigError, Journal, LfdError, load_params_file, primitives_config,
+                       TeachingSession)
+    from .core.fingerprint import describe
+    if not Path(journal_path).is_file():
+        raise SourceError(f'{journal_path}: no such journal')
+    try:
+        configs = primitives_config(load_params_file(params_file))
+    except (ConfigError, OSError) as error:
+        raise SourceError(f'{params_file}: {error}') from None
+    session = TeachingSession(configs)
+    try:
+        with Journal(journal_path) as journal:
+            journal.bind({name: describe(c) for name, c in configs.items()})
+            for entry in journal.entries():
+                report = session.apply(entry.event).report
+                yield report.primitive, report.demonstrations, report.ambiguity.log2
+    except LfdError as error:   # JournalError included: a mismatch, a lock, a corrupt file
+        raise SourceError(str(error)) from None
 
 
 def discover_primitives(node, timeout: float) -> list[str]:

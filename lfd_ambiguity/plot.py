@@ -27,7 +27,7 @@ import sys
 import time
 from typing import Callable, Iterable, Iterator, Optional
 
-from .ambiguity_history import csv_points, live_points, Point, SourceError
+from .ambiguity_history import csv_points, journal_points, live_points, Point, SourceError
 
 #: Print progress after this many points of a replay (and at the end).
 PROGRESS_EVERY = 10_000
@@ -95,6 +95,10 @@ def parser() -> argparse.ArgumentParser:
     source.add_argument('--csv', type=Path,
                         help='recorded history: columns primitive, demonstrations, '
                              'log2_ambiguity')
+    source.add_argument('--journal', type=Path,
+                        help="a stopped node's SQLite journal, replayed with --params")
+    p.add_argument('--params', type=Path,
+                   help='the params file the journal was written under (with --journal)')
     p.add_argument('--primitives', default='',
                    help='comma-separated primitives to watch (default: every ambiguity topic)')
     p.add_argument('--duration', type=float, default=30.0, help='seconds to watch (--live)')
@@ -120,6 +124,11 @@ def main(argv: Optional[list[str]] = None) -> int:
             names = [n for n in args.primitives.split(',') if n] or None
             points: Iterable[Point] = live_points(names, args.duration, args.until,
                                                   report=report, ros_args=argv)
+        elif args.journal is not None:
+            if args.params is None:
+                raise SourceError("--journal needs --params (the node's params file)")
+            points = with_progress(journal_points(str(args.journal), str(args.params)),
+                                   args.progress_every, report)
         else:
             points = with_progress(csv_points(str(args.csv)), args.progress_every, report)
         summary = plot_history(points, args.out, args.title)

@@ -103,3 +103,26 @@ def test_live_system_is_plotted_while_a_teacher_demonstrates(tmp_path, grip_conf
             if process is not None and process.poll() is None:
                 stop(process)
         assert node.stop() == 0, node.log()
+
+
+def test_a_journal_is_replayed_into_a_plot(tmp_path, grip_config):
+    from lfd_ambiguity.core import Journal, primitives_config, TeachingSession
+    params = write_params(tmp_path / 'params.yaml', grip_config)
+    journal = tmp_path / 'journal.sqlite3'
+    with Journal(journal) as opened:
+        session = TeachingSession(primitives_config(grip_config), opened)
+        for k, colour in enumerate(('green', 'red', 'blue')):
+            session.demonstrate('grip', {'type': 'ball', 'colour': colour}, f'd{k}')
+    result = run_plot('--journal', str(journal), '--params', str(params),
+                      '--out', str(tmp_path / 'j.png'))
+    assert result.returncode == 0, result.stderr
+    # H' of the grip example: 21 -> 8 -> 4 -> 2; the journal holds the three events.
+    assert 'grip: 3 points, log2 ambiguity 3.000 -> 1.000' in result.stdout
+    assert (tmp_path / 'j.png').read_bytes()[:8] == PNG
+    grip_config['grip']['colour']['values'] = ['red', 'green']
+    other = write_params(tmp_path / 'other.yaml', grip_config)
+    refused = run_plot('--journal', str(journal), '--params', str(other),
+                       '--out', str(tmp_path / 'x.png'))
+    assert refused.returncode == 2 and 'different configuration' in refused.stderr
+    missing = run_plot('--journal', str(journal), '--out', str(tmp_path / 'y.png'))
+    assert missing.returncode == 2 and '--journal needs --params' in missing.stderr
