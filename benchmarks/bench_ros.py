@@ -138,6 +138,10 @@ class Run:
         kinds = {'bare': self.args.bare_executor or self.args.executor,
                  'ours': self.args.executor}
         node_params = [a for p in self.args.node_param for a in ('-p', p)]
+        if not any(p.startswith('journal_path:=') for p in self.args.node_param):
+            # The journal is on, as in production, but in a fresh file of this run: the
+            # default one would replay earlier runs and take their ids for duplicates.
+            node_params += ['-p', f'journal_path:={logs / "ours_journal.sqlite3"}']
         files = {name: open(logs / f'{name}.log', 'wb') for name in TARGETS}
         # The node runs in /ours: a params file keyed by its bare name would not match it.
         params = logs / 'ours_params.yaml'
@@ -304,8 +308,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument('--client-executor', choices=EXECUTOR_KINDS, default='events',
                    help='executor of the measuring client (the same for both targets)')
     p.add_argument('--node-param', action='append', default=[], metavar='NAME:=VALUE',
-                   help='extra ROS parameter for our node only (repeatable), '
-                        'e.g. journal_path:=/tmp/j.sqlite')
+                   help='extra ROS parameter for our node only (repeatable); the journal is '
+                        'on in a fresh file of the run unless e.g. journal_path:=/tmp/j.sqlite '
+                        'or journal_path:= (off) is given')
     p.add_argument('--aa', action='store_true',
                    help='A/A run: the bare relay in both slots, to see the harness noise')
     p.add_argument('--latency-count', type=int, default=1000)
