@@ -51,3 +51,31 @@ def grip_config() -> dict:
             'colour': {'values': ['red', 'blue', 'green']},
         },
     }
+
+
+@pytest.fixture(scope='module')
+def ros():
+    """Initialise rclpy in the test process, on this run's domain, for one test module."""
+    import rclpy
+    rclpy.init()
+    yield
+    rclpy.try_shutdown()
+
+
+@pytest.fixture
+def node(ros, tmp_path: Path, grip_config: dict):
+    """Start a fresh node process on the paper's grip example (H')."""
+    from ros_peer import NodeProcess, write_params
+    process = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
+                          tmp_path / 'node.log')
+    yield process
+    assert process.stop() == 0, process.log()
+
+
+@pytest.fixture
+def peer(ros):
+    """Create a test peer, a recognition node and robot controller in one, on the domain."""
+    from ros_peer import Peer
+    created = Peer()
+    yield created
+    created.destroy_node()

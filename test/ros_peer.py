@@ -42,42 +42,51 @@ def values(**named: str) -> list[ParameterValue]:
     return [ParameterValue(name=k, value=v) for k, v in named.items()]
 
 
-class NodeProcess:
+class LoggedProcess:
+    """A process of ours whose output goes to a log file the test can read."""
+
+    log_path: Path
+    process: subprocess.Popen
+    stop_timeout = 10.0
+
+    def _open_log(self, log: Path) -> dict:
+        self.log_path = log
+        self._log = open(log, 'ab')
+        return {'stdout': self._log, 'stderr': subprocess.STDOUT}
+
+    def log(self) -> str:
+        """Everything the process printed so far."""
+        if not self._log.closed:
+            self._log.flush()
+        return self.log_path.read_text(errors='replace')
+
+    def _closed(self, code: int) -> int:
+        if not self._log.closed:
+            self._log.close()
+        return code
+
+    def kill(self) -> int:
+        """SIGKILL the process, as a crash or power cut would end it; return the exit code."""
+        if self.process.poll() is None:
+            os.killpg(self.process.pid, signal.SIGKILL)
+        return self._closed(self.process.wait())
+
+    def stop(self) -> int:
+        """Stop like Ctrl-C; return the exit code."""
+        return self._closed(stop(self.process, timeout=self.stop_timeout))
+
+
+class NodeProcess(LoggedProcess):
     """The ambiguity node running in its own process on this test run's domain."""
 
     def __init__(self, params_file: Path, log: Path, extra_ros_args: Iterable[str] = (),
                  journal: Optional[Path] = None):
         self.env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
-        self.log_path = log
         # Each node its own journal beside its log unless a test shares one on purpose.
         self.journal = journal if journal is not None else log.with_suffix('.journal.sqlite3')
-        self._log = open(log, 'ab')
         self.process = start_ambiguity_node(
             str(params_file), self.env,
-            ['-p', f'journal_path:={self.journal}', *extra_ros_args],
-            stdout=self._log, stderr=subprocess.STDOUT)
-
-    def log(self) -> str:
-        """Everything the node printed so far."""
-        if not self._log.closed:
-            self._log.flush()
-        return self.log_path.read_text(errors='replace')
-
-    def kill(self) -> int:
-        """SIGKILL the node, as a crash or power cut would end it; return the exit code."""
-        if self.process.poll() is None:
-            os.killpg(self.process.pid, signal.SIGKILL)
-        code = self.process.wait()
-        if not self._log.closed:
-            self._log.close()
-        return code
-
-    def stop(self) -> int:
-        """Stop like Ctrl-C; return the exit code."""
-        code = stop(self.process)
-        if not self._log.closed:
-            self._log.close()
-        return code
+            ['-p', f'journal_path:={self.journal}', *extra_ros_args], **self._open_log(log))
 
 
 class Peer(Node):

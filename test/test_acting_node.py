@@ -20,18 +20,9 @@ from pathlib import Path
 from acting_peer import ActingPeer
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
 import pytest
-import rclpy
 from ros_peer import NodeProcess, write_params
 
 REPO = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture(scope='module')
-def ros():
-    """Initialise rclpy in the test process, on this run's domain."""
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
 
 
 def _start(tmp_path: Path, config: dict) -> NodeProcess:

@@ -33,9 +33,8 @@ from lfd_ambiguity.core.limits import check_known, check_text
 from lfd_ambiguity_msgs.msg import Demonstration, Feedback, Instance, ParameterValue
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import pytest
-import rclpy
 
-from ros_peer import NodeProcess, Peer, write_params
+from ros_peer import NodeProcess, write_params
 
 
 def seeded() -> TeachingSession:
@@ -164,20 +163,6 @@ def test_check_text_accepts_the_limit_exactly():
 
 
 # -- over DDS, against a running node ------------------------------------------------------
-
-@pytest.fixture(scope='module')
-def ros():
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
-
-
-@pytest.fixture
-def peer(ros):
-    created = Peer()
-    yield created
-    created.destroy_node()
-
 
 def _pairs_msg(pairs) -> list[ParameterValue]:
     return [ParameterValue(name=n, value=v) for n, v in pairs]

@@ -19,17 +19,8 @@ from pathlib import Path
 from lfd_ambiguity_msgs.msg import Instance
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import pytest
-import rclpy
 
 from ros_peer import NodeProcess, Peer, values, write_params
-
-
-@pytest.fixture(scope='module')
-def ros():
-    """Initialise rclpy in the test process, on this run's domain."""
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
 
 
 @pytest.fixture

@@ -65,13 +65,6 @@ def demonstration(index: int, value: str) -> Demonstration:
                          parameters=[ParameterValue(name='position', value=value)])
 
 
-@pytest.fixture(scope='module')
-def ros():
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
-
-
 def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_path):
     seed = int(os.environ.get('LFD_FAULT_SEED', random.SystemRandom().randrange(1 << 30)))
     kill_points = sorted(random.Random(seed).sample(range(20, STREAM - 20), 3))

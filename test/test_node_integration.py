@@ -14,37 +14,10 @@
 
 """The node over real DDS: latched ambiguity, choose_parameters, refusals of bad input."""
 
-from pathlib import Path
 
 import pytest
-import rclpy
 
 from ros_peer import NodeProcess, Peer, write_params
-
-
-@pytest.fixture(scope='module')
-def ros():
-    """Initialise rclpy in the test process, on this run's domain."""
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
-
-
-@pytest.fixture
-def node(ros, tmp_path: Path, grip_config: dict):
-    """Start a fresh node on the paper's grip example (H')."""
-    process = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
-                          tmp_path / 'node.log')
-    yield process
-    assert process.stop() == 0, process.log()
-
-
-@pytest.fixture
-def peer(ros):
-    """Create a test peer on the same domain."""
-    created = Peer()
-    yield created
-    created.destroy_node()
 
 
 def test_latched_state_reaches_a_late_subscriber(node, peer):

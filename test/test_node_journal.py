@@ -20,24 +20,8 @@ import stat
 import subprocess
 
 from lfd_ambiguity.launching import ros_environment, start_ambiguity_node, stop
-import pytest
-import rclpy
 
 from ros_peer import NodeProcess, Peer, write_params
-
-
-@pytest.fixture(scope='module')
-def ros():
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
-
-
-@pytest.fixture
-def peer(ros):
-    created = Peer()
-    yield created
-    created.destroy_node()
 
 
 def test_default_journal_lives_under_ros_home_and_is_private(ros, peer, tmp_path, grip_config):

@@ -14,32 +14,13 @@
 
 """Parameters over DDS: descriptors, refused changes with a reason, accepted ones that act."""
 
-from pathlib import Path
 
 import pytest
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
-import rclpy
 from rclpy.parameter import Parameter, parameter_value_to_python
 
 from ros_peer import NodeProcess, Peer, write_params
-
-
-@pytest.fixture(scope='module')
-def ros():
-    """Initialise rclpy in the test process, on this run's domain."""
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
-
-
-@pytest.fixture
-def node(ros, tmp_path: Path, grip_config: dict):
-    """Start a fresh node on the paper's grip example (H')."""
-    process = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
-                          tmp_path / 'node.log')
-    yield process
-    assert process.stop() == 0, process.log()
 
 
 @pytest.fixture

@@ -29,12 +29,11 @@ import sys
 
 from lfd_ambiguity.core import load_params_file
 from lfd_ambiguity.core.replay import replay
-from lfd_ambiguity.launching import ros_environment, start_module, stop
+from lfd_ambiguity.launching import ros_environment, start_module
 from lfd_ambiguity.rosbag_demonstrations import AMBIGUITY_TYPE, from_bag, read_messages
 import pytest
-import rclpy
 
-from ros_peer import NodeProcess, Peer, write_params
+from ros_peer import LoggedProcess, NodeProcess, Peer, write_params
 
 REPO = Path(__file__).resolve().parent.parent
 CONFIG = REPO / 'config'
@@ -42,36 +41,18 @@ PARAMS = CONFIG / 'mixed_cart_sets.yaml'
 SCRIPT = CONFIG / 'mixed_demonstrations.yaml'
 
 
-@pytest.fixture(scope='module')
-def ros():
-    """Initialise rclpy in the test process, on this run's domain."""
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
-
-
-class Recorder:
+class Recorder(LoggedProcess):
     """lfd_record in its own process, its output in a file."""
 
+    stop_timeout = 30.0
+
     def __init__(self, bag: Path, topics: list[str], latched: list[str], log: Path) -> None:
-        self.log_path = log
-        self._log = open(log, 'wb')
         self.process = subprocess.Popen(
             [sys.executable, '-m', 'lfd_ambiguity.recorder', str(bag)]
             + [a for t in topics for a in ('--topic', t)]
             + [a for t in latched for a in ('--transient-local', t)],
             env=ros_environment(int(os.environ['ROS_DOMAIN_ID'])), start_new_session=True,
-            stdout=self._log, stderr=subprocess.STDOUT)
-
-    def log(self) -> str:
-        if not self._log.closed:
-            self._log.flush()
-        return self.log_path.read_text(errors='replace')
-
-    def stop(self) -> int:
-        code = stop(self.process, timeout=30)
-        self._log.close()
-        return code
+            **self._open_log(log))
 
 
 def _published(messages) -> list[tuple]:

@@ -17,17 +17,8 @@
 from pathlib import Path
 
 import pytest
-import rclpy
 
 from ros_peer import NodeProcess, Peer, write_params
-
-
-@pytest.fixture(scope='module')
-def ros():
-    """Initialise rclpy in the test process, on this run's domain."""
-    rclpy.init()
-    yield
-    rclpy.try_shutdown()
 
 
 def test_node_on_the_events_executor(ros, tmp_path: Path, grip_config: dict):
