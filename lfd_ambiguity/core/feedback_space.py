@@ -29,15 +29,14 @@ from math import prod
 from typing import Iterable, Optional
 
 from .ambiguity import Ambiguity
-from .cart_sets import PowerSetFamily, SingletonFamily, Subset, ValueOrWildcardFamily
+from .cart_sets import Subset
 from .hypothesis_search import best_by_bound, best_first, contains_any, members_by_size
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
-from .member_counts import count_members
+from .member_counts import count_members, representative_values
 from .negatives import ComplexityError, constrained_total, CountSemiring, normalise, \
     ParameterTerms
 from .value_sets import Instance, Primitive
 
-_SYMMETRIC = (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily)
 #: Candidate instances best_instance may score before it gives up.
 BEST_INSTANCE_BUDGET = 4096
 
@@ -175,18 +174,5 @@ class CartesianFeedbackSpace(HypothesisSpace):
         """One value per class of equally supported values: demonstrated first, then in order."""
         cart_set = self.base.cart_sets[k]
         values = cart_set.family.value_set.values
-        if not isinstance(cart_set.family, _SYMMETRIC):
-            return sorted(values, key=lambda v: v not in cart_set.demonstrated)
-        marked = {n[k] for n in self.negatives}
-        hard_first, picked, hard_seen, anonymous_seen = [], [], False, False
-        for v in values:
-            if v in cart_set.demonstrated:
-                if not hard_seen:
-                    hard_first.append(v)
-                hard_seen = True
-            elif v in marked:
-                picked.append(v)
-            elif not anonymous_seen:
-                picked.append(v)
-                anonymous_seen = True
-        return hard_first + picked
+        return representative_values(cart_set.family, values, cart_set.demonstrated,
+                                     {n[k] for n in self.negatives})

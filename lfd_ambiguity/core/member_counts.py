@@ -75,3 +75,33 @@ def _inclusion_exclusion(family: CartSetFamily, required: Values, forbidden: Val
         for extra in combinations(values, size):
             total += sign * family.count_containing(required | frozenset(extra))
     return total
+
+
+#: Families whose members treat values not yet told apart alike (so one stands for all).
+SYMMETRIC_FAMILIES = (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily)
+
+
+def representative_values(family: CartSetFamily, values: Iterable[Hashable],
+                          hard: Values, marked: Values) -> list[Hashable]:
+    """
+    Pick one value per class of values that count (or weigh) alike, certain ones first.
+
+    In a symmetric family a value's share depends only on whether it is certain (``hard``:
+    in every remaining member), marked (named by evidence or a negative), or neither: one
+    certain value, every marked one and one unmarked one cover every class. Other families
+    keep every value, certain ones first.
+    """
+    if not isinstance(family, SYMMETRIC_FAMILIES):
+        return sorted(values, key=lambda v: v not in hard)
+    hard_first, picked, hard_seen, anonymous_seen = [], [], False, False
+    for v in values:
+        if v in hard:
+            if not hard_seen:
+                hard_first.append(v)
+            hard_seen = True
+        elif v in marked:
+            picked.append(v)
+        elif not anonymous_seen:
+            picked.append(v)
+            anonymous_seen = True
+    return hard_first + picked

@@ -36,7 +36,7 @@ from .cart_sets import (CartSetFamily, ExplicitFamily, PowerSetFamily, Singleton
                         ValueOrWildcardFamily)
 from .hypothesis_search import best_by_bound, best_first, contains_any, Found
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace
-from .member_counts import count_members, power_set_count
+from .member_counts import count_members, power_set_count, representative_values
 from .member_weights import (Evidence, ListedWeights, MemberWeights, PosteriorUnavailable,
                              PowerSetWeights, SingleOrWildcardWeights)
 from .negatives import (ComplexityError, constrained_total, normalise, ParameterTerms,
@@ -225,21 +225,8 @@ class Posterior:
     def _representatives(self, k: int) -> list[Hashable]:
         """Pick one value per class of equally probable values, certain ones first."""
         p = self.parameters[k]
-        if not isinstance(p.family, (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily)):
-            return sorted(p.values, key=lambda v: v not in p.hard)
         marked = set(p.weights.evidence.counts) | {n[k] for n in self.observations.negatives}
-        hard_first, picked, hard_seen, anonymous_seen = [], [], False, False
-        for v in p.values:
-            if v in p.hard:
-                if not hard_seen:
-                    hard_first.append(v)
-                hard_seen = True
-            elif v in marked:
-                picked.append(v)
-            elif not anonymous_seen:
-                picked.append(v)
-                anonymous_seen = True
-        return hard_first + picked
+        return representative_values(p.family, p.values, p.hard, marked)
 
 
 class _LazyInstances:
