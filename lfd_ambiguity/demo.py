@@ -52,14 +52,18 @@ def describe(msg: AmbiguityMsg) -> str:
     value = msg.ambiguity if not msg.decimal_omitted else f'2^{msg.log2_ambiguity:.1f}'
     carts = ' '.join(f'{c.parameter}={c.size}' for c in msg.cart_sets)
     flag = '  COLLAPSED' if msg.collapsed else ''
+    belief = (f'\n{"":9}posterior: {msg.effective_hypotheses:.2f} effective hypotheses; most '
+              f'probable "{msg.most_probable}" ({msg.most_probable_probability:.2f})'
+              if msg.posterior_available else '')
     return (f'{msg.primitive:<8} demonstrations={msg.demonstrations:<3} '
             f'ambiguity={value:<6} log2={msg.log2_ambiguity:6.3f}  '
-            f'cart sets: {carts or "-"}{flag}')
+            f'cart sets: {carts or "-"}{flag}{belief}')
 
 
 def describe_choice(response: ChooseParameters.Response) -> str:
     """Readable choose_parameters answer."""
-    lines = [f'  success={response.success} confidence={response.confidence:.3f} '
+    lines = [f'  success={response.success} strategy={response.strategy} '
+             f'confidence={response.confidence:.3f} '
              f'chosen_candidate={response.chosen_candidate}', f'  message: {response.message}']
     for p in response.assignment:
         lines.append(f'  {p.name}: use {p.value!r} (acceptable: {", ".join(p.acceptable_values)})')
