@@ -54,6 +54,9 @@ DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                              reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.VOLATILE)
 
+#: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
+MAX_BURST = 256
+
 
 class AmbiguityNode(Node):
     """Learns the teacher's intention per primitive and publishes the ambiguity left."""
@@ -79,8 +82,8 @@ class AmbiguityNode(Node):
         self._ambiguity_publishers = {
             name: self.create_publisher(AmbiguityMsg, f'ambiguity/{name}', AMBIGUITY_QOS)
             for name in self.session.primitives}
-        self.create_subscription(Demonstration, 'demonstrations', self._on_demonstration,
-                                 DEMONSTRATION_QOS)
+        self._demonstrations = self.create_subscription(
+            Demonstration, 'demonstrations', self._on_demonstration, DEMONSTRATION_QOS)
         self.create_service(ChooseParameters, 'choose_parameters', self._on_choose)
         self.create_service(Reset, 'reset', self._on_reset)
         self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics',
@@ -135,8 +138,18 @@ class AmbiguityNode(Node):
             self._publish(outcome.report)   # only after the journal committed the event
 
     def _on_demonstration(self, msg: Demonstration) -> None:
-        self._handled(message_handlers.on_demonstration(self.session, msg,
-                                                        self._log_accepted))
+        # Group commit: take what the subscription already holds, journal it in one commit.
+        burst = [msg]
+        subscription = self._demonstrations
+        while len(burst) < MAX_BURST:
+            with subscription.handle:
+                taken = subscription.handle.take_message(subscription.msg_type, False)
+            if taken is None:
+                break
+            burst.append(taken[0])
+        for outcome in message_handlers.on_demonstrations(self.session, burst,
+                                                          self._log_accepted):
+            self._handled(outcome)
 
     def _on_choose(self, request: ChooseParameters.Request,
                    response: ChooseParameters.Response) -> ChooseParameters.Response:

@@ -20,7 +20,7 @@ functions can be driven (and fuzzed) directly with generated messages.
 """
 
 from dataclasses import dataclass
-from typing import Optional
+from typing import Optional, Sequence
 import uuid
 
 from builtin_interfaces.msg import Time
@@ -67,6 +67,37 @@ def on_demonstration(session: TeachingSession, msg: Demonstration,
                    f'accepted demonstration {shown(msg.id)} (journaled as event '
                    f'#{applied.sequence}): {applied.report.primitive} ambiguity '
                    f'{applied.report.ambiguity}', applied.report)
+
+
+def on_demonstrations(session: TeachingSession, msgs: Sequence[Demonstration],
+                      log_accepted: bool = False) -> list[Outcome]:
+    """
+    Apply a burst of demonstration messages with one journal commit; one Outcome per message.
+
+    Only the last accepted one of each primitive carries the state to publish (the latched
+    topic keeps one state): it is the state after the whole burst, which counts every one.
+    """
+    results = session.apply_many([Event(DEMONSTRATION, m.primitive, m.id,
+                                        {'parameters': pairs(m.parameters)}) for m in msgs])
+    outcomes = []
+    last: dict[str, int] = {}
+    for msg, result in zip(msgs, results):
+        if isinstance(result, LfdError):
+            outcomes.append(Outcome('warning', f'refused demonstration {shown(msg.id)}: '
+                                               f'{result}'))
+        elif result.duplicate:
+            outcomes.append(Outcome('info', f'duplicate demonstration {shown(msg.id)} '
+                                            'ignored: already applied'))
+        else:
+            last[result.report.primitive] = len(outcomes)
+            outcomes.append(Outcome('info' if log_accepted else 'debug',
+                                    f'accepted demonstration {shown(msg.id)} (journaled as '
+                                    f'event #{result.sequence}): {result.report.primitive} '
+                                    f'ambiguity {result.report.ambiguity} after its burst of '
+                                    f'{len(msgs)}', result.report))
+    latest = set(last.values())
+    return [o if o.report is None or index in latest else Outcome(o.level, o.text)
+            for index, o in enumerate(outcomes)]
 
 
 def on_feedback(session: TeachingSession, msg: Feedback) -> Outcome:

@@ -15,9 +15,10 @@
 """
 A durable, append-only log of state-changing events in SQLite (stdlib, embedded).
 
-Durability: WAL with ``synchronous=FULL``, one transaction per event, so an event is on disk
-(WAL fsynced) when ``append`` returns, before the node publishes the state that includes it;
-``NORMAL`` would survive a process crash but could lose the last events to a power cut.
+Durability: WAL with ``synchronous=FULL``, one transaction per event (or per burst with
+``append_many``), so an event is on disk (WAL fsynced) when ``append`` returns, before the
+node publishes the state that includes it; ``NORMAL`` would survive a process crash but
+could lose the last events to a power cut.
 ``locking_mode=EXCLUSIVE`` keeps a second node off the same journal. The file is mode 0600.
 """
 
@@ -27,7 +28,7 @@ import os
 from pathlib import Path
 import sqlite3
 import time
-from typing import Any, Callable, Iterator, Mapping, Optional
+from typing import Any, Callable, Iterator, Mapping, Optional, Sequence
 
 from .errors import JournalError
 from .events import canonical_json, Event
@@ -270,6 +271,34 @@ class Journal:
         self._events += 1
         self._last_sequence = cursor.lastrowid
         return cursor.lastrowid
+
+    def append_many(self, events: Sequence[Event]) -> list[int]:
+        """
+        Record several events in ONE transaction (one fsync); return their sequences.
+
+        Group commit: all are durable on return, or none is (the transaction is rolled back).
+        """
+        if not events:
+            return []
+        stamp = self._clock()
+        sequences = []
+        try:
+            self._db.execute('BEGIN IMMEDIATE')
+            for event in events:
+                sequences.append(self._db.execute(
+                    'INSERT INTO events (stamp, kind, primitive, event_id, payload) '
+                    'VALUES (?, ?, ?, ?, ?)',
+                    (stamp, event.kind, event.primitive, event.event_id,
+                     canonical_json(event.payload))).lastrowid)
+            self._db.execute('COMMIT')
+        except sqlite3.Error as error:
+            if self._db.in_transaction:
+                self._db.execute('ROLLBACK')
+            raise self._write_error(error, f'{len(events)} events') from None
+        self.last_commit = stamp
+        self._events += len(events)
+        self._last_sequence = sequences[-1]
+        return sequences
 
     def health(self) -> JournalHealth:
         """Return path, event count, last commit and errors, for /diagnostics."""

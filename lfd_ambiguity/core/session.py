@@ -121,6 +121,67 @@ class TeachingSession:
         self.tally[f'{event.kind}.accepted'] += 1
         return Applied(event, self.report(event.primitive), sequence=sequence)
 
+    def apply_many(self, events: Sequence[Event]) -> list[Applied | LfdError]:
+        """
+        Apply a burst of demonstrations with one journal commit; one outcome per event.
+
+        Each is validated alone (a refusal, returned as its LfdError, loses none of the
+        others); the admitted ones are journaled in ONE transaction and applied only after it
+        committed. A demonstration's validity depends on feedback only, never on another
+        demonstration, so validating the whole burst first is exact. Every Applied carries
+        its primitive's state after the whole burst. Other kinds go one by one via apply.
+        """
+        if any(event.kind != DEMONSTRATION for event in events):
+            return [self._outcome(event) for event in events]
+        outcomes: list[Applied | LfdError | Event] = []
+        pending: dict[tuple[str, str], bytes] = {}
+        admitted: list[Event] = []
+        for event in events:
+            self.tally[f'{event.kind}.received'] += 1
+            try:
+                event = self._admit(event)
+                key = (event.kind, event.event_id)
+                if key in pending and pending[key] != event.digest():
+                    raise LfdError(f'{event.kind} id {event.event_id!r} was already used with '
+                                   f'other content; a re-sent {event.kind} must repeat it '
+                                   'exactly', 'id_conflict')
+            except LfdError as error:
+                self.tally[f'{event.kind}.refused'] += 1
+                outcomes.append(self.refuse(error))
+                continue
+            if key in self._seen or key in pending:
+                self.tally[f'{event.kind}.duplicate'] += 1
+                outcomes.append(Applied(event, None, duplicate=True))
+                continue
+            pending[key] = event.digest()
+            admitted.append(event)
+            outcomes.append(event)
+        try:
+            sequences = iter(self.journal.append_many(admitted) if self.journal is not None
+                             else [None] * len(admitted))
+        except LfdError as error:
+            self.tally[f'{DEMONSTRATION}.refused'] += len(admitted)
+            for _ in admitted:
+                self.refuse(error)
+            return [error if isinstance(o, Event) else self._with_report(o) for o in outcomes]
+        for event in admitted:
+            self._kinds[event.kind][1](event)
+            self._seen[(event.kind, event.event_id)] = pending[(event.kind, event.event_id)]
+        self.tally[f'{DEMONSTRATION}.accepted'] += len(admitted)
+        return [Applied(o, self.report(o.primitive), sequence=next(sequences))
+                if isinstance(o, Event) else self._with_report(o) for o in outcomes]
+
+    def _outcome(self, event: Event) -> Applied | LfdError:
+        try:
+            return self.apply(event)
+        except LfdError as error:
+            return error
+
+    def _with_report(self, outcome: Applied | LfdError) -> Applied | LfdError:
+        if isinstance(outcome, Applied):
+            return Applied(outcome.event, self.report(outcome.event.primitive), duplicate=True)
+        return outcome
+
     def _admit(self, event: Event) -> Event:
         """Validate and normalise an event; refuse an id already used for other content."""
         handlers = self._kinds.get(event.kind)
