@@ -109,6 +109,43 @@ def test_restart_recovers_state_ids_and_resets(ros, tmp_path, grip_config):
         assert node.stop() == 0, node.log()
 
 
+def test_a_burst_is_counted_whole_refusals_apart_and_replayed(ros, tmp_path, grip_config):
+    params = write_params(tmp_path / 'params.yaml', grip_config)
+    journal = tmp_path / 'journal.sqlite3'
+    node = NodeProcess(params, tmp_path / 'first.log', journal=journal,
+                       extra_ros_args=['-p', 'diagnostics_period:=0.3'])
+    peer = Peer()
+    colours = ('red', 'blue', 'green')
+    try:
+        peer.wait_ready()
+        for k in range(600):    # back to back: the node takes them in bursts
+            if k % 50 == 7:
+                peer.demonstrate(ident=f'burst-{k}', type='ball', colour='purple')   # refused
+            elif k % 50 == 9:
+                peer.demonstrate(ident='burst-0', type='cube', colour='red')   # re-sent
+            else:
+                peer.demonstrate(ident=f'burst-{k}', type=('cube', 'ball')[k % 2],
+                                 colour=colours[k % 3])
+        state = peer.wait_demonstrations(576, timeout=60.0)
+        assert state.demonstrations == 576 and state.ambiguity == '1'
+        peer.wait_diagnostics(lambda d: d.get('ambiguity_node: learning', {})
+                              .get('demonstration.received') == '600', timeout=30.0)
+        assert peer.counter('demonstration.refused') == 12
+        assert peer.counter('demonstration.duplicate') == 12
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+    node = NodeProcess(params, tmp_path / 'second.log', journal=journal)
+    peer = Peer()
+    try:
+        recovered = peer.wait_ready()
+        assert (recovered.demonstrations, recovered.ambiguity) == (576, '1')
+        assert 'replayed 576 events' in node.log()
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+
+
 def test_an_empty_journal_path_runs_without_durability_and_says_so(
         ros, peer, tmp_path, grip_config):
     node = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
