@@ -133,7 +133,8 @@ class TeachingSession:
         """
         if any(event.kind != DEMONSTRATION for event in events):
             return [self._outcome(event) for event in events]
-        outcomes: list[Applied | LfdError | Event] = []
+        # Per event: its LfdError, the admitted Event, or (Event,) for a duplicate.
+        outcomes: list[LfdError | Event | tuple[Event]] = []
         pending: dict[tuple[str, str], bytes] = {}
         admitted: list[Event] = []
         for event in events:
@@ -151,7 +152,7 @@ class TeachingSession:
                 continue
             if key in self._seen or key in pending:
                 self.tally[f'{event.kind}.duplicate'] += 1
-                outcomes.append(Applied(event, None, duplicate=True))
+                outcomes.append((event,))
                 continue
             pending[key] = event.digest()
             admitted.append(event)
@@ -163,13 +164,13 @@ class TeachingSession:
             self.tally[f'{DEMONSTRATION}.refused'] += len(admitted)
             for _ in admitted:
                 self.refuse(error)
-            return [error if isinstance(o, Event) else self._with_report(o) for o in outcomes]
+            return [error if isinstance(o, Event) else self._finished(o) for o in outcomes]
         for event in admitted:
             self._kinds[event.kind][1](event)
             self._seen[(event.kind, event.event_id)] = pending[(event.kind, event.event_id)]
         self.tally[f'{DEMONSTRATION}.accepted'] += len(admitted)
         return [Applied(o, self.report(o.primitive), sequence=next(sequences))
-                if isinstance(o, Event) else self._with_report(o) for o in outcomes]
+                if isinstance(o, Event) else self._finished(o) for o in outcomes]
 
     def _outcome(self, event: Event) -> Applied | LfdError:
         try:
@@ -177,9 +178,9 @@ class TeachingSession:
         except LfdError as error:
             return error
 
-    def _with_report(self, outcome: Applied | LfdError) -> Applied | LfdError:
-        if isinstance(outcome, Applied):
-            return Applied(outcome.event, self.report(outcome.event.primitive), duplicate=True)
+    def _finished(self, outcome: LfdError | tuple[Event]) -> Applied | LfdError:
+        if isinstance(outcome, tuple):   # a duplicate: the state after the burst
+            return Applied(outcome[0], self.report(outcome[0].primitive), duplicate=True)
         return outcome
 
     def _admit(self, event: Event) -> Event:
