@@ -41,22 +41,16 @@ from lfd_ambiguity.core import (Ambiguity, CartesianSpace, CartSet,  # noqa: E40
                                 ValueSet)
 from lfd_ambiguity.core.demonstration_sources import from_script  # noqa: E402
 
+from benchmarks.machine import cpu_model  # noqa: E402, I100
+
 REPO = Path(__file__).resolve().parent.parent
 REPEATS = int(os.environ.get('BENCH_REPEATS', '41'))
 
 
 def machine() -> str:
     """Describe the machine: cores and CPU model, for the record."""
-    model = 'unknown CPU'
-    try:
-        for line in Path('/proc/cpuinfo').read_text().splitlines():
-            if line.startswith('model name'):
-                model = line.split(':', 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return (f'{os.cpu_count()} CPUs (nproc), {model}; Python {platform.python_version()}; '
-            f'load average {os.getloadavg()[0]:.2f}')
+    return (f'{os.cpu_count()} CPUs (nproc), {cpu_model() or "unknown CPU"}; '
+            f'Python {platform.python_version()}; load average {os.getloadavg()[0]:.2f}')
 
 
 def interleaved(cases: dict[str, Callable[[], int]], repeats: int = REPEATS,

@@ -45,6 +45,7 @@ import yaml
 
 from .bare_relay import steady_cycle
 from .bench_figure import write_figure
+from .machine import cpu_model
 from .ros_client import BenchClient, demonstration
 
 TARGETS = ('bare', 'ours')
@@ -60,15 +61,7 @@ GOALS = (('throughput', '>=', 1.0), ('latency_p50', '<=', 1.1), ('service_p50', 
 
 def machine() -> dict[str, Any]:
     """Describe where the numbers come from."""
-    model = ''
-    try:
-        for line in Path('/proc/cpuinfo').read_text().splitlines():
-            if line.startswith('model name'):
-                model = line.split(':', 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {'nproc': os.cpu_count(), 'cpu_model': model, 'platform': platform.platform(),
+    return {'nproc': os.cpu_count(), 'cpu_model': cpu_model(), 'platform': platform.platform(),
             'python': platform.python_version(),
             'rclpy': metadata.version('ros-jazzy-rclpy'),
             'rmw': rclpy.utilities.get_rmw_implementation_identifier(),
