@@ -63,8 +63,11 @@ class Choice:
 
 def rank(confidences: Sequence[Real], acceptable: Sequence[bool]) -> tuple[CandidateScore, ...]:
     """Order candidates: acceptable first, then by (exact) confidence, then by index."""
+    # Perceived objects repeat, so there are few distinct confidences: order those exactly
+    # once and sort the candidates by small integers instead of comparing fractions n log n.
+    places = {c: place for place, c in enumerate(sorted(set(confidences), reverse=True))}
     order = sorted(range(len(confidences)),
-                   key=lambda k: (not acceptable[k], -confidences[k], k))
+                   key=lambda k: (not acceptable[k], places[confidences[k]], k))
     return tuple(CandidateScore(k, float(confidences[k]), acceptable[k]) for k in order)
 
 
@@ -92,7 +95,7 @@ def choose(space: HypothesisSpace,
     shares = [known[c] if c in known else known.setdefault(c, space.support(c))
               for c in candidates]
     ranking = rank(shares, [s > 0 for s in shares])
-    best = max(range(len(candidates)), key=lambda k: (shares[k], -k))
+    best = ranking[0].index   # the highest share, the first such candidate on a tie
     if shares[best] == 0:
         return Choice(True, f'none of the {len(candidates)} candidates is contained in any '
                             f'remaining hypothesis of {name!r}', (), -1, 0.0, ranking)
