@@ -27,7 +27,7 @@ from typing import Optional
 from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
 from lfd_ambiguity.conversion import ambiguity_msg
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
-from lfd_ambiguity.spinning import EXECUTOR_KINDS, spin
+from lfd_ambiguity.spinning import EXECUTOR_KINDS, spin_until_shutdown
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
 import rclpy
 from rclpy.node import Node
@@ -83,14 +83,7 @@ def main(args: Optional[list[str]] = None) -> int:
     if node.executor_kind not in EXECUTOR_KINDS:
         print(f'bare_relay: unknown executor {node.executor_kind!r}', file=sys.stderr)
         return 2
-    try:
-        spin(node, node.executor_kind)
-    except KeyboardInterrupt:
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return spin_until_shutdown(node, node.executor_kind)
 
 
 if __name__ == '__main__':

@@ -27,7 +27,6 @@ from diagnostic_msgs.msg import DiagnosticArray
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
 from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
 import rclpy
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -38,7 +37,7 @@ from .core import (ConfigError, Journal, JournalError, primitives_config, SpaceR
                    TeachingSession)
 from .diagnostics import diagnostic_array
 from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
-from .spinning import spin
+from .spinning import spin_until_shutdown
 
 #: Demonstrations must not be dropped: a bare relay with KEEP_LAST(1000) lost most of a
 #: 5 000-message burst here, KEEP_ALL none.
@@ -189,14 +188,7 @@ def main(args: Optional[list[str]] = None) -> int:
     except KeyboardInterrupt:      # Ctrl-C while starting (e.g. during a long replay)
         rclpy.try_shutdown()
         return 0
-    try:
-        spin(node, node.executor_kind)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return spin_until_shutdown(node, node.executor_kind)
 
 
 if __name__ == '__main__':

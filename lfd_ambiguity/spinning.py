@@ -62,3 +62,15 @@ def spin(node: Node, kind: str) -> None:
     finally:
         executor.remove_node(node)
         executor.shutdown(timeout_sec=1.0)
+
+
+def spin_until_shutdown(node: Node, kind: str) -> int:
+    """Spin ``node`` until Ctrl-C or shutdown, then destroy it and shut rclpy down; return 0."""
+    try:
+        spin(node, kind)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
