@@ -35,7 +35,7 @@ import time
 from typing import Any, Optional
 import uuid
 
-from lfd_ambiguity.core import load_params_file, primitives_config
+from lfd_ambiguity.core import DEMONSTRATION, Event, Journal, load_params_file, primitives_config
 from lfd_ambiguity.launching import (PACKAGE_ROOT, ros_environment, start_ambiguity_node,
                                      start_module, stop)
 from lfd_ambiguity.spinning import EXECUTOR_KINDS
@@ -90,6 +90,10 @@ def ratios(results: dict[str, Any]) -> dict[str, float]:
         if mine in ours and ours[mine]['n'] and theirs['n']:
             for pct in ('p50', 'p90', 'p99'):
                 out[f'{label}_{pct}'] = ours[mine][f'{pct}_us'] / theirs[f'{pct}_us']
+    commit = ours.get('journal_commit', {})
+    if commit.get('n') and bare['latency']['n']:
+        # A node doing nothing but commit before it publishes could not be faster than this.
+        out['latency_floor_p50'] = 1 + commit['p50_us'] / bare['latency']['p50_us']
     return out
 
 
@@ -115,6 +119,25 @@ class Run:
         self.service: dict[str, list[float]] = {label: [] for label, _, _ in self.cases}
         self.bursts: dict[str, list[dict[str, float]]] = {name: [] for name in TARGETS}
         self.timeouts = dict.fromkeys(TARGETS, 0)
+        #: Durations of one FULL-synchronous journal commit, timed beside the latency samples.
+        self.commits: list[float] = []
+        self.probe: Optional[Journal] = None
+
+    def open_probe(self, folder: Path) -> None:
+        """Open a scratch journal beside ours: the durability floor, timed with our own code."""
+        self.probe = Journal(folder / 'probe_journal.sqlite3')
+        self.probe.bind({})
+
+    def time_commit(self) -> None:
+        """Time one lone-event commit, exactly what ours pays before publishing a state."""
+        if self.probe is None:
+            return
+        k = len(self.commits)
+        event = Event(DEMONSTRATION, self.primitive, f'probe-{self.tag}-{k}',
+                      {'parameters': [list(p) for p in self.cycle[k % len(self.cycle)]]})
+        started = time.perf_counter()
+        self.probe.append_many([event])
+        self.commits.append(time.perf_counter() - started)
 
     def messages(self, name: str, count: int) -> list:
         """Prebuilt, uniquely identified demonstrations cycling through every value."""
@@ -190,6 +213,7 @@ class Run:
             for _ in range(share):
                 for name in targets:
                     self.latency_chunk(client, name, 1, keep=True)
+                self.time_commit()
             cases = self.cases if r % 2 == 0 else self.cases[::-1]
             for _ in range(calls):
                 for case in cases:
@@ -221,6 +245,8 @@ class Run:
             }
         if 'ours_compact' in self.service:
             out['ours']['service_compact'] = summary(self.service['ours_compact'])
+        if self.commits:
+            out['ours']['journal_commit'] = summary(self.commits)   # beside ours: its cost
         return out
 
 
@@ -242,6 +268,8 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
           f'{" (A/A: bare relay in both slots)" if args.aa else ""}, '
           f'{report["machine"]["nproc"]} x {report["machine"]["cpu_model"]}', flush=True)
     processes = run.start(env, out / 'logs')
+    if journal_on(args):
+        run.open_probe(out / 'logs')
     rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))
     client: Optional[BenchClient] = None
     try:
@@ -253,6 +281,8 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     finally:
         if client is not None:
             client.close()
+        if run.probe is not None:
+            run.probe.close()
         rclpy.try_shutdown()
         report['exit_codes'] = {name: stop(p) for name, p in processes.items()}
     report['machine']['loadavg_end'] = os.getloadavg()
@@ -264,6 +294,12 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
         'latency': {n: [s * 1e6 for s in run.latency[n]] for n in TARGETS},
         'service': {label: [s * 1e6 for s in samples] for label, samples in run.service.items()}}
     return report
+
+
+def journal_on(args: argparse.Namespace) -> bool:
+    """Tell whether our node journals (the default: a fresh file of the run)."""
+    given = [p.split(':=', 1)[1] for p in args.node_param if p.startswith('journal_path:=')]
+    return not args.aa and (not given or given[-1].strip('\'"') != '')
 
 
 def _line(stats: dict[str, Any]) -> str:
@@ -282,6 +318,11 @@ def print_report(report: dict[str, Any]) -> None:
     if 'service_compact' in report['results']['ours']:
         print(f'{"ours compact":>12}: {"":23}  '
               f'{_line(report["results"]["ours"]["service_compact"])}')
+    commit = report['results']['ours'].get('journal_commit')
+    if commit:
+        print(f'one journal commit (FULL, same code and disk, timed between latency samples): '
+              f'{_line(commit)} us; latency floor for a node that commits before publishing: '
+              f'{report["ratios"]["latency_floor_p50"]:.3f}')
     print('ratios ours/bare: ' + ', '.join(f'{k} {v:.3f}' for k, v in report['ratios'].items()))
     for goal in report['goals']:
         print(f'  {goal["ratio"]:<20} {goal["value"]:6.3f}  target {goal["target"]:<7} '

@@ -48,6 +48,11 @@ def test_bench_runs_both_targets_and_writes_its_report(tmp_path):
         results['ours']['throughput_median'] / results['bare']['throughput_median']
     assert [g['ratio'] for g in report['goals']] == \
         ['throughput', 'latency_p50', 'service_p50', 'service_compact_p50']
+    # The durability floor: one commit timed per latency pair, with our journal code.
+    assert results['ours']['journal_commit']['n'] == 20
+    assert ratios['latency_floor_p50'] == \
+        1 + results['ours']['journal_commit']['p50_us'] / results['bare']['latency']['p50_us']
+    assert 'latency floor for a node that commits before publishing' in result.stdout
     assert report['machine']['nproc'] >= 1 and report['command'].endswith(str(out))
     assert (out / 'bench_ros.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
     for line in ('ratios ours/bare: throughput', 'latency_p50', 'service_p50'):
