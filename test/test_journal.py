@@ -26,6 +26,7 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 from lfd_ambiguity.core import (default_journal_path, DEMONSTRATION, Event, Journal,
                                 JournalError, LfdError, primitives_config, RESET,
                                 TeachingSession)
+from lfd_ambiguity.core.journal import PAGE_SIZE
 import pytest
 
 CONFIG = {
@@ -73,6 +74,29 @@ def test_journal_is_private_wal_and_fully_synchronous(tmp_path):
         os.umask(old_umask)
     assert 'journal.sqlite3-wal' in files and set(modes.values()) == {0o600}, modes
     assert stat.S_IMODE(path.parent.stat().st_mode) == 0o700
+
+
+def test_a_new_journal_uses_small_pages_and_an_older_one_keeps_its_own(tmp_path):
+    new = tmp_path / 'new.sqlite3'
+    with Journal(new) as journal:
+        assert journal._db.execute('PRAGMA page_size').fetchone()[0] == PAGE_SIZE
+    # A journal written before (SQLite's default 4 KiB pages) opens, appends and replays.
+    old = tmp_path / 'old.sqlite3'
+    with Journal(old) as journal:
+        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
+                                                                 'colour': 'red'}, 'd1')
+    with closing(sqlite3.connect(old)) as db:
+        db.execute('PRAGMA journal_mode=DELETE')
+        db.execute('PRAGMA page_size=4096')
+        db.execute('VACUUM')
+        assert db.execute('PRAGMA page_size').fetchone()[0] == 4096
+    with Journal(old) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'green'}, 'd2')
+        assert session.replayed == 1 and journal.health().events == 2
+        assert journal._db.execute('PRAGMA page_size').fetchone()[0] == 4096
+    with Journal(old) as journal:
+        assert TeachingSession(configs(), journal).report('grip').demonstrations == 2
 
 
 def test_a_world_readable_journal_is_tightened(tmp_path):

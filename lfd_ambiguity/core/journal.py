@@ -38,6 +38,9 @@ from .fingerprint import differences, fingerprint
 APPLICATION_ID = 0x4C664441
 SCHEMA_VERSION = 1
 SYNCHRONOUS = 'FULL'
+#: Page size of a new journal: a lone event's commit writes (and fsyncs) a few WAL frames of
+#: one page each; 1 KiB frames made that commit ~10 % faster here than the 4 KiB default.
+PAGE_SIZE = 1024
 
 _SCHEMA = """
 CREATE TABLE configuration (
@@ -166,6 +169,8 @@ class Journal:
             raise JournalError(f'journal {self.path} has schema version {version}, this node '
                                f'reads version {SCHEMA_VERSION}. ' + _way_out(self.path),
                                'journal_version')
+        if fresh:
+            db.execute(f'PRAGMA page_size={PAGE_SIZE}')   # only takes before the first write
         mode = db.execute('PRAGMA journal_mode=WAL').fetchone()[0]
         if mode != 'wal':
             raise JournalError(f'journal {self.path}: SQLite refused WAL mode ({mode})',

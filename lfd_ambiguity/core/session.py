@@ -24,7 +24,8 @@ method that builds its Event; journaling, replay and idempotence then come with 
 """
 
 from collections import Counter
-from typing import Any, Callable, Mapping, Optional, Sequence
+from collections.abc import Mapping   # typing.Mapping's isinstance is ~10x slower
+from typing import Any, Callable, Optional, Sequence
 import uuid
 
 from .choosers import Choice
