@@ -32,7 +32,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from . import message_handlers
 from .acting_interfaces import ActingInterfaces
-from .conversion import ambiguity_msg
+from .conversion import AmbiguityMessages
 from .core import (ConfigError, Journal, JournalError, primitives_config, SpaceReport,
                    TeachingSession)
 from .diagnostics import diagnostic_array
@@ -78,6 +78,7 @@ class AmbiguityNode(Node):
             if journal is not None:
                 journal.close()
             raise
+        self._messages = AmbiguityMessages()
         self._ambiguity_publishers = {
             name: self.create_publisher(AmbiguityMsg, f'ambiguity/{name}', AMBIGUITY_QOS)
             for name in self.session.primitives}
@@ -106,9 +107,8 @@ class AmbiguityNode(Node):
             for r in map(self.session.report, self.session.primitives)))
 
     def _publish(self, report: SpaceReport) -> None:
-        # Built afresh each time: the posterior part changes even when the count does not.
-        self._ambiguity_publishers[report.primitive].publish(
-            ambiguity_msg(report, self.get_clock().now().to_msg(), self._max_decimal_digits))
+        self._ambiguity_publishers[report.primitive].publish(self._messages.message(
+            report, self.get_clock().now().to_msg(), self._max_decimal_digits))
 
     def _publish_all(self) -> None:
         for name in self.session.primitives:

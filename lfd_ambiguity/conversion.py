@@ -39,29 +39,60 @@ def instance_msg(named: dict[str, str]) -> InstanceMsg:
 def ambiguity_msg(report: SpaceReport, stamp: Time,
                   max_digits: int = MAX_DECIMAL_DIGITS) -> AmbiguityMsg:
     """Build the latched ambiguity message of one primitive (decimals up to ``max_digits``)."""
-    decimal = report.ambiguity.decimal(max_digits)
-    return AmbiguityMsg(
-        stamp=stamp,
+    msg = AmbiguityMsg(
         primitive=report.primitive,
         space_kind=report.space_kind,
-        demonstrations=report.demonstrations,
-        ambiguity=decimal or '',
-        decimal_omitted=decimal is None,
-        log2_ambiguity=report.ambiguity.log2,
         cart_sets=[CartSetState(parameter=c.parameter, family=c.family,
                                 size=c.size.decimal(max_digits) or '', log2_size=c.size.log2,
                                 demonstrated_values=list(c.demonstrated_values))
-                   for c in report.cart_sets],
-        collapsed=report.collapsed,
-        positive_feedback=report.positive_feedback,
-        negative_feedback=report.negative_feedback,
-        negatives=report.negatives,
-        posterior_available=report.posterior.available,
-        posterior_entropy_bits=report.posterior.entropy_bits,
-        effective_hypotheses=report.posterior.effective_hypotheses,
-        most_probable=report.posterior.most_probable,
-        most_probable_probability=report.posterior.most_probable_probability,
-        posterior_note=report.posterior.note)
+                   for c in report.cart_sets])
+    _fill_state(msg, report, stamp, max_digits)
+    return msg
+
+
+def _fill_state(msg: AmbiguityMsg, report: SpaceReport, stamp: Time, max_digits: int) -> None:
+    """Set every field of ``msg`` that may change without the cart sets changing."""
+    decimal = report.ambiguity.decimal(max_digits)
+    msg.stamp = stamp
+    msg.demonstrations = report.demonstrations
+    msg.ambiguity = decimal or ''
+    msg.decimal_omitted = decimal is None
+    msg.log2_ambiguity = report.ambiguity.log2
+    msg.collapsed = report.collapsed
+    msg.positive_feedback = report.positive_feedback
+    msg.negative_feedback = report.negative_feedback
+    msg.negatives = report.negatives
+    posterior = report.posterior
+    msg.posterior_available = posterior.available
+    msg.posterior_entropy_bits = posterior.entropy_bits
+    msg.effective_hypotheses = posterior.effective_hypotheses
+    msg.most_probable = posterior.most_probable
+    msg.most_probable_probability = posterior.most_probable_probability
+    msg.posterior_note = posterior.note
+
+
+class AmbiguityMessages:
+    """
+    The latched message of each primitive, kept and updated in place for the next publish.
+
+    Rebuilding the nested cart-set states costs more than the rest of the message, and they
+    change only when the space does; a published message is already serialised, so reusing
+    the object is safe. Every message equals what :func:`ambiguity_msg` would build.
+    """
+
+    def __init__(self) -> None:
+        self._last: dict[str, tuple[tuple, int, AmbiguityMsg]] = {}
+
+    def message(self, report: SpaceReport, stamp: Time,
+                max_digits: int = MAX_DECIMAL_DIGITS) -> AmbiguityMsg:
+        """Return the message of ``report``: the kept one updated, or a new one."""
+        kept = self._last.get(report.primitive)
+        if kept is None or kept[1] != max_digits or kept[0] != report.cart_sets:
+            msg = ambiguity_msg(report, stamp, max_digits)
+            self._last[report.primitive] = (report.cart_sets, max_digits, msg)
+            return msg
+        _fill_state(kept[2], report, stamp, max_digits)
+        return kept[2]
 
 
 def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
