@@ -19,6 +19,7 @@ from builtin_interfaces.msg import Time
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.conversion import ambiguity_msg, AmbiguityMessages
 from lfd_ambiguity.core import LfdError, primitives_config, TeachingSession
+from rclpy.serialization import serialize_message
 
 CONFIG = {
     'primitives': ['grip', 'place'],
@@ -43,7 +44,7 @@ def steps():
     return st.lists(st.one_of(of('grip'), of('place')), min_size=1, max_size=25)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=150, deadline=None)
 @given(steps())
 def test_kept_messages_equal_fresh_ones_after_every_change(history):
     session = TeachingSession(primitives_config(CONFIG))
@@ -61,7 +62,8 @@ def test_kept_messages_equal_fresh_ones_after_every_change(history):
         stamp = Time(sec=k, nanosec=7)
         report = session.report(primitive)
         kept = messages.message(report, stamp, digits)
-        assert kept == ambiguity_msg(report, stamp, digits)
+        # Byte for byte as sent (an unavailable posterior's NaN fields never compare equal).
+        assert serialize_message(kept) == serialize_message(ambiguity_msg(report, stamp, digits))
         assert kept.demonstrations == report.demonstrations and kept.stamp == stamp
 
 
@@ -76,3 +78,8 @@ def test_the_kept_message_is_reused_until_the_cart_sets_change():
     changed = messages.message(session.demonstrate('grip', {'type': 'cube', 'colour': 'red'},
                                                    'c'), Time())
     assert changed is not first and changed.cart_sets[0].demonstrated_values == ['cube', 'ball']
+    # A verdict leaves the cart sets (the positives) alone: the kept message is updated.
+    wrong = messages.message(session.feedback('grip', {'type': 'cube', 'colour': 'blue'}, False,
+                                              'f'), Time())
+    assert wrong is changed and (wrong.negatives, wrong.negative_feedback) == (1, 1)
+    assert wrong.ambiguity == str(session.report('grip').ambiguity)
