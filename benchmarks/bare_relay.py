@@ -19,6 +19,8 @@ It subscribes to ``demonstrations`` and, for each one, publishes a message exact
 our node's steady-state Ambiguity on the latched ``ambiguity/<primitive>``, counting in
 ``demonstrations``; ``trigger`` is a bare std_srvs Trigger service. It learns nothing: the
 difference to our node is what learning, validation and conversion cost.
+With ``entities_like_ours`` it also holds idle twins of our node's other interfaces (what
+rclpy's single-threaded executor scans on every wake-up), to tell that cost apart.
 """
 
 import sys
@@ -28,7 +30,9 @@ from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
 from lfd_ambiguity.conversion import ambiguity_msg
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
 from lfd_ambiguity.spinning import EXECUTOR_KINDS, spin_until_shutdown
-from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
+from lfd_ambiguity.acting_interfaces import FEEDBACK_QOS
+from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Feedback
+from lfd_ambiguity_msgs.srv import ExplainHypotheses, GiveFeedback, Reset, SuggestDemonstration
 import rclpy
 from rclpy.node import Node
 from std_srvs.srv import Trigger
@@ -54,8 +58,8 @@ def steady_cycle(value_sets) -> list[list[tuple[str, str]]]:
 class BareRelay(Node):
     """Demonstration in, a same-size latched message out; a Trigger service beside it."""
 
-    def __init__(self) -> None:
-        super().__init__('bare_relay')
+    def __init__(self, **kwargs) -> None:
+        super().__init__('bare_relay', **kwargs)
         self.executor_kind = self.declare_parameter('executor', 'single_threaded').value
         self.message = saturated_message(self.declare_parameter('config', '').value)
         self.message.demonstrations = 0
@@ -65,6 +69,17 @@ class BareRelay(Node):
                                  DEMONSTRATION_QOS)
         self.create_service(Trigger, 'trigger', self._on_trigger)
         self.publisher.publish(self.message)
+        if self.declare_parameter('entities_like_ours', False).value:
+            self._idle_twins()
+
+    def _idle_twins(self) -> None:
+        """Add what our node has beyond this relay, doing nothing: entities, not work."""
+        self.create_subscription(Feedback, 'feedback', lambda msg: None, FEEDBACK_QOS)
+        for service_type, name in ((Reset, 'reset'), (GiveFeedback, 'give_feedback'),
+                                   (ExplainHypotheses, 'explain_hypotheses'),
+                                   (SuggestDemonstration, 'suggest_demonstration')):
+            self.create_service(service_type, name, lambda request, response: response)
+        self.create_timer(1.0, lambda: None)   # our /diagnostics timer's default period
 
     def _on_demonstration(self, msg: Demonstration) -> None:
         self.message.demonstrations += 1

@@ -166,6 +166,8 @@ class Run:
         for name in TARGETS:
             output = {'stdout': files[name], 'stderr': subprocess.STDOUT, 'cwd': PACKAGE_ROOT}
             common = ['-p', f'executor:={kinds[name]}']
+            if name == 'bare' and self.args.bare_like_ours:
+                common += ['-p', 'entities_like_ours:=true']
             if name == 'bare' or self.args.aa:
                 processes[name] = start_module('benchmarks.bare_relay', [
                     '-r', f'__ns:=/{name}', '-p', f'config:={self.args.config}', *common],
@@ -261,6 +263,10 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
         'machine': machine(), 'domain_id': int(env['ROS_DOMAIN_ID']),
         'settings': {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
     }
+    if args.bare_like_ours:
+        print('bench: the relay also holds idle twins of our other interfaces: this isolates '
+              'our per-message work from rclpy\'s per-entity executor cost; not the issue\'s '
+              'comparison, so no targets are judged', flush=True)
     if args.bare_executor and args.bare_executor != args.executor:
         print(f'bench: the relay runs on {args.bare_executor}, ours on {args.executor}: '
               'a cross comparison, not like for like', flush=True)
@@ -288,7 +294,8 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     report['machine']['loadavg_end'] = os.getloadavg()
     report['results'] = run.results()
     report['ratios'] = ratios(report['results'])
-    like_for_like = not args.aa and args.bare_executor in (None, args.executor)
+    like_for_like = (not args.aa and not args.bare_like_ours
+                     and args.bare_executor in (None, args.executor))
     report['goals'] = goals(report['ratios']) if like_for_like else []
     report['samples_us'] = {
         'latency': {n: [s * 1e6 for s in run.latency[n]] for n in TARGETS},
@@ -347,6 +354,9 @@ def parser() -> argparse.ArgumentParser:
                         'or journal_path:= (off) is given')
     p.add_argument('--aa', action='store_true',
                    help='A/A run: the bare relay in both slots, to see the harness noise')
+    p.add_argument('--bare-like-ours', action='store_true',
+                   help='give the relay idle twins of our node\'s other subscriptions, '
+                        'services and timer (a diagnostic run: no targets judged)')
     p.add_argument('--latency-count', type=int, default=1000)
     p.add_argument('--burst', type=int, default=5000, help='messages per burst')
     p.add_argument('--bursts', type=int, default=5, help='bursts per target (median rate)')
