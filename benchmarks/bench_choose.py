@@ -1,0 +1,106 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+In-process cost of one choose_parameters call, by part (not a test; prints, never asserts).
+
+The same requests as ``make bench`` (100 candidates cycling the bench's demonstrations, as
+Instance[] and in the compact form, after those demonstrations): the handler on_choose, and
+rclpy's serialisation of the request and the response each way, against a std_srvs Trigger.
+Medians of interleaved repeats. Run: ``.venv/bin/python -m benchmarks.bench_choose``.
+"""
+
+import argparse
+import os
+from pathlib import Path
+import statistics
+import time
+from typing import Any, Callable
+
+from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.message_handlers import on_choose
+from lfd_ambiguity_msgs.srv import ChooseParameters
+from rclpy.serialization import deserialize_message, serialize_message
+from std_srvs.srv import Trigger
+
+from .bare_relay import steady_cycle
+from .ros_client import candidates_request
+
+CONFIG = Path(__file__).resolve().parent.parent / 'config' / 'grip.yaml'
+
+
+def parts(session: TeachingSession, request: Any) -> dict[str, Callable[[], Any]]:
+    """Return the timed parts of one choose_parameters call on ``request``."""
+    response = ChooseParameters.Response()
+    on_choose(session, request, response)
+    assert response.success, response.message
+    request_bytes, response_bytes = serialize_message(request), serialize_message(response)
+    return {
+        'on_choose': lambda: on_choose(session, request, ChooseParameters.Response()),
+        'request serialise': lambda: serialize_message(request),
+        'request deserialise': lambda: deserialize_message(request_bytes,
+                                                           ChooseParameters.Request),
+        'response serialise': lambda: serialize_message(response),
+        'response deserialise': lambda: deserialize_message(response_bytes,
+                                                            ChooseParameters.Response),
+    }
+
+
+def trigger_parts() -> dict[str, Callable[[], Any]]:
+    """Return the same wire parts for a std_srvs Trigger (the bare relay's service)."""
+    request, response = Trigger.Request(), Trigger.Response(success=True)
+    request_bytes, response_bytes = serialize_message(request), serialize_message(response)
+    return {
+        'request serialise': lambda: serialize_message(request),
+        'request deserialise': lambda: deserialize_message(request_bytes, Trigger.Request),
+        'response serialise': lambda: serialize_message(response),
+        'response deserialise': lambda: deserialize_message(response_bytes, Trigger.Response),
+    }
+
+
+def main() -> None:
+    """Time every part, interleaved, and print the medians in microseconds."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    parser.add_argument('--repeats', type=int, default=400, help='samples per part')
+    parser.add_argument('--candidates', type=int, default=100)
+    parser.add_argument('--strategy', default='', help='empty: the session default (support)')
+    args = parser.parse_args()
+    primitive, config = next(iter(primitives_config(load_params_file(str(CONFIG))).items()))
+    session = TeachingSession({primitive: config})
+    cycle = steady_cycle(config.primitive.value_sets)
+    for instance in cycle:
+        session.demonstrate(primitive, instance)
+    cases: dict[str, dict[str, Callable[[], Any]]] = {'trigger': trigger_parts()}
+    for label, compact in (('nested', False), ('compact', True)):
+        request = candidates_request(primitive, cycle, args.candidates, compact)
+        request.strategy = args.strategy
+        cases[label] = parts(session, request)
+    samples = {(c, p): [] for c, timed in cases.items() for p in timed}
+    for _ in range(args.repeats):   # interleaved: a load spike hits every part alike
+        for key in samples:
+            call = cases[key[0]][key[1]]
+            start = time.perf_counter_ns()
+            call()
+            samples[key].append(time.perf_counter_ns() - start)
+    print(f'{args.candidates} candidates cycling {len(cycle)} instances, strategy '
+          f'{args.strategy or "support"}, median of {args.repeats} (us), load average '
+          f'{os.getloadavg()[0]:.2f}')
+    for case, timed in cases.items():
+        medians = {p: statistics.median(samples[(case, p)]) / 1000 for p in timed}
+        cells = '  '.join(f'{p} {v:7.1f}' for p, v in medians.items())
+        print(f'  {case:8s} total {sum(medians.values()):7.1f}   {cells}')
+
+
+if __name__ == '__main__':
+    main()
