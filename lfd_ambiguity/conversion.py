@@ -14,10 +14,11 @@
 
 """Translate between lfd_ambiguity_msgs messages and the core's plain values."""
 
+from array import array
 from typing import Sequence
 
 from builtin_interfaces.msg import Time
-from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CandidateScore, CartSetState,
+from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState,
                                     Instance as InstanceMsg,
                                     ParameterChoice as ParameterChoiceMsg, ParameterValue)
 from lfd_ambiguity_msgs.srv import ChooseParameters
@@ -65,7 +66,12 @@ def ambiguity_msg(report: SpaceReport, stamp: Time,
 
 
 def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
-    """Copy the core's choice into a ChooseParameters response."""
+    """
+    Copy the core's choice into a ChooseParameters response.
+
+    The ranking goes into primitive arrays (array.array: taken as is by rclpy, copied as one
+    block on the wire), never one message per candidate.
+    """
     response.success = choice.success
     response.message = choice.message
     response.assignment = [
@@ -74,5 +80,7 @@ def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
     response.chosen_candidate = choice.chosen_candidate
     response.confidence = choice.confidence
     response.strategy = choice.strategy
-    response.ranking = [CandidateScore(index=r.index, confidence=r.confidence,
-                                       acceptable=r.acceptable) for r in choice.ranking]
+    ranking = choice.ranking
+    response.ranking = array('i', ranking.order)
+    response.candidate_confidence = array('d', ranking.confidence)
+    response.candidate_acceptable = list(ranking.acceptable)

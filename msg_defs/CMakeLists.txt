@@ -15,7 +15,6 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/ChooseParameters.srv"
   "srv/Reset.srv"
   "msg/Feedback.msg"
-  "msg/CandidateScore.msg"
   "msg/ParameterSet.msg"
   "msg/HypothesisExplanation.msg"
   "msg/SuggestedDemonstration.msg"

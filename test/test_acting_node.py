@@ -66,17 +66,19 @@ def test_each_strategy_ranks_candidates_over_dds(node, peer, grip_config):
         expected = core.choose('grip', pairs, strategy)
         assert answer.success and answer.strategy == (strategy or 'support')
         assert answer.chosen_candidate == expected.chosen_candidate == 2
-        assert [(r.index, r.acceptable) for r in answer.ranking] == [
-            (r.index, r.acceptable) for r in expected.ranking]
-        assert [r.confidence for r in answer.ranking] == pytest.approx(
-            [r.confidence for r in expected.ranking])
+        assert list(answer.ranking) == list(expected.ranking.order)
+        assert list(answer.candidate_acceptable) == list(expected.ranking.acceptable)
+        assert list(answer.candidate_confidence) == pytest.approx(expected.ranking.confidence)
     # Support ranks the blue ball (half the hypotheses) above the red cube (a quarter);
     # Find-S accepts only the green ball; the posterior gives the blue ball well under a half.
     support = peer.choose_with('support', CANDIDATES)
-    assert [r.index for r in support.ranking] == [2, 1, 0]
-    assert [r.confidence for r in support.ranking] == pytest.approx([1.0, 0.5, 0.25])
+    assert list(support.ranking) == [2, 1, 0]
+    # The per-candidate columns are in request order: red cube, blue ball, green ball.
+    assert list(support.candidate_confidence) == [0.25, 0.5, 1.0]
+    assert list(support.candidate_acceptable) == [True, True, True]
     specific = peer.choose_with('most_specific', CANDIDATES)
-    assert [r.acceptable for r in specific.ranking] == [True, False, False]
+    assert list(specific.ranking) == [2, 1, 0]
+    assert list(specific.candidate_acceptable) == [False, False, True]
     bayes = peer.choose_with('bayesian')
     assert bayes.success and bayes.chosen_candidate == -1
     assert [p.value for p in bayes.assignment] == ['ball', 'green']
@@ -89,7 +91,7 @@ def test_no_acceptable_candidate_is_an_answer_and_unknown_strategy_a_refusal(nod
     answer = peer.choose_with('most_specific', [{'type': 'cube', 'colour': 'red'}])
     assert answer.success and answer.chosen_candidate == -1 and not answer.assignment
     assert 'none of the 1 candidates is acceptable' in answer.message
-    assert [(r.index, r.acceptable) for r in answer.ranking] == [(0, False)]
+    assert (list(answer.ranking), list(answer.candidate_acceptable)) == ([0], [False])
     answer = peer.choose_with('greedy', CANDIDATES)
     assert not answer.success and "unknown strategy 'greedy'" in answer.message
 

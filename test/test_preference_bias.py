@@ -50,7 +50,7 @@ def test_green_balls_are_learned_as_green_ball_under_h_double_prime():
     # The 99 other colours are ruled out by preference, not by the count.
     answer = session.choose('grip', [[('type', 'ball'), ('colour', 'colour7')],
                                      [('type', 'ball'), ('colour', 'green')]], 'bayesian')
-    assert answer.chosen_candidate == 1 and answer.ranking[1].confidence < 0.01
+    assert answer.chosen_candidate == 1 and answer.ranking.confidence[0] < 0.01
 
 
 def test_varied_values_are_learned_as_irrelevant():

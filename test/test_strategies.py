@@ -65,8 +65,9 @@ def test_support_strategy_ranks_by_the_enumerated_share(case):
               for x in candidates]
     choice = _choose(learner, 'support', candidates)
     assert choice.success and choice.strategy == 'support'
-    assert [s.confidence for s in choice.ranking] == sorted(
+    assert [confidence for _, confidence, _ in choice.ranking.scores()] == sorted(
         (float(s) for s in shares), key=lambda s: -s)
+    assert list(choice.ranking.confidence) == [float(s) for s in shares]
     best = max(range(len(candidates)), key=lambda k: (shares[k], -k))
     assert choice.chosen_candidate == (best if shares[best] else -1)
 
@@ -83,7 +84,7 @@ def test_most_specific_accepts_only_the_smallest_remaining_hypothesis(case):
         return
     smallest = min(oracles.size_of(space, h) for h in truth)
     finds = [h for h in truth if oracles.size_of(space, h) == smallest]
-    accepted = {s.index for s in choice.ranking if s.acceptable}
+    accepted = {k for k, _, acceptable in choice.ranking.scores() if acceptable}
     # With ties (explicit families) the strategy picks one of the smallest hypotheses.
     assert any(accepted == {k for k, x in enumerate(candidates) if oracles.contains(space, h, x)}
                for h in finds)
@@ -99,8 +100,8 @@ def test_bayesian_strategy_uses_the_enumerated_posterior_predictive(case):
         assert not choice.success and 'no hypothesis is consistent' in choice.message
         return
     exact = [oracles.predictive(space, weights, x) for x in candidates]
-    by_index = {s.index: s.confidence for s in choice.ranking}
-    assert [by_index[k] for k in range(len(candidates))] == pytest.approx(exact, abs=1e-9)
+    assert sorted(choice.ranking.order) == list(range(len(candidates)))
+    assert list(choice.ranking.confidence) == pytest.approx(exact, abs=1e-9)
     if max(exact) > 1e-9:
         assert exact[choice.chosen_candidate] == pytest.approx(max(exact), abs=1e-9)
     no_candidates = _choose(learner, 'bayesian', [])

@@ -22,9 +22,9 @@ the global best); the chosen hypothesis is the most specific remaining hypothesi
 """
 
 from dataclasses import dataclass
-from numbers import Real
-from typing import Optional, Sequence
+from typing import Sequence, Union
 
+from .candidates import Candidates, rank, Ranking
 from .hypothesis_spaces import HypothesisSpace
 from .value_sets import Instance
 
@@ -39,15 +39,6 @@ class ParameterChoice:
 
 
 @dataclass(frozen=True)
-class CandidateScore:
-    """One candidate's confidence under the strategy, and whether the strategy accepts it."""
-
-    index: int
-    confidence: float
-    acceptable: bool
-
-
-@dataclass(frozen=True)
 class Choice:
     """The answer to "which parameters should I use now?"."""
 
@@ -56,19 +47,9 @@ class Choice:
     assignment: tuple[ParameterChoice, ...] = ()
     chosen_candidate: int = -1
     confidence: float = 0.0
-    #: Every candidate, best first: acceptable ones by confidence, then the others.
-    ranking: tuple[CandidateScore, ...] = ()
+    #: Every candidate best first, with each candidate's confidence and acceptability.
+    ranking: Ranking = Ranking()
     strategy: str = 'support'
-
-
-def rank(confidences: Sequence[Real], acceptable: Sequence[bool]) -> tuple[CandidateScore, ...]:
-    """Order candidates: acceptable first, then by (exact) confidence, then by index."""
-    # Perceived objects repeat, so there are few distinct confidences: order those exactly
-    # once and sort the candidates by small integers instead of comparing fractions n log n.
-    places = {c: place for place, c in enumerate(sorted(set(confidences), reverse=True))}
-    order = sorted(range(len(confidences)),
-                   key=lambda k: (not acceptable[k], places[confidences[k]], k))
-    return tuple(CandidateScore(k, float(confidences[k]), acceptable[k]) for k in order)
 
 
 def _assignment(space: HypothesisSpace, instance: Instance) -> tuple[ParameterChoice, ...]:
@@ -80,7 +61,7 @@ def _assignment(space: HypothesisSpace, instance: Instance) -> tuple[ParameterCh
 
 
 def choose(space: HypothesisSpace,
-           candidates: Optional[Sequence[Instance]] = None) -> Choice:
+           candidates: Union[Candidates, Sequence[Instance], None] = None) -> Choice:
     """Choose what to execute; ``candidates`` are already-validated perceived instances."""
     name = space.primitive.name
     if space.ambiguity().collapsed:
@@ -91,13 +72,13 @@ def choose(space: HypothesisSpace,
         return Choice(True, f'most supported instance of {name!r}',
                       _assignment(space, instance), -1, float(space.support(instance)))
     # Perceived objects repeat: each distinct candidate is counted once.
-    known: dict[Instance, Real] = {}
-    shares = [known[c] if c in known else known.setdefault(c, space.support(c))
-              for c in candidates]
-    ranking = rank(shares, [s > 0 for s in shares])
-    best = ranking[0].index   # the highest share, the first such candidate on a tie
-    if shares[best] == 0:
+    candidates = Candidates.of(candidates)
+    shares = [space.support(x) for x in candidates.distinct]
+    ranking = rank(candidates, shares, [s > 0 for s in shares])
+    best = ranking.order[0]   # the highest share, the first such candidate on a tie
+    if not ranking.acceptable[best]:
         return Choice(True, f'none of the {len(candidates)} candidates is contained in any '
                             f'remaining hypothesis of {name!r}', (), -1, 0.0, ranking)
     return Choice(True, f'candidate {best} of {len(candidates)} has the highest support',
-                  _assignment(space, candidates[best]), best, float(shares[best]), ranking)
+                  _assignment(space, candidates.instance(best)), best,
+                  ranking.confidence[best], ranking)

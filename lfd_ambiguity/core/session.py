@@ -27,6 +27,7 @@ from collections import Counter
 from typing import Any, Callable, Mapping, Optional, Sequence
 import uuid
 
+from .candidates import Candidates, validated
 from .choosers import Choice
 from .config import PrimitiveConfig
 from .errors import ConfigError, DemonstrationError, JournalError, LfdError
@@ -35,10 +36,9 @@ from .explanations import explain, Explanations
 from .fingerprint import describe
 from .journal import Journal, JournalHealth
 from .learner import IntentionLearner, SpaceReport
-from .limits import check_count, check_known, check_pairs, check_text, MAX_CANDIDATES
+from .limits import check_known, check_pairs, check_text
 from .strategies import check_strategy, choose_with, DEFAULT_STRATEGY
 from .suggestions import DEFAULT_CRITERION, suggest, Suggestions
-from .value_sets import Instance
 
 Pairs = Sequence[tuple[str, str]]
 #: Most hypotheses one explanation lists.
@@ -278,38 +278,32 @@ class TeachingSession:
                                 {'parameters': [list(p) for p in _items(pairs)],
                                  'correct': correct})).report
 
-    def _instances(self, learner: IntentionLearner, candidates: Sequence[Pairs]
-                   ) -> list[Instance]:
-        """Validate candidate instances, each refusal naming the candidate's index."""
-        check_count(candidates, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
-        instances = []
-        # Perceived objects repeat: each distinct candidate is validated once.
-        known: dict[tuple[tuple[str, str], ...], Instance] = {}
-        for index, candidate in enumerate(candidates):
-            items = tuple(_items(candidate))
-            instance = known.get(items)
-            if instance is None:
-                try:
-                    check_pairs(items, learner.primitive.name)
-                    instance = known[items] = learner.primitive.instance(items)
-                except LfdError as error:
-                    raise type(error)(f'candidate {index}: {error}', error.reason) from None
-            instances.append(instance)
-        return instances
+    def _candidates(self, learner: IntentionLearner, candidates: Sequence[Pairs]
+                    ) -> Candidates:
+        """Validate candidate instances, each distinct one once; refusals name the index."""
+        rows = [tuple(c) if isinstance(c, (list, tuple)) else tuple(_items(c))
+                for c in candidates]
+        return validated(learner.primitive, rows, _same)
+
+    def _chosen(self, primitive: str, strategy: str,
+                candidates: Callable[[IntentionLearner], Candidates]) -> Choice:
+        """Validate (primitive, candidates, strategy, in this order), then choose."""
+        self.tally['choose.received'] += 1
+        try:
+            learner = self.learner(primitive)
+            given = candidates(learner)
+            chosen = check_strategy(check_text(strategy, 'strategy') or self.choose_strategy)
+            return choose_with(chosen, learner.hypotheses, learner.positives,
+                               learner.posterior, given)
+        except LfdError as error:
+            self.tally['choose.refused'] += 1
+            raise self.refuse(error)
 
     def choose(self, primitive: str, candidates: Sequence[Pairs] = (),
                strategy: str = '') -> Choice:
         """Answer choose-parameters; candidates are validated, each named by its index."""
-        self.tally['choose.received'] += 1
-        try:
-            learner = self.learner(primitive)
-            instances = self._instances(learner, candidates)
-            chosen = check_strategy(check_text(strategy, 'strategy') or self.choose_strategy)
-            return choose_with(chosen, learner.hypotheses, learner.positives,
-                               learner.posterior, instances)
-        except LfdError as error:
-            self.tally['choose.refused'] += 1
-            raise self.refuse(error)
+        return self._chosen(primitive, strategy,
+                            lambda learner: self._candidates(learner, candidates))
 
     def choose_rows(self, primitive: str, names: Sequence[str], values: Sequence[str],
                     strategy: str = '') -> Choice:
@@ -317,6 +311,7 @@ class TeachingSession:
         Answer choose-parameters for candidates given as rows of values (the compact form).
 
         ``values`` holds one value per name in ``names`` for each candidate, row after row.
+        Each distinct row is validated once, the names once for all rows.
         """
         width = len(names)
         if width == 0 or len(values) % width:
@@ -326,8 +321,10 @@ class TeachingSession:
                 f'compact candidates: {len(values)} values do not fill rows of the '
                 f'{width} names in candidate_parameters', 'ragged_candidates'))
         flat = iter(values)
-        rows = zip(*([flat] * width))   # consecutive groups of ``width`` values
-        return self.choose(primitive, [list(zip(names, row)) for row in rows], strategy)
+        rows = list(zip(*([flat] * width)))   # consecutive groups of ``width`` values
+        names = tuple(names)
+        return self._chosen(primitive, strategy, lambda learner: validated(
+            learner.primitive, rows, lambda row: tuple(zip(names, row)), names))
 
     def explain(self, primitive: str, top_n: int, containing: Pairs = ()) -> Explanations:
         """Return the ``top_n`` most probable hypotheses of a primitive with phrases."""
@@ -348,7 +345,7 @@ class TeachingSession:
         """Rank what the teacher could show next by its expected effect (exact)."""
         try:
             learner = self.learner(primitive)
-            instances = self._instances(learner, candidates)
+            instances = self._candidates(learner, candidates).instances()
             return suggest(learner, instances, criterion or DEFAULT_CRITERION)
         except LfdError as error:
             self.tally['choose.refused'] += 1
@@ -366,6 +363,10 @@ class TeachingSession:
 def _anonymous(event_id: Optional[str]) -> str:
     """Give an event without an id one nobody else can send, so it is never a duplicate."""
     return f'anonymous:{uuid.uuid4().hex}' if event_id is None else event_id
+
+
+def _same(row: Any) -> Any:
+    return row
 
 
 def _items(pairs: Any) -> list[tuple[str, str]]:

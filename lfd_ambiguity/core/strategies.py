@@ -27,9 +27,10 @@ answer (``chosen_candidate`` -1), not an error.
 """
 
 from dataclasses import replace
-from typing import Callable, Sequence
+from typing import Callable, Sequence, Union
 
-from .choosers import Choice, choose, ParameterChoice, rank
+from .candidates import Candidates, rank, Ranking
+from .choosers import Choice, choose, ParameterChoice
 from .errors import LfdError
 from .hypothesis_spaces import HypothesisSpace
 from .posterior import Posterior, PosteriorUnavailable
@@ -61,16 +62,21 @@ def _projections(instances: Sequence[Instance], k: int) -> list[frozenset]:
     return [frozenset(x[i] for x in instances) for i in range(k)]
 
 
-def _none(name: str, count: int, why: str, ranking, strategy: str) -> Choice:
+def _none(name: str, count: int, why: str, ranking: Ranking, strategy: str) -> Choice:
     return Choice(True, f'none of the {count} candidates is acceptable for {name!r}: {why}',
                   (), -1, 0.0, ranking, strategy)
 
 
 def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Instance],
-                posterior: Callable[[], Posterior], candidates: Sequence[Instance] = ()
-                ) -> Choice:
-    """Choose with a named strategy; ``posterior`` is called only by the Bayesian one."""
+                posterior: Callable[[], Posterior],
+                candidates: Union[Candidates, Sequence[Instance]] = ()) -> Choice:
+    """
+    Choose with a named strategy; ``posterior`` is called only by the Bayesian one.
+
+    Every strategy scores each distinct candidate instance once (see :mod:`candidates`).
+    """
     check_strategy(strategy)
+    candidates = Candidates.of(candidates)
     if strategy == 'support':
         return replace(choose(space, candidates), strategy='support')
     if strategy == 'most_specific':
@@ -79,7 +85,7 @@ def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Inst
 
 
 def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
-                   candidates: Sequence[Instance]) -> Choice:
+                   candidates: Candidates) -> Choice:
     primitive, strategy = space.primitive, 'most_specific'
     name, k = primitive.name, len(primitive.value_sets)
     if space.ambiguity().collapsed:
@@ -87,7 +93,8 @@ def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
                              'the demonstrations and feedback contradict every hypothesis',
                       strategy=strategy)
     if not positives:
-        ranking = rank([0] * len(candidates), [False] * len(candidates))
+        count = len(candidates.distinct)
+        ranking = rank(candidates, [0] * count, [False] * count)
         return Choice(True, f'nothing demonstrated for {name!r} yet: Find-S executes only what '
                             'was demonstrated, so no instance is acceptable', (), -1, 0.0,
                       ranking, strategy)
@@ -105,17 +112,18 @@ def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
     if not candidates:
         return Choice(True, f'the most specific remaining hypothesis of {name!r} (Find-S)',
                       _assignment(primitive, accepted, anchor), -1,
-                      float(space.support(anchor)), (), strategy)
-    shares = [space.support(x) for x in candidates]
-    ranking = rank(shares, [acceptable(x) for x in candidates])
-    best = ranking[0]
-    if not best.acceptable:
+                      float(space.support(anchor)), Ranking(), strategy)
+    distinct = candidates.distinct
+    ranking = rank(candidates, [space.support(x) for x in distinct],
+                   [acceptable(x) for x in distinct])
+    best = ranking.order[0]
+    if not ranking.acceptable[best]:
         return _none(name, len(candidates), 'none lies in the most specific hypothesis (only '
                      'what was demonstrated is executed)', ranking, strategy)
-    return Choice(True, f'candidate {best.index} of {len(candidates)} lies in the most '
+    return Choice(True, f'candidate {best} of {len(candidates)} lies in the most '
                         'specific hypothesis, with the highest support',
-                  _assignment(primitive, accepted, candidates[best.index]), best.index,
-                  best.confidence, ranking, strategy)
+                  _assignment(primitive, accepted, candidates.instance(best)), best,
+                  ranking.confidence[best], ranking, strategy)
 
 
 def _map_assignment(posterior: Posterior, instance: Instance) -> tuple[ParameterChoice, ...]:
@@ -129,7 +137,7 @@ def _map_assignment(posterior: Posterior, instance: Instance) -> tuple[Parameter
 
 
 def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
-              candidates: Sequence[Instance]) -> Choice:
+              candidates: Candidates) -> Choice:
     strategy, name = 'bayesian', primitive.name
     try:
         posterior = posterior_of()
@@ -140,14 +148,16 @@ def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
         instance, probability = posterior.best_instance()
         return Choice(True, f'the instance of {name!r} most probably in the intention '
                             '(posterior predictive)',
-                      _map_assignment(posterior, instance), -1, probability, (), strategy)
-    probabilities = [posterior.predictive(x) for x in candidates]
-    ranking = rank(probabilities, [p > 0 for p in probabilities])
-    best = ranking[0]
-    if not best.acceptable:
+                      _map_assignment(posterior, instance), -1, probability, Ranking(),
+                      strategy)
+    probabilities = [posterior.predictive(x) for x in candidates.distinct]
+    ranking = rank(candidates, probabilities, [p > 0 for p in probabilities])
+    best = ranking.order[0]
+    confidence = ranking.confidence[best]
+    if not ranking.acceptable[best]:
         return _none(name, len(candidates), 'no hypothesis with posterior weight contains one',
                      ranking, strategy)
-    return Choice(True, f'candidate {best.index} of {len(candidates)} has the highest '
-                        f'posterior probability of being intended ({best.confidence:.4g})',
-                  _map_assignment(posterior, candidates[best.index]), best.index,
-                  best.confidence, ranking, strategy)
+    return Choice(True, f'candidate {best} of {len(candidates)} has the highest '
+                        f'posterior probability of being intended ({confidence:.4g})',
+                  _map_assignment(posterior, candidates.instance(best)), best,
+                  confidence, ranking, strategy)
