@@ -22,7 +22,8 @@ distinct instances. Each distinct one is validated and scored once; only the fin
 
 from dataclasses import dataclass
 from numbers import Real
-from typing import Callable, Hashable, NamedTuple, Sequence, Union
+from operator import itemgetter
+from typing import Any, Callable, Hashable, NamedTuple, Sequence, Union
 
 from .errors import LfdError
 from .limits import check_count, check_pairs, check_text, MAX_CANDIDATES, MAX_PAIRS
@@ -81,22 +82,32 @@ def rank(candidates: Candidates, confidences: Sequence[Real],
     """
     Rank candidates from the exact confidence and acceptability of each DISTINCT instance.
 
-    The distinct (acceptable, confidence) classes are ordered once, exactly; candidates are
-    then sorted stably by their class's place, so ties keep request order.
+    The distinct instances are ordered once by (acceptable, exact confidence); equal ones form
+    one class. Candidates are then sorted stably by their class's place, so ties keep request
+    order: the same ranking as sorting every candidate by (acceptable, confidence, index).
     """
     acceptable = list(acceptable)
-    classes = sorted(set(zip(acceptable, confidences)), reverse=True)
-    place = {c: p for p, c in enumerate(classes)}
-    class_of = [place[c] for c in zip(acceptable, confidences)]
+    by_score = sorted(range(len(acceptable)), reverse=True,   # stable: equal keep their order
+                      key=lambda j: (acceptable[j], confidences[j]))
+    place, class_of = 0, [0] * len(acceptable)
+    for before, j in zip(by_score, by_score[1:]):
+        if (acceptable[j], confidences[j]) != (acceptable[before], confidences[before]):
+            place += 1
+        class_of[j] = place
     which = candidates.which
-    if len(classes) <= 1:
+    if place == 0:   # one class: request order
         order = tuple(range(len(which)))
     else:
-        keys = list(map(class_of.__getitem__, which))
-        order = tuple(sorted(range(len(which)), key=keys.__getitem__))
-    floats = [float(c) for c in confidences]
-    return Ranking(order, tuple(map(floats.__getitem__, which)),
-                   tuple(map(acceptable.__getitem__, which)))
+        order = tuple(sorted(range(len(which)), key=column(class_of, which).__getitem__))
+    return Ranking(order, column([float(c) for c in confidences], which),
+                   column(acceptable, which))
+
+
+def column(values: Any, keys: Sequence) -> tuple:
+    """Return ``tuple(values[k] for k in keys)``, in one C call (operator.itemgetter)."""
+    if len(keys) > 1:
+        return itemgetter(*keys)(values)
+    return (values[keys[0]],) if keys else ()
 
 
 def validated(primitive: Primitive, rows: Sequence[Hashable],
@@ -126,7 +137,7 @@ def validated(primitive: Primitive, rows: Sequence[Hashable],
             first[row] = slots.setdefault(primitive.instance(items), len(slots))
         except LfdError as error:
             raise type(error)(f'candidate {rows.index(row)}: {error}', error.reason) from None
-    return Candidates(tuple(slots), tuple(map(first.__getitem__, rows)))
+    return Candidates(tuple(slots), column(first, rows))
 
 
 def _values_checker(names: Sequence[str], what: str) -> Callable[[Sequence[str]], None]:

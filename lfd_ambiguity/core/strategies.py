@@ -26,7 +26,6 @@ Every strategy ranks all candidates with their confidence; no acceptable candida
 answer (``chosen_candidate`` -1), not an error.
 """
 
-from dataclasses import replace
 from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
@@ -78,7 +77,7 @@ def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Inst
     check_strategy(strategy)
     candidates = Candidates.of(candidates)
     if strategy == 'support':
-        return replace(choose(space, candidates), strategy='support')
+        return choose(space, candidates)   # a Choice's strategy is 'support' by default
     if strategy == 'most_specific':
         return _most_specific(space, positives, candidates)
     return _bayesian(space.primitive, posterior, candidates)
