@@ -16,6 +16,7 @@
 
 from pathlib import Path
 
+from lfd_ambiguity.core import primitives_config, TeachingSession
 from lfd_ambiguity_msgs.msg import Instance
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import pytest
@@ -56,8 +57,42 @@ def test_compact_rows_get_the_same_answer_as_instances(taught):
     assert nested.success and compact.success
     assert compact.chosen_candidate == nested.chosen_candidate == 2
     assert compact.confidence == nested.confidence == 1.0
+    assert (list(compact.ranking), list(compact.candidate_confidence),
+            list(compact.candidate_acceptable)) == (list(nested.ranking),
+                                                    list(nested.candidate_confidence),
+                                                    list(nested.candidate_acceptable))
     assert [(p.name, p.value) for p in compact.assignment] == \
         [(p.name, p.value) for p in nested.assignment] == [('type', 'ball'), ('colour', 'green')]
+
+
+def test_ranking_arrays_over_dds_match_a_per_candidate_sort(taught, grip_config):
+    # After a green ball in H': a green ball is in every remaining hypothesis, a blue ball in
+    # half, a red cube in a quarter; Find-S accepts only the green ball.
+    share = {('cube', 'red'): 0.25, ('ball', 'blue'): 0.5, ('ball', 'green'): 1.0}
+    rows = [('cube', 'red'), ('ball', 'blue'), ('ball', 'green'), ('ball', 'blue')] * 25
+    core = TeachingSession(primitives_config(grip_config))
+    core.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+    for strategy in ('support', 'most_specific', 'bayesian'):
+        answer = ask(taught, ChooseParameters.Request(
+            primitive='grip', strategy=strategy, candidate_parameters=['type', 'colour'],
+            candidate_values=[v for row in rows for v in row]))
+        assert answer.success and answer.strategy == strategy, answer.message
+        assert len(answer.ranking) == len(answer.candidate_confidence) == \
+            len(answer.candidate_acceptable) == len(rows)
+        confidence, acceptable = list(answer.candidate_confidence), answer.candidate_acceptable
+        if strategy != 'bayesian':
+            assert confidence == [share[row] for row in rows]
+        assert list(acceptable) == [strategy != 'most_specific' or row == ('ball', 'green')
+                                    for row in rows]
+        # Every candidate alone, sorted: acceptable first, then confidence, then index.
+        assert list(answer.ranking) == sorted(
+            range(len(rows)), key=lambda k: (not acceptable[k], -confidence[k], k))
+        assert answer.chosen_candidate == answer.ranking[0] == 2
+        expected = core.choose_rows('grip', ['type', 'colour'],
+                                    [v for row in rows for v in row], strategy)
+        assert list(answer.ranking) == list(expected.ranking.order)
+        assert confidence == pytest.approx(expected.ranking.confidence)
+        assert list(acceptable) == list(expected.ranking.acceptable)
 
 
 @pytest.mark.parametrize('fields, fragment', [
