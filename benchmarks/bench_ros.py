@@ -265,7 +265,7 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     }
     if args.bare_like_ours:
         print('bench: the relay also holds idle twins of our other interfaces: this isolates '
-              'our per-message work from rclpy\'s per-entity executor cost; not the issue\'s '
+              "our per-message work from rclpy's per-entity executor cost; not the issue's "
               'comparison, so no targets are judged', flush=True)
     if args.bare_executor and args.bare_executor != args.executor:
         print(f'bench: the relay runs on {args.bare_executor}, ours on {args.executor}: '
@@ -355,7 +355,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument('--aa', action='store_true',
                    help='A/A run: the bare relay in both slots, to see the harness noise')
     p.add_argument('--bare-like-ours', action='store_true',
-                   help='give the relay idle twins of our node\'s other subscriptions, '
+                   help="give the relay idle twins of our node's other subscriptions, "
                         'services and timer (a diagnostic run: no targets judged)')
     p.add_argument('--latency-count', type=int, default=1000)
     p.add_argument('--burst', type=int, default=5000, help='messages per burst')
