@@ -37,8 +37,8 @@ from .cart_sets import (CartSetFamily, ExplicitFamily, PowerSetFamily, Singleton
 from .hypothesis_search import best_by_bound, best_first, contains_any, Found
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace
 from .member_counts import count_members, power_set_count, representative_values
-from .member_weights import (Evidence, ListedWeights, MemberWeights, PosteriorUnavailable,
-                             PowerSetWeights, SingleOrWildcardWeights)
+from .member_lists import ListedWeights, SingleOrWildcardWeights
+from .member_weights import Evidence, MemberWeights, PosteriorUnavailable, PowerSetWeights
 from .negatives import (ComplexityError, constrained_total, normalise, ParameterTerms,
                         WeightSemiring, WeightSum)
 from .preference import Preference
