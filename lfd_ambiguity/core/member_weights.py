@@ -32,6 +32,7 @@ explicit lists) are weighed in :mod:`member_lists`.
 """
 
 from abc import ABC, abstractmethod
+import copy
 from functools import lru_cache
 from itertools import combinations
 import math
@@ -120,6 +121,18 @@ class MemberWeights(ABC):
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
         """Those members, heaviest first, each with its log weight."""
 
+    def with_evidence(self, evidence: Evidence) -> 'MemberWeights':
+        """Weigh the same members by new evidence (same universe and noise), sharing the prior."""
+        assert evidence.noise == self.evidence.noise and evidence.universe == (
+            self.evidence.universe), 'the prior tables depend on the universe and the noise'
+        weighed = copy.copy(self)
+        weighed.evidence = evidence
+        weighed._forget()
+        return weighed
+
+    def _forget(self) -> None:
+        """Drop what was derived from the evidence (nothing, unless a subclass caches)."""
+
 
 class PowerSetWeights(MemberWeights):
     """
@@ -135,8 +148,12 @@ class PowerSetWeights(MemberWeights):
                  relevant: Optional[float], evidence: Evidence) -> None:
         self.universe = universe
         self._values = values
+        self._relevant = relevant
         self.evidence = evidence
         self._log_prior, self._log_a = _size_arrays(universe, relevant, evidence.noise)
+        self._forget()
+
+    def _forget(self) -> None:
         self._measures: dict[tuple, WeightSum] = {}
         self._last_grid: tuple = (None, None)
 
@@ -213,13 +230,9 @@ class PowerSetWeights(MemberWeights):
         others = self.universe - len(base) - len(forbidden)
         if others > _SMALL_ROW:
             return None
-        n, log_prior, log_a = self.evidence.n, self._log_prior, self._log_a
-        row = []
-        for j in range(others + 1):
-            size = len(base) + j
-            if size:
-                row.append((size, log_comb(others, j), float(log_prior[size] + n * log_a[size])))
-        return base, others, row
+        n = self.evidence.n
+        return base, others, [(size, lc, lp + n * la) for size, lc, lp, la in _noise_free_row(
+            self.universe, self._relevant, len(base), others)]
 
     def _measure(self, required: Member, forbidden: Member) -> WeightSum:
         small = self._sizes(required, forbidden)
@@ -274,6 +287,57 @@ class PowerSetWeights(MemberWeights):
                 for picked in _subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
                     for extra in combinations(anonymous or (), j):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
+
+
+def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n: int
+                         ) -> tuple[WeightSum, int, float]:
+    """
+    Measure the noise-free power-set members holding ``base`` given values, all free otherwise.
+
+    The given values must include every demonstrated one (n demonstrations). Return the total
+    (as :meth:`PowerSetWeights.measure`), the heaviest size and its log weight (ties: smaller
+    size, as :meth:`PowerSetWeights.stream`); the same sums, without building members or keys.
+    """
+    others = universe - base
+    if others <= _SMALL_ROW:
+        terms = []
+        best, best_size = NEG_INF, 0
+        for size, lc, lp, la in _noise_free_row(universe, relevant, base, others):
+            log_w = lp + n * la
+            terms.append((lc + log_w, log_w))
+            if log_w > best:
+                best, best_size = log_w, size
+        return pool(terms), best_size, best
+    log_choose, log_prior, log_a, first = _noise_free_arrays(universe, relevant, base)
+    log_weight = log_prior + n * log_a
+    terms = log_choose + log_weight
+    top = terms.max()
+    scaled = np.exp(terms - top)
+    total = scaled.sum()
+    k = int(np.argmax(log_weight))
+    return (WeightSum(float(top + math.log(total)),
+                      float((scaled * log_weight).sum() / total)),
+            first + k, float(log_weight[k]))
+
+
+@lru_cache(maxsize=1024)
+def _noise_free_row(universe: int, relevant: Optional[float], base: int, others: int
+                    ) -> tuple[tuple[int, float, float, float], ...]:
+    """(size, log C(others, j), log prior, log a) of the sizes base + j > 0, j = 0..others."""
+    log_prior, log_a = _size_arrays(universe, relevant, 0.0)
+    return tuple((base + j, log_comb(others, j), float(log_prior[base + j]),
+                  float(log_a[base + j])) for j in range(others + 1) if base + j)
+
+
+@lru_cache(maxsize=64)
+def _noise_free_arrays(universe: int, relevant: Optional[float], base: int):
+    """Log C(others, j), log prior and log a by size from base (size 0 left out), first size."""
+    others = universe - base
+    log_prior, log_a = _size_arrays(universe, relevant, 0.0)
+    log_fact = _log_factorials(others)
+    log_choose = log_fact[others] - log_fact - log_fact[::-1]
+    skip = 1 if base == 0 else 0
+    return log_choose[skip:], log_prior[base + skip:], log_a[base + skip:], base + skip
 
 
 @lru_cache(maxsize=64)
