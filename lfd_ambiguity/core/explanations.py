@@ -105,6 +105,11 @@ def _sets(primitive: Primitive, members: Sequence[frozenset]) -> tuple[Parameter
                  for v, m in zip(primitive.value_sets, members))
 
 
+def cartesian_phrase(primitive: Primitive, members: Sequence[frozenset], noun: str) -> str:
+    """Read the Cartesian hypothesis with these members (one per parameter) aloud."""
+    return phrase(primitive, _sets(primitive, members), noun)
+
+
 def _unrestricted_phrase(primitive: Primitive, instances: Sequence[Instance],
                          noun: str) -> str:
     if len(instances) == primitive.instance_space_size:

@@ -50,7 +50,8 @@ POSTERIOR_MAX_UNIVERSE = 20_000
 BEST_INSTANCE_BUDGET = 4096
 _LN2 = math.log(2)
 
-__all__ = ['Observations', 'Posterior', 'PosteriorUnavailable']
+__all__ = ['effective_hypotheses', 'family_weights', 'no_weight', 'Observations', 'Posterior',
+           'PosteriorUnavailable', 'value_set_too_large']
 
 
 @dataclass(frozen=True)
@@ -70,7 +71,8 @@ class _Parameter:
     values: Sequence[Hashable]
 
 
-def _weights(family: CartSetFamily, relevant: float, evidence: Evidence) -> MemberWeights:
+def family_weights(family: CartSetFamily, relevant: float, evidence: Evidence) -> MemberWeights:
+    """Return the weighted members of one cart-set family under ``evidence``."""
     values = family.value_set.values
     if isinstance(family, PowerSetFamily):
         return PowerSetWeights(len(values), lambda: values, relevant, evidence)
@@ -105,7 +107,7 @@ class Posterior:
                 if noise == 0:
                     hard |= set(counts)
                 self.parameters.append(_Parameter(
-                    _weights(family, preference.relevance(cart_set.parameter), evidence),
+                    family_weights(family, preference.relevance(cart_set.parameter), evidence),
                     frozenset(hard), family, family.value_set.values))
         else:
             size = primitive.instance_space_size
@@ -119,8 +121,7 @@ class Posterior:
             self.parameters.append(_Parameter(weights, frozenset(hard), None, ()))
         for p in self.parameters:
             if p.family is not None and len(p.family.value_set) > POSTERIOR_MAX_UNIVERSE:
-                raise PosteriorUnavailable(f'{primitive.name}: a value set is too large for '
-                                           f'the posterior (limit {POSTERIOR_MAX_UNIVERSE})')
+                raise value_set_too_large(primitive.name)
 
     def _negatives(self) -> list[tuple]:
         negatives = self.observations.negatives
@@ -152,9 +153,7 @@ class Posterior:
         """Return the evidence Z with the mean log weight; refuse when nothing has weight."""
         z = self.total()
         if z.log_total == -math.inf:
-            raise PosteriorUnavailable(
-                f'{self.primitive.name}: no hypothesis is consistent with the demonstrations '
-                'and feedback (set a noise rate > 0 to tolerate an inconsistent demonstration)')
+            raise no_weight(self.primitive.name)
         return z
 
     def entropy_bits(self) -> float:
@@ -164,8 +163,7 @@ class Posterior:
 
     def effective_hypotheses(self) -> float:
         """Return 2^entropy, the number of equally likely hypotheses as uncertain (or inf)."""
-        bits = self.entropy_bits()
-        return 2.0 ** bits if bits < 1024 else math.inf
+        return effective_hypotheses(self.entropy_bits())
 
     def predictive(self, instance: Instance) -> float:
         """Posterior probability that the intention contains ``instance``."""
@@ -227,6 +225,24 @@ class Posterior:
         p = self.parameters[k]
         marked = set(p.weights.evidence.counts) | {n[k] for n in self.observations.negatives}
         return representative_values(p.family, p.values, p.hard, marked)
+
+
+def effective_hypotheses(bits: float) -> float:
+    """Return 2^bits, the number of equally likely hypotheses as uncertain (inf past 2^1023)."""
+    return 2.0 ** bits if bits < 1024 else math.inf
+
+
+def value_set_too_large(primitive: str) -> PosteriorUnavailable:
+    """Return the refusal for a value set past POSTERIOR_MAX_UNIVERSE."""
+    return PosteriorUnavailable(f'{primitive}: a value set is too large for the posterior '
+                                f'(limit {POSTERIOR_MAX_UNIVERSE})')
+
+
+def no_weight(primitive: str) -> PosteriorUnavailable:
+    """Return the refusal for a state in which no hypothesis has posterior weight."""
+    return PosteriorUnavailable(
+        f'{primitive}: no hypothesis is consistent with the demonstrations and feedback '
+        '(set a noise rate > 0 to tolerate an inconsistent demonstration)')
 
 
 class _LazyInstances:
