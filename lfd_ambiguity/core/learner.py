@@ -25,6 +25,7 @@ from .explanations import explain
 from .feedback_space import with_negatives
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace
 from .posterior import Observations, Posterior, PosteriorUnavailable
+from .posterior_factors import PosteriorFactors
 from .preference import Preference
 from .value_sets import Instance, Primitive
 
@@ -80,6 +81,9 @@ class IntentionLearner:
     space: HypothesisSpace = field(init=False)
     demonstrations: int = 0
     preference: Preference = field(default_factory=Preference)
+    #: Report the posterior of a Cartesian space without negatives from per-parameter factors
+    #: kept up to date (same numbers); False always rebuilds it (tests compare the two).
+    factored_posterior: bool = True
     #: Teacher demonstrations with repeats (strong samples, for the posterior).
     demonstrated: Counter = field(init=False)
     #: Robot attempts the teacher called right (positives) and wrong (negatives).
@@ -106,8 +110,10 @@ class IntentionLearner:
         """Validate a demonstration and apply it; on refusal nothing changes."""
         instance = self.check_demonstration(pairs)
         self.space = self.space.successor(instance)
-        self.demonstrated = self.demonstrated + Counter([instance])
+        self.demonstrated[instance] += 1     # in place: posteriors hold copies
         self.demonstrations += 1
+        if self._factors is not None:
+            self._factors.demonstrate(instance)
         self._changed()
         return instance
 
@@ -152,6 +158,8 @@ class IntentionLearner:
             self.space = self.space.successor(instance)
             self.confirmed = self.confirmed | {instance}
             self.positive_feedback += 1
+            if self._factors is not None:
+                self._factors.confirm(instance)
             self._changed()
             return instance
         pending = self._pending
@@ -172,6 +180,9 @@ class IntentionLearner:
         self.negatives = frozenset()
         self.positive_feedback = 0
         self.negative_feedback = 0
+        self._factors = PosteriorFactors(self.primitive, self.initial_space, self.preference) \
+            if self.factored_posterior and isinstance(self.initial_space, CartesianSpace) \
+            else None
         self._changed()
 
     @property
@@ -217,9 +228,16 @@ class IntentionLearner:
     def _show(self, instance: Instance) -> str:
         return '(' + ', '.join(f'{k}={v}' for k, v in self.primitive.named(instance).items()) + ')'
 
-    def _posterior_report(self, observations: Optional[Observations] = None) -> PosteriorReport:
+    def _posterior_report(self) -> PosteriorReport:
+        if self._factors is not None and not self.negatives:
+            try:
+                summary = self._factors.summary()
+            except PosteriorUnavailable as error:
+                return PosteriorReport(False, note=str(error))
+            return PosteriorReport(True, summary.entropy_bits, summary.effective_hypotheses,
+                                   summary.most_probable, summary.most_probable_probability)
         try:
-            posterior = self.posterior(observations)
+            posterior = self.posterior()
             entropy = posterior.entropy_bits()
             top = explain(posterior, 1).hypotheses
         except PosteriorUnavailable as error:
