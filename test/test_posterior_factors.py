@@ -26,6 +26,7 @@ from lfd_ambiguity.core import (CartesianSpace, CartSet, DemonstrationError, Exp
 from lfd_ambiguity.core.explanations import explain
 from lfd_ambiguity.core.posterior import Observations, Posterior, PosteriorUnavailable
 from lfd_ambiguity.core.posterior_factors import PosteriorFactors
+from lfd_ambiguity.core.power_set_sums import noisy_power_set, SMALL_FREE
 from lfd_ambiguity.core.preference import Preference
 import pytest
 
@@ -218,3 +219,21 @@ def test_big_noise_free_power_set_uses_the_same_sums():
         general.demonstrate(list(zip(('type', 'colour'), instance)))
         assert_same_report(fast.report().posterior, general.report().posterior)
     assert fast.report().posterior.most_probable == 'grip a v1, v3 or v7 object'
+
+
+@pytest.mark.parametrize('shown', [3, 12])
+def test_noisy_power_set_in_python_and_on_the_grid(shown):
+    # 3 demonstrated colours: exact subset counts in plain Python; 12: too many, the NumPy grid.
+    primitive, space, preference = _power_set_primitive(30, 0.1)
+    fast = IntentionLearner(primitive, space, preference=preference)
+    general = IntentionLearner(primitive, space, preference=preference,
+                               factored_posterior=False)
+    for step in range(3 * shown):
+        pairs = [('type', ('cube', 'ball')[step % 2]), ('colour', f'v{step % shown}')]
+        fast.demonstrate(pairs)
+        general.demonstrate(pairs)
+        assert_same_report(fast.report().posterior, general.report().posterior)
+    colour = fast._factors.factors[1]
+    free = primitive.value_sets[1].ordered(colour.counts)
+    in_python = noisy_power_set(30, 0.5, 0.1, colour.counts, frozenset(), free, lambda: ())
+    assert (in_python is None) == (shown > SMALL_FREE)

@@ -38,6 +38,11 @@ class SingleOrWildcardWeights(MemberWeights):
         n = len(self.values)
         self._log_single = (math.log(relevant) if self.wildcard else 0.0) - math.log(n)
         self._log_wildcard = math.log(1 - relevant) if self.wildcard else NEG_INF
+        self._all = frozenset(self.values)
+        self._forget()
+
+    def _forget(self) -> None:
+        self._last: tuple = (None, [])
 
     def log_prior(self, member: Member) -> float:
         if len(member) == 1 and len(self.values) > 0:
@@ -47,6 +52,12 @@ class SingleOrWildcardWeights(MemberWeights):
     def _single(self, value: Hashable) -> float:
         return self._log_single + self.evidence.log_likelihood(
             1, self.evidence.counts.get(value, 0))
+
+    def _listed(self, required: Member, forbidden: Member) -> list:
+        """Return the parts, kept for the last (R, X): a report measures, then streams."""
+        if self._last[0] != (required, forbidden):
+            self._last = ((required, forbidden), list(self._parts(required, forbidden)))
+        return self._last[1]
 
     def _parts(self, required: Member, forbidden: Member):
         """Yield (log count, log weight, values or None for the wildcard) for the members."""
@@ -69,15 +80,15 @@ class SingleOrWildcardWeights(MemberWeights):
                 len(self.values), self.evidence.n), None
 
     def measure(self, required: Member, forbidden: Member) -> WeightSum:
-        return pool([(lc + lw, lw) for lc, lw, _ in self._parts(required, forbidden)])
+        return pool([(lc + lw, lw) for lc, lw, _ in self._listed(required, forbidden)])
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
-        parts = sorted(self._parts(required, forbidden), key=lambda p: -p[1])
+        parts = sorted(self._listed(required, forbidden), key=lambda p: -p[1])
         for _, log_w, values in parts:
             if log_w == NEG_INF:
                 continue
             if values is None:
-                yield log_w, frozenset(self.values)
+                yield log_w, self._all
             else:
                 for v in values:
                     yield log_w, frozenset((v,))
@@ -102,19 +113,26 @@ class ListedWeights(MemberWeights):
             else:
                 self._priors[m] = math.log(rest) - math.log(len(sizes)) - math.log(
                     by_size[len(m)])
+        self._forget()
+
+    def _forget(self) -> None:
+        self._last: tuple = (None, [])
 
     def log_prior(self, member: Member) -> float:
         return self._priors.get(member, NEG_INF)
 
-    def _fitting(self, required: Member, forbidden: Member) -> list[Member]:
-        return [m for m in self.members if required <= m and not m & forbidden]
+    def _scored(self, required: Member, forbidden: Member) -> list[Scored]:
+        """Weigh the members containing R and avoiding X, kept for the last (R, X)."""
+        if self._last[0] != (required, forbidden):
+            self._last = ((required, forbidden), [
+                (self.log_weight(m), m) for m in self.members
+                if required <= m and not m & forbidden])
+        return self._last[1]
 
     def measure(self, required: Member, forbidden: Member) -> WeightSum:
-        weights = [self.log_weight(m) for m in self._fitting(required, forbidden)]
-        return pool([(w, w) for w in weights])
+        return pool([(w, w) for w, _ in self._scored(required, forbidden)])
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
-        scored = [(self.log_weight(m), m) for m in self._fitting(required, forbidden)]
-        for log_w, member in sorted(scored, key=lambda s: -s[0]):
+        for log_w, member in sorted(self._scored(required, forbidden), key=lambda s: -s[0]):
             if log_w > NEG_INF:
                 yield log_w, member

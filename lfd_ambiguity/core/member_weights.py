@@ -49,7 +49,7 @@ NEG_INF = -math.inf
 #: Most (count inside, size) cells one power-set sum may hold (memory bound, 8 bytes each).
 MAX_GRID_CELLS = 4_000_000
 #: Up to this many free values, a noise-free power-set sum runs in plain Python.
-_SMALL_ROW = 64
+SMALL_ROW = 64
 
 
 class PosteriorUnavailable(LfdError):
@@ -150,7 +150,7 @@ class PowerSetWeights(MemberWeights):
         self._values = values
         self._relevant = relevant
         self.evidence = evidence
-        self._log_prior, self._log_a = _size_arrays(universe, relevant, evidence.noise)
+        self._log_prior, self._log_a = size_arrays(universe, relevant, evidence.noise)
         self._forget()
 
     def _forget(self) -> None:
@@ -180,12 +180,9 @@ class PowerSetWeights(MemberWeights):
         s0 = len(required)
         c0 = sum(counts.get(v, 0) for v in required)
         others = self.universe - len(required) - len(forbidden) - len(free)
-        if (n - c0 + 1) * (self.universe + 1) > MAX_GRID_CELLS:
-            raise PosteriorUnavailable(
-                f'{n} noisy demonstrations over {self.universe} values exceed the posterior '
-                f'grid limit ({MAX_GRID_CELLS} cells)')
+        check_grid(n, c0, self.universe)
         subsets = _log_subset_table(free, n - c0)
-        log_fact = _log_factorials(others)
+        log_fact = log_factorials(others)
         log_choose = log_fact[others] - log_fact - log_fact[::-1]
         log_count = np.full((n - c0 + 1, self.universe + 1), -math.inf)
         for t in range(len(free) + 1):
@@ -228,10 +225,10 @@ class PowerSetWeights(MemberWeights):
             return required, 0, []
         base = required | frozenset(counts)
         others = self.universe - len(base) - len(forbidden)
-        if others > _SMALL_ROW:
+        if others > SMALL_ROW:
             return None
         n = self.evidence.n
-        return base, others, [(size, lc, lp + n * la) for size, lc, lp, la in _noise_free_row(
+        return base, others, [(size, lc, lp + n * la) for size, lc, lp, la in noise_free_row(
             self.universe, self._relevant, len(base), others)]
 
     def _measure(self, required: Member, forbidden: Member) -> WeightSum:
@@ -284,67 +281,33 @@ class PowerSetWeights(MemberWeights):
                 if anonymous is None and j:
                     excluded = base | forbidden | set(demonstrated)
                     anonymous = [v for v in values if v not in excluded]
-                for picked in _subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
+                for picked in subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
                     for extra in combinations(anonymous or (), j):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
 
 
-def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n: int
-                         ) -> tuple[WeightSum, int, float]:
-    """
-    Measure the noise-free power-set members holding ``base`` given values, all free otherwise.
-
-    The given values must include every demonstrated one (n demonstrations). Return the total
-    (as :meth:`PowerSetWeights.measure`), the heaviest size and its log weight (ties: smaller
-    size, as :meth:`PowerSetWeights.stream`); the same sums, without building members or keys.
-    """
-    others = universe - base
-    if others <= _SMALL_ROW:
-        terms = []
-        best, best_size = NEG_INF, 0
-        for size, lc, lp, la in _noise_free_row(universe, relevant, base, others):
-            log_w = lp + n * la
-            terms.append((lc + log_w, log_w))
-            if log_w > best:
-                best, best_size = log_w, size
-        return pool(terms), best_size, best
-    log_choose, log_prior, log_a, first = _noise_free_arrays(universe, relevant, base)
-    log_weight = log_prior + n * log_a
-    terms = log_choose + log_weight
-    top = terms.max()
-    scaled = np.exp(terms - top)
-    total = scaled.sum()
-    k = int(np.argmax(log_weight))
-    return (WeightSum(float(top + math.log(total)),
-                      float((scaled * log_weight).sum() / total)),
-            first + k, float(log_weight[k]))
+def check_grid(n: int, inside: int, universe: int) -> None:
+    """Refuse a (count inside, size) grid past MAX_GRID_CELLS (``inside`` counts are given)."""
+    if (n - inside + 1) * (universe + 1) > MAX_GRID_CELLS:
+        raise PosteriorUnavailable(
+            f'{n} noisy demonstrations over {universe} values exceed the posterior grid limit '
+            f'({MAX_GRID_CELLS} cells)')
 
 
 @lru_cache(maxsize=1024)
-def _noise_free_row(universe: int, relevant: Optional[float], base: int, others: int
-                    ) -> tuple[tuple[int, float, float, float], ...]:
+def noise_free_row(universe: int, relevant: Optional[float], base: int, others: int
+                   ) -> tuple[tuple[int, float, float, float], ...]:
     """(size, log C(others, j), log prior, log a) of the sizes base + j > 0, j = 0..others."""
-    log_prior, log_a = _size_arrays(universe, relevant, 0.0)
+    log_prior, log_a = size_arrays(universe, relevant, 0.0)
     return tuple((base + j, log_comb(others, j), float(log_prior[base + j]),
                   float(log_a[base + j])) for j in range(others + 1) if base + j)
 
 
 @lru_cache(maxsize=64)
-def _noise_free_arrays(universe: int, relevant: Optional[float], base: int):
-    """Log C(others, j), log prior and log a by size from base (size 0 left out), first size."""
-    others = universe - base
-    log_prior, log_a = _size_arrays(universe, relevant, 0.0)
-    log_fact = _log_factorials(others)
-    log_choose = log_fact[others] - log_fact - log_fact[::-1]
-    skip = 1 if base == 0 else 0
-    return log_choose[skip:], log_prior[base + skip:], log_a[base + skip:], base + skip
-
-
-@lru_cache(maxsize=64)
-def _size_arrays(universe: int, relevant: Optional[float], noise: float):
+def size_arrays(universe: int, relevant: Optional[float], noise: float):
     """Log prior of one member of each size, and log((1 - eps)/s + eps/|V|), by size."""
     sizes = np.arange(universe + 1)
-    log_fact = _log_factorials(universe)
+    log_fact = log_factorials(universe)
     size_prior = np.empty(universe + 1)
     size_prior[0] = -math.inf
     if relevant is None or universe == 1:
@@ -376,7 +339,7 @@ def _descending(weights: np.ndarray, sizes: np.ndarray, inside: np.ndarray) -> I
 
 
 @lru_cache(maxsize=64)
-def _log_factorials(n: int) -> np.ndarray:
+def log_factorials(n: int) -> np.ndarray:
     """Return log k! for k = 0..n."""
     return np.concatenate(([0.0], np.cumsum(np.log(np.arange(1, n + 1, dtype=float)))))
 
@@ -393,8 +356,8 @@ def _log_subset_table(counts: tuple[int, ...], most: int) -> np.ndarray:
     return table
 
 
-def _subsets_summing(values: tuple, counts: tuple[int, ...], size: int, total: int
-                     ) -> Iterator[tuple]:
+def subsets_summing(values: tuple, counts: tuple[int, ...], size: int, total: int
+                    ) -> Iterator[tuple]:
     """Subsets of ``values`` of ``size`` whose counts sum to ``total``, in value order."""
     if size == 0:
         if total == 0:
@@ -402,6 +365,6 @@ def _subsets_summing(values: tuple, counts: tuple[int, ...], size: int, total: i
         return
     for k in range(len(values) - size + 1):
         if counts[k] <= total:
-            for rest in _subsets_summing(values[k + 1:], counts[k + 1:], size - 1,
-                                         total - counts[k]):
+            for rest in subsets_summing(values[k + 1:], counts[k + 1:], size - 1,
+                                        total - counts[k]):
                 yield (values[k],) + rest

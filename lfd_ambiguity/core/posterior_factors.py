@@ -28,15 +28,16 @@ the same per-parameter sums, multiplied in the same order.
 
 from dataclasses import dataclass
 import math
-from typing import Hashable, Optional
+from typing import Hashable, Optional, Sequence
 
 from .cart_sets import CartSetFamily, PowerSetFamily
 from .explanations import cartesian_phrase
 from .hypothesis_spaces import CartesianSpace
-from .member_weights import Evidence, Member, MemberWeights, noise_free_power_set, Scored
+from .member_weights import Evidence, Member, MemberWeights, Scored
 from .negatives import WeightSum
 from .posterior import (effective_hypotheses, family_weights, no_weight,
                         POSTERIOR_MAX_UNIVERSE, value_set_too_large)
+from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
 from .value_sets import Instance, Primitive
 
@@ -69,13 +70,15 @@ class ParameterFactor:
         self.n = 0
         #: Values every member must hold: confirmed ones, and demonstrated ones without noise.
         self.hard: frozenset = _EMPTY
-        self._closed_form = noise == 0 and isinstance(family, PowerSetFamily)
-        self._template: Optional[MemberWeights] = None if self._closed_form else (
+        power_set = isinstance(family, PowerSetFamily)
+        self._noise_free_power_set = power_set and noise == 0
+        self._noisy_power_set = power_set and noise != 0
+        self._template: Optional[MemberWeights] = None if self._noise_free_power_set else (
             family_weights(family, relevant, Evidence(self.universe, {}, noise)))
         self._weights: Optional[MemberWeights] = None
         self._size = 0
         self._best: Optional[Scored] = None
-        self._anonymous: tuple[frozenset, list] = (_EMPTY, list(self.values))
+        self._anonymous: tuple = (None, 0, ())
         self._member: tuple = (None, 0, _EMPTY)
 
     def demonstrate(self, value: Hashable) -> None:
@@ -93,32 +96,45 @@ class ParameterFactor:
 
     def measure(self) -> WeightSum:
         """Return the weight of the members holding the hard values, as Posterior.total's."""
-        if self._closed_form:
+        self._weights = None
+        if self._noise_free_power_set:
             total, self._size, log_w = noise_free_power_set(
                 self.universe, self.relevant, len(self.hard), self.n)
             self._best = (log_w, _EMPTY) if total.log_total > -math.inf else None
             return total
+        if self._noisy_power_set:
+            free = self.family.value_set.ordered(v for v in self.counts if v not in self.hard)
+            found = noisy_power_set(self.universe, self.relevant, self.noise, self.counts,
+                                    self.hard, free, self._anonymous_values)
+            if found is not None:
+                total, self._best = found
+                return total
         self._weights = self._template.with_evidence(
             Evidence(self.universe, self.counts, self.noise))
         return self._weights.measure(self.hard, _EMPTY)
 
     def heaviest(self) -> Optional[Scored]:
         """Return the first member of Posterior.top's stream (after ``measure``), or None."""
-        if not self._closed_form:
+        if self._weights is not None:
             return next(self._weights.stream(self.hard, _EMPTY), None)
-        if self._best is None:
-            return None
+        if self._best is None or not self._noise_free_power_set:
+            return self._best
         return self._best[0], self._power_member(self._size - len(self.hard))
+
+    def _anonymous_values(self) -> Sequence[Hashable]:
+        """Values neither hard nor demonstrated, in value-set order (cached: both only grow)."""
+        hard, seen, listed = self._anonymous
+        if hard is not self.hard or seen != len(self.counts):
+            listed = [v for v in self.values if v not in self.hard and v not in self.counts]
+            self._anonymous = (self.hard, len(self.counts), listed)
+        return listed
 
     def _power_member(self, extra: int) -> Member:
         """Return the hard values and the first ``extra`` others in value-set order (cached)."""
         hard, cached_extra, member = self._member
-        if hard is self.hard and cached_extra == extra:
-            return member
-        if self._anonymous[0] is not self.hard:
-            self._anonymous = (self.hard, [v for v in self.values if v not in self.hard])
-        member = self.hard | frozenset(self._anonymous[1][:extra])
-        self._member = (self.hard, extra, member)
+        if hard is not self.hard or cached_extra != extra:
+            member = self.hard | frozenset(self._anonymous_values()[:extra])
+            self._member = (self.hard, extra, member)
         return member
 
 
