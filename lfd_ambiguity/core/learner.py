@@ -20,6 +20,7 @@ import math
 from typing import Mapping, Optional, Sequence
 
 from .ambiguity import Ambiguity
+from .cart_sets import CartSet
 from .errors import DemonstrationError
 from .explanations import explain
 from .feedback_space import with_negatives
@@ -180,6 +181,7 @@ class IntentionLearner:
         self.negatives = frozenset()
         self.positive_feedback = 0
         self.negative_feedback = 0
+        self._cart_reports: dict[int, tuple[CartSet, CartSetReport]] = {}
         self._factors = PosteriorFactors(self.primitive, self.initial_space, self.preference) \
             if self.factored_posterior and isinstance(self.initial_space, CartesianSpace) \
             else None
@@ -247,19 +249,25 @@ class IntentionLearner:
                                best.phrase if best else '',
                                best.probability if best else math.nan)
 
+    def _cart_set_report(self, k: int, cart_set: CartSet) -> CartSetReport:
+        """Report one cart set; a cart set is immutable, so an unchanged one reuses its report."""
+        cached = self._cart_reports.get(k)
+        if cached is None or cached[0] is not cart_set:
+            cached = self._cart_reports[k] = (cart_set, CartSetReport(
+                parameter=cart_set.parameter,
+                family=cart_set.family.name,
+                size=cart_set.size_ambiguity(),
+                demonstrated_values=cart_set.demonstrated_values()))
+        return cached[1]
+
     def report(self) -> SpaceReport:
         """Summarise the current space: exact ambiguity, cart sets, feedback and posterior."""
         if self._report is not None:
             return self._report
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
-            cart_sets = tuple(
-                CartSetReport(
-                    parameter=c.parameter,
-                    family=c.family.name,
-                    size=c.size_ambiguity(),
-                    demonstrated_values=c.demonstrated_values())
-                for c in self.space.cart_sets)
+            cart_sets = tuple(self._cart_set_report(k, c)
+                              for k, c in enumerate(self.space.cart_sets))
         self._report = SpaceReport(
             self.primitive.name, self.space.kind, self.demonstrations,
             self.hypotheses.ambiguity(), cart_sets, self.positive_feedback,
