@@ -20,10 +20,14 @@ Benchmark of the core (not a test): prints two ratios, each against a baseline r
 2. Algorithm 1 update + exact ambiguity with the power-set family at |V| = 10 against
    |V| = 10^4 (same primitive shape, same demonstrations). Target <= 2x.
 
+For information it also prints 50 parameters of 10^4 values (3.), and (4.) the report published
+after each demonstration with the factored posterior against the general path, side by side.
+
 Timings are medians of many repeats, the compared cases interleaved so load on a shared
 machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
 """
 
+from dataclasses import replace
 import gc
 from itertools import combinations, product
 import os
@@ -32,14 +36,15 @@ import platform
 import statistics
 import sys
 import time
-from typing import Callable
+from typing import Callable, Optional
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from lfd_ambiguity.core import (Ambiguity, CartesianSpace, CartSet,  # noqa: E402
-                                load_params_file, PowerSetFamily, Primitive, primitives_config,
-                                ValueSet)
+                                IntentionLearner, load_params_file, PowerSetFamily, Primitive,
+                                primitives_config, ValueSet)
 from lfd_ambiguity.core.demonstration_sources import from_script  # noqa: E402
+from lfd_ambiguity.core.preference import Preference  # noqa: E402
 
 from benchmarks.machine import cpu_model  # noqa: E402, I100
 
@@ -217,12 +222,73 @@ def wide_primitive() -> None:
           f'symbolic): {times["wide"] * 1e6:.1f} us per demonstration')
 
 
+def posterior_cases() -> dict[str, tuple]:
+    """Return the primitives of the posterior benchmark: configured ones and a wide power set."""
+    def configured(name: str, primitive: str = 'grip', noise: Optional[float] = None):
+        config = primitives_config(load_params_file(str(REPO / 'config' / f'{name}.yaml')))[
+            primitive]
+        preference = config.preference
+        if noise is not None:
+            preference = replace(preference, noise=noise)
+        return config.primitive, config.initial_space, preference
+    wide = power_set_space(100, 4)
+    return {"grip (H', eps 0)": configured('grip'),
+            "section3 (H', eps 0)": configured('section3'),
+            "grip (H', eps 0.05)": configured('grip', noise=0.05),
+            "place (H'', eps 0.05)": configured('two_primitives', 'place'),
+            'pick (mixed cart sets)': configured('mixed_cart_sets', 'pick'),
+            "4 x 100 values (H', eps 0)": (wide.primitive, wide, Preference())}
+
+
+def steady_cycle(primitive: Primitive) -> list[list[tuple[str, str]]]:
+    """Show every value of every parameter in turn (benchmarks.bare_relay.steady_cycle)."""
+    longest = max(len(v) for v in primitive.value_sets)
+    return [[(v.parameter, v.values[k % len(v)]) for v in primitive.value_sets]
+            for k in range(longest)]
+
+
+def report_times(primitive: Primitive, space, preference, factored: bool,
+                 demonstrations: int) -> list[float]:
+    """Time learner.report() after each demonstration of a steady stream from a fresh learner."""
+    learner = IntentionLearner(primitive, space, preference=preference,
+                               factored_posterior=factored)
+    cycle = steady_cycle(primitive)
+    times = []
+    for step in range(demonstrations):
+        learner.demonstrate(cycle[step % len(cycle)])
+        start = time.perf_counter()
+        learner.report()
+        times.append(time.perf_counter() - start)
+    return times
+
+
+def posterior_report(demonstrations: int = 60) -> None:
+    """Print 4: the per-demonstration report with the factored posterior vs the general path."""
+    print('4. learner.report() after each demonstration (steady stream, every value in turn), '
+          f'{demonstrations} demonstrations per sample, median; general = the Posterior '
+          'rebuilt and searched (factored_posterior=False, what main computes)')
+    for name, (primitive, space, preference) in posterior_cases().items():
+        samples: dict[bool, list[float]] = {True: [], False: []}
+        gc.disable()
+        try:
+            for _ in range(max(5, REPEATS // 2)):
+                for factored in (True, False):
+                    samples[factored] += report_times(primitive, space, preference, factored,
+                                                      demonstrations)
+        finally:
+            gc.enable()
+        fast, general = (statistics.median(samples[f]) * 1e6 for f in (True, False))
+        print(f'   {name:28s} factored {fast:8.1f} us   general {general:8.1f} us'
+              f'   ratio general/factored {general / fast:5.1f}x')
+
+
 def main() -> int:
     """Run every benchmark and print the machine."""
     print(f'bench-core on {machine()}; {REPEATS} repeats, medians')
     algorithm_1_vs_definition_8()
     small_vs_large_value_sets()
     wide_primitive()
+    posterior_report()
     return 0
 
 
