@@ -73,8 +73,10 @@ class ParameterFactor:
         power_set = isinstance(family, PowerSetFamily)
         self._noise_free_power_set = power_set and noise == 0
         self._noisy_power_set = power_set and noise != 0
-        self._template: Optional[MemberWeights] = None if self._noise_free_power_set else (
-            family_weights(family, relevant, Evidence(self.universe, {}, noise)))
+        # Weights of the other families, kept for their prior (not built past the limit).
+        self._template: Optional[MemberWeights] = None
+        if not self._noise_free_power_set and self.universe <= POSTERIOR_MAX_UNIVERSE:
+            self._template = family_weights(family, relevant, Evidence(self.universe, {}, noise))
         self._weights: Optional[MemberWeights] = None
         self._size = 0
         self._best: Optional[Scored] = None
