@@ -20,11 +20,13 @@ import math
 from typing import Mapping, Optional, Sequence
 
 from .ambiguity import Ambiguity
+from .cart_sets import CartSet
 from .errors import DemonstrationError
 from .explanations import explain
 from .feedback_space import with_negatives
 from .hypothesis_spaces import CartesianSpace, HypothesisSpace
 from .posterior import Observations, Posterior, PosteriorUnavailable
+from .posterior_factors import PosteriorFactors
 from .preference import Preference
 from .value_sets import Instance, Primitive
 
@@ -80,6 +82,9 @@ class IntentionLearner:
     space: HypothesisSpace = field(init=False)
     demonstrations: int = 0
     preference: Preference = field(default_factory=Preference)
+    #: Report the posterior of a Cartesian space without negatives from per-parameter factors
+    #: kept up to date (same numbers); False always rebuilds it (tests compare the two).
+    factored_posterior: bool = True
     #: Teacher demonstrations with repeats (strong samples, for the posterior).
     demonstrated: Counter = field(init=False)
     #: Robot attempts the teacher called right (positives) and wrong (negatives).
@@ -106,8 +111,10 @@ class IntentionLearner:
         """Validate a demonstration and apply it; on refusal nothing changes."""
         instance = self.check_demonstration(pairs)
         self.space = self.space.successor(instance)
-        self.demonstrated = self.demonstrated + Counter([instance])
+        self.demonstrated[instance] += 1     # in place: posteriors hold copies
         self.demonstrations += 1
+        if self._factors is not None:
+            self._factors.demonstrate(instance)
         self._changed()
         return instance
 
@@ -152,6 +159,8 @@ class IntentionLearner:
             self.space = self.space.successor(instance)
             self.confirmed = self.confirmed | {instance}
             self.positive_feedback += 1
+            if self._factors is not None:
+                self._factors.confirm(instance)
             self._changed()
             return instance
         pending = self._pending
@@ -172,6 +181,10 @@ class IntentionLearner:
         self.negatives = frozenset()
         self.positive_feedback = 0
         self.negative_feedback = 0
+        self._cart_reports: dict[int, tuple[CartSet, CartSetReport]] = {}
+        self._factors = PosteriorFactors(self.primitive, self.initial_space, self.preference) \
+            if self.factored_posterior and isinstance(self.initial_space, CartesianSpace) \
+            else None
         self._changed()
 
     @property
@@ -217,9 +230,16 @@ class IntentionLearner:
     def _show(self, instance: Instance) -> str:
         return '(' + ', '.join(f'{k}={v}' for k, v in self.primitive.named(instance).items()) + ')'
 
-    def _posterior_report(self, observations: Optional[Observations] = None) -> PosteriorReport:
+    def _posterior_report(self) -> PosteriorReport:
+        if self._factors is not None and not self.negatives:
+            try:
+                summary = self._factors.summary()
+            except PosteriorUnavailable as error:
+                return PosteriorReport(False, note=str(error))
+            return PosteriorReport(True, summary.entropy_bits, summary.effective_hypotheses,
+                                   summary.most_probable, summary.most_probable_probability)
         try:
-            posterior = self.posterior(observations)
+            posterior = self.posterior()
             entropy = posterior.entropy_bits()
             top = explain(posterior, 1).hypotheses
         except PosteriorUnavailable as error:
@@ -229,19 +249,25 @@ class IntentionLearner:
                                best.phrase if best else '',
                                best.probability if best else math.nan)
 
+    def _cart_set_report(self, k: int, cart_set: CartSet) -> CartSetReport:
+        """Report one cart set; a cart set is immutable, so an unchanged one reuses its report."""
+        cached = self._cart_reports.get(k)
+        if cached is None or cached[0] is not cart_set:
+            cached = self._cart_reports[k] = (cart_set, CartSetReport(
+                parameter=cart_set.parameter,
+                family=cart_set.family.name,
+                size=cart_set.size_ambiguity(),
+                demonstrated_values=cart_set.demonstrated_values()))
+        return cached[1]
+
     def report(self) -> SpaceReport:
         """Summarise the current space: exact ambiguity, cart sets, feedback and posterior."""
         if self._report is not None:
             return self._report
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
-            cart_sets = tuple(
-                CartSetReport(
-                    parameter=c.parameter,
-                    family=c.family.name,
-                    size=c.size_ambiguity(),
-                    demonstrated_values=c.demonstrated_values())
-                for c in self.space.cart_sets)
+            cart_sets = tuple(self._cart_set_report(k, c)
+                              for k, c in enumerate(self.space.cart_sets))
         self._report = SpaceReport(
             self.primitive.name, self.space.kind, self.demonstrations,
             self.hypotheses.ambiguity(), cart_sets, self.positive_feedback,

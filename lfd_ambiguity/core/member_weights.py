@@ -27,10 +27,12 @@ A member e of a cart set gets the weight w(e) = prior(e) x likelihood(e):
 
 The weight depends on e only through |e| and n_in, so for the power set the sum over members
 containing R and avoiding X is a binomial sum over sizes, with a subset-sum table over the few
-demonstrated values: polynomial in |V| and n, never 2^|V|.
+demonstrated values: polynomial in |V| and n, never 2^|V|. The small families (H'', H''',
+explicit lists) are weighed in :mod:`member_lists`.
 """
 
 from abc import ABC, abstractmethod
+import copy
 from functools import lru_cache
 from itertools import combinations
 import math
@@ -47,7 +49,7 @@ NEG_INF = -math.inf
 #: Most (count inside, size) cells one power-set sum may hold (memory bound, 8 bytes each).
 MAX_GRID_CELLS = 4_000_000
 #: Up to this many free values, a noise-free power-set sum runs in plain Python.
-_SMALL_ROW = 64
+SMALL_ROW = 64
 
 
 class PosteriorUnavailable(LfdError):
@@ -119,6 +121,18 @@ class MemberWeights(ABC):
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
         """Those members, heaviest first, each with its log weight."""
 
+    def with_evidence(self, evidence: Evidence) -> 'MemberWeights':
+        """Weigh the same members by new evidence (same universe and noise), sharing the prior."""
+        assert evidence.noise == self.evidence.noise and evidence.universe == (
+            self.evidence.universe), 'the prior tables depend on the universe and the noise'
+        weighed = copy.copy(self)
+        weighed.evidence = evidence
+        weighed._forget()
+        return weighed
+
+    def _forget(self) -> None:
+        """Drop what was derived from the evidence (nothing, unless a subclass caches)."""
+
 
 class PowerSetWeights(MemberWeights):
     """
@@ -134,8 +148,12 @@ class PowerSetWeights(MemberWeights):
                  relevant: Optional[float], evidence: Evidence) -> None:
         self.universe = universe
         self._values = values
+        self._relevant = relevant
         self.evidence = evidence
-        self._log_prior, self._log_a = _size_arrays(universe, relevant, evidence.noise)
+        self._log_prior, self._log_a = size_arrays(universe, relevant, evidence.noise)
+        self._forget()
+
+    def _forget(self) -> None:
         self._measures: dict[tuple, WeightSum] = {}
         self._last_grid: tuple = (None, None)
 
@@ -162,12 +180,9 @@ class PowerSetWeights(MemberWeights):
         s0 = len(required)
         c0 = sum(counts.get(v, 0) for v in required)
         others = self.universe - len(required) - len(forbidden) - len(free)
-        if (n - c0 + 1) * (self.universe + 1) > MAX_GRID_CELLS:
-            raise PosteriorUnavailable(
-                f'{n} noisy demonstrations over {self.universe} values exceed the posterior '
-                f'grid limit ({MAX_GRID_CELLS} cells)')
+        check_grid(n, c0, self.universe)
         subsets = _log_subset_table(free, n - c0)
-        log_fact = _log_factorials(others)
+        log_fact = log_factorials(others)
         log_choose = log_fact[others] - log_fact - log_fact[::-1]
         log_count = np.full((n - c0 + 1, self.universe + 1), -math.inf)
         for t in range(len(free) + 1):
@@ -210,15 +225,11 @@ class PowerSetWeights(MemberWeights):
             return required, 0, []
         base = required | frozenset(counts)
         others = self.universe - len(base) - len(forbidden)
-        if others > _SMALL_ROW:
+        if others > SMALL_ROW:
             return None
-        n, log_prior, log_a = self.evidence.n, self._log_prior, self._log_a
-        row = []
-        for j in range(others + 1):
-            size = len(base) + j
-            if size:
-                row.append((size, log_comb(others, j), float(log_prior[size] + n * log_a[size])))
-        return base, others, row
+        n = self.evidence.n
+        return base, others, [(size, lc, lp + n * la) for size, lc, lp, la in noise_free_row(
+            self.universe, self._relevant, len(base), others)]
 
     def _measure(self, required: Member, forbidden: Member) -> WeightSum:
         small = self._sizes(required, forbidden)
@@ -270,16 +281,33 @@ class PowerSetWeights(MemberWeights):
                 if anonymous is None and j:
                     excluded = base | forbidden | set(demonstrated)
                     anonymous = [v for v in values if v not in excluded]
-                for picked in _subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
+                for picked in subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
                     for extra in combinations(anonymous or (), j):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
 
 
+def check_grid(n: int, inside: int, universe: int) -> None:
+    """Refuse a (count inside, size) grid past MAX_GRID_CELLS (``inside`` counts are given)."""
+    if (n - inside + 1) * (universe + 1) > MAX_GRID_CELLS:
+        raise PosteriorUnavailable(
+            f'{n} noisy demonstrations over {universe} values exceed the posterior grid limit '
+            f'({MAX_GRID_CELLS} cells)')
+
+
+@lru_cache(maxsize=1024)
+def noise_free_row(universe: int, relevant: Optional[float], base: int, others: int
+                   ) -> tuple[tuple[int, float, float, float], ...]:
+    """(size, log C(others, j), log prior, log a) of the sizes base + j > 0, j = 0..others."""
+    log_prior, log_a = size_arrays(universe, relevant, 0.0)
+    return tuple((base + j, log_comb(others, j), float(log_prior[base + j]),
+                  float(log_a[base + j])) for j in range(others + 1) if base + j)
+
+
 @lru_cache(maxsize=64)
-def _size_arrays(universe: int, relevant: Optional[float], noise: float):
+def size_arrays(universe: int, relevant: Optional[float], noise: float):
     """Log prior of one member of each size, and log((1 - eps)/s + eps/|V|), by size."""
     sizes = np.arange(universe + 1)
-    log_fact = _log_factorials(universe)
+    log_fact = log_factorials(universe)
     size_prior = np.empty(universe + 1)
     size_prior[0] = -math.inf
     if relevant is None or universe == 1:
@@ -311,7 +339,7 @@ def _descending(weights: np.ndarray, sizes: np.ndarray, inside: np.ndarray) -> I
 
 
 @lru_cache(maxsize=64)
-def _log_factorials(n: int) -> np.ndarray:
+def log_factorials(n: int) -> np.ndarray:
     """Return log k! for k = 0..n."""
     return np.concatenate(([0.0], np.cumsum(np.log(np.arange(1, n + 1, dtype=float)))))
 
@@ -328,8 +356,8 @@ def _log_subset_table(counts: tuple[int, ...], most: int) -> np.ndarray:
     return table
 
 
-def _subsets_summing(values: tuple, counts: tuple[int, ...], size: int, total: int
-                     ) -> Iterator[tuple]:
+def subsets_summing(values: tuple, counts: tuple[int, ...], size: int, total: int
+                    ) -> Iterator[tuple]:
     """Subsets of ``values`` of ``size`` whose counts sum to ``total``, in value order."""
     if size == 0:
         if total == 0:
@@ -337,99 +365,6 @@ def _subsets_summing(values: tuple, counts: tuple[int, ...], size: int, total: i
         return
     for k in range(len(values) - size + 1):
         if counts[k] <= total:
-            for rest in _subsets_summing(values[k + 1:], counts[k + 1:], size - 1,
-                                         total - counts[k]):
+            for rest in subsets_summing(values[k + 1:], counts[k + 1:], size - 1,
+                                        total - counts[k]):
                 yield (values[k],) + rest
-
-
-class SingleOrWildcardWeights(MemberWeights):
-    """Single values, and the wildcard V when ``wildcard`` (the paper's H'' and H''')."""
-
-    def __init__(self, values: Sequence[Hashable], wildcard: bool, relevant: float,
-                 evidence: Evidence) -> None:
-        self.values = tuple(values)
-        self.wildcard = wildcard and len(self.values) > 1
-        self.evidence = evidence
-        n = len(self.values)
-        self._log_single = (math.log(relevant) if self.wildcard else 0.0) - math.log(n)
-        self._log_wildcard = math.log(1 - relevant) if self.wildcard else NEG_INF
-
-    def log_prior(self, member: Member) -> float:
-        if len(member) == 1 and len(self.values) > 0:
-            return self._log_single
-        return self._log_wildcard
-
-    def _single(self, value: Hashable) -> float:
-        return self._log_single + self.evidence.log_likelihood(
-            1, self.evidence.counts.get(value, 0))
-
-    def _parts(self, required: Member, forbidden: Member):
-        """Yield (log count, log weight, values or None for the wildcard) for the members."""
-        if required & forbidden:
-            return
-        if len(required) == 1:
-            (value,) = required
-            yield 0.0, self._single(value), (value,)
-        elif not required:
-            counted = [v for v in self.values if v in self.evidence.counts and v not in forbidden]
-            for v in counted:
-                yield 0.0, self._single(v), (v,)
-            others = len(self.values) - len(forbidden) - len(counted)
-            if others:
-                excluded = forbidden | set(counted)
-                yield (math.log(others), self._single(None),
-                       tuple(v for v in self.values if v not in excluded))
-        if self.wildcard and not forbidden:
-            yield 0.0, self._log_wildcard + self.evidence.log_likelihood(
-                len(self.values), self.evidence.n), None
-
-    def measure(self, required: Member, forbidden: Member) -> WeightSum:
-        return pool([(lc + lw, lw) for lc, lw, _ in self._parts(required, forbidden)])
-
-    def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
-        parts = sorted(self._parts(required, forbidden), key=lambda p: -p[1])
-        for _, log_w, values in parts:
-            if log_w == NEG_INF:
-                continue
-            if values is None:
-                yield log_w, frozenset(self.values)
-            else:
-                for v in values:
-                    yield log_w, frozenset((v,))
-
-
-class ListedWeights(MemberWeights):
-    """A short explicit list of members (an explicit cart set), weighted one by one."""
-
-    def __init__(self, members: Sequence[Member], universe: int, relevant: float,
-                 evidence: Evidence) -> None:
-        self.members = tuple(members)
-        self.evidence = evidence
-        others = [m for m in self.members if len(m) != universe]
-        has_wildcard = len(others) < len(self.members)
-        sizes = {len(m) for m in others}
-        by_size = {s: sum(1 for m in others if len(m) == s) for s in sizes}
-        rest = relevant if has_wildcard else 1.0
-        self._priors = {}
-        for m in self.members:
-            if len(m) == universe:
-                self._priors[m] = math.log(1 - relevant) if others else 0.0
-            else:
-                self._priors[m] = math.log(rest) - math.log(len(sizes)) - math.log(
-                    by_size[len(m)])
-
-    def log_prior(self, member: Member) -> float:
-        return self._priors.get(member, NEG_INF)
-
-    def _fitting(self, required: Member, forbidden: Member) -> list[Member]:
-        return [m for m in self.members if required <= m and not m & forbidden]
-
-    def measure(self, required: Member, forbidden: Member) -> WeightSum:
-        weights = [self.log_weight(m) for m in self._fitting(required, forbidden)]
-        return pool([(w, w) for w in weights])
-
-    def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
-        scored = [(self.log_weight(m), m) for m in self._fitting(required, forbidden)]
-        for log_w, member in sorted(scored, key=lambda s: -s[0]):
-            if log_w > NEG_INF:
-                yield log_w, member
