@@ -21,13 +21,14 @@ A thin adapter: it validates nothing itself, it translates messages and delegate
 
 import os
 import sys
-from typing import Optional
+from typing import Any, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
 from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
 import rclpy
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from . import message_handlers
@@ -107,8 +108,21 @@ class AmbiguityNode(Node):
             for r in map(self.session.report, self.session.primitives)))
 
     def _publish(self, report: SpaceReport) -> None:
-        self._ambiguity_publishers[report.primitive].publish(self._messages.message(
+        self._send(self._ambiguity_publishers[report.primitive], self._messages.message(
             report, self.get_clock().now().to_msg(), self._max_decimal_digits))
+
+    def _send(self, publisher: Publisher, msg: Any) -> None:
+        """
+        Publish, unless rclpy shut down under a callback still running (Ctrl-C).
+
+        A publisher is invalid once its context is; what the state counts is already
+        journaled, and the next start publishes it latched.
+        """
+        try:
+            publisher.publish(msg)
+        except RuntimeError:   # rclpy's RCLError: 'publisher's context is invalid'
+            if self.context.ok():
+                raise
 
     def _publish_all(self) -> None:
         for name in self.session.primitives:
@@ -161,7 +175,7 @@ class AmbiguityNode(Node):
 
     def publish_diagnostics(self) -> None:
         """Publish counters and journal health on /diagnostics."""
-        self._diagnostics.publish(diagnostic_array(
+        self._send(self._diagnostics, diagnostic_array(
             self.session, self.get_name(), self.get_clock().now().to_msg()))
 
     def destroy_node(self) -> None:
