@@ -18,9 +18,28 @@ from itertools import chain, combinations, product
 from math import comb, log2, prod
 from typing import Iterable, Optional, Sequence
 
-from lfd_ambiguity.core import CartesianSpace, Primitive, UnrestrictedSpace
+from hypothesis import strategies as st
+from lfd_ambiguity.core import (CartesianSpace, CartSet, ExplicitFamily, FAMILIES, Primitive,
+                                UnrestrictedSpace)
 
 Hypothesis = tuple[frozenset, ...]
+
+
+def drawn_cartesian_space(draw, primitive: Primitive, max_members: int,
+                          power_set_above: Optional[int] = None) -> CartesianSpace:
+    """Draw a family per parameter (explicit ones with random members) for hypothesis tests."""
+    families = []
+    for v in primitive.value_sets:
+        kind = draw(st.sampled_from(sorted(FAMILIES) + ['explicit']))
+        if power_set_above is not None and len(v) > power_set_above:
+            kind = 'power_set'
+        if kind == 'explicit':
+            members = draw(st.lists(st.sets(st.sampled_from(v.values), min_size=1),
+                                    min_size=1, max_size=max_members, unique_by=frozenset))
+            families.append(ExplicitFamily(v, [sorted(m) for m in members]))
+        else:
+            families.append(FAMILIES[kind](v))
+    return CartesianSpace(primitive, tuple(CartSet(f) for f in families))
 
 
 def subsets(values: Sequence) -> Iterable[frozenset]:

@@ -18,7 +18,7 @@ from fractions import Fraction
 from itertools import product
 
 from hypothesis import given, settings, strategies as st
-from lfd_ambiguity.core import (CartesianSpace, CartSet, ExplicitFamily, FAMILIES, Primitive,
+from lfd_ambiguity.core import (CartesianSpace, CartSet, FAMILIES, Primitive,
                                 UnrestrictedSpace, ValueSet)
 from lfd_ambiguity.core.feedback_space import with_negatives
 from lfd_ambiguity.core.member_counts import count_members
@@ -38,16 +38,7 @@ def small_spaces(draw, unrestricted_ok: bool = True):
     if unrestricted_ok and primitive.instance_space_size <= 6 and draw(st.booleans()):
         space = UnrestrictedSpace(primitive)
     else:
-        families = []
-        for v in value_sets:
-            kind = draw(st.sampled_from(sorted(FAMILIES) + ['explicit']))
-            if kind == 'explicit':
-                members = draw(st.lists(st.sets(st.sampled_from(v.values), min_size=1),
-                                        min_size=1, max_size=5, unique_by=frozenset))
-                families.append(ExplicitFamily(v, [sorted(m) for m in members]))
-            else:
-                families.append(FAMILIES[kind](v))
-        space = CartesianSpace(primitive, tuple(CartSet(f) for f in families))
+        space = oracles.drawn_cartesian_space(draw, primitive, max_members=5)
     instances = list(product(*(v.values for v in value_sets)))
     demos = draw(st.lists(st.sampled_from(instances), max_size=3))
     negatives = draw(st.lists(st.sampled_from(instances), max_size=5))

@@ -21,13 +21,14 @@ from pathlib import Path
 
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import (CartesianSpace, CartSet, DemonstrationError, ExplicitFamily,
-                                FAMILIES, IntentionLearner, load_params_file, PowerSetFamily,
-                                Primitive, primitives_config, ValueSet)
+                                IntentionLearner, load_params_file, PowerSetFamily, Primitive,
+                                primitives_config, ValueSet)
 from lfd_ambiguity.core.explanations import explain
 from lfd_ambiguity.core.posterior import Observations, Posterior, PosteriorUnavailable
 from lfd_ambiguity.core.posterior_factors import PosteriorFactors
 from lfd_ambiguity.core.power_set_sums import noisy_power_set, SMALL_FREE
 from lfd_ambiguity.core.preference import Preference
+from oracles import drawn_cartesian_space
 import pytest
 
 CONFIG = Path(__file__).resolve().parent.parent / 'config'
@@ -59,18 +60,7 @@ def cartesian_cases(draw):
     value_sets = tuple(ValueSet(f'p{i}', tuple(f'v{i}_{j}' for j in range(n)))
                        for i, n in enumerate(sizes))
     primitive = Primitive('grip', value_sets)
-    families = []
-    for v in value_sets:
-        kind = draw(st.sampled_from(sorted(FAMILIES) + ['explicit']))
-        if len(v) > 5:
-            kind = 'power_set'
-        if kind == 'explicit':
-            members = draw(st.lists(st.sets(st.sampled_from(v.values), min_size=1),
-                                    min_size=1, max_size=6, unique_by=frozenset))
-            families.append(ExplicitFamily(v, [sorted(m) for m in members]))
-        else:
-            families.append(FAMILIES[kind](v))
-    space = CartesianSpace(primitive, tuple(CartSet(f) for f in families))
+    space = drawn_cartesian_space(draw, primitive, max_members=6, power_set_above=5)
     relevant = {p: draw(st.sampled_from([0.1, 0.5, 0.9])) for p in primitive.parameters
                 if draw(st.booleans())}
     noise = draw(st.sampled_from([0.0, 0.0, 0.05, 0.3]))
