@@ -154,7 +154,7 @@ class Run:
         kinds = {'bare': self.args.bare_executor or self.args.executor,
                  'ours': self.args.executor}
         node_params = [a for p in self.args.node_param for a in ('-p', p)]
-        if not any(p.startswith('journal_path:=') for p in self.args.node_param):
+        if given_journal_path(self.args) is None:
             # The journal is on, as in production, but in a fresh file of this run: the
             # default one would replay earlier runs and take their ids for duplicates.
             node_params += ['-p', f'journal_path:={logs / "ours_journal.sqlite3"}']
@@ -303,10 +303,16 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     return report
 
 
+def given_journal_path(args: argparse.Namespace) -> Optional[str]:
+    """Return the journal_path given to our node with --node-param (the last one), or None."""
+    given = [p.split(':=', 1)[1] for p in args.node_param if p.startswith('journal_path:=')]
+    return given[-1] if given else None
+
+
 def journal_on(args: argparse.Namespace) -> bool:
     """Tell whether our node journals (the default: a fresh file of the run)."""
-    given = [p.split(':=', 1)[1] for p in args.node_param if p.startswith('journal_path:=')]
-    return not args.aa and (not given or given[-1].strip('\'"') != '')
+    given = given_journal_path(args)
+    return not args.aa and (given is None or given.strip('\'"') != '')
 
 
 def _line(stats: dict[str, Any]) -> str:
