@@ -17,7 +17,7 @@ export CMAKE_PREFIX_PATH := $(abspath $(VENV))
 	colcon-test
 
 demo: interfaces
-	$(PY) -m lfd_ambiguity.demo
+	$(PY) -m lfd_ambiguity.tools.demo
 
 test: interfaces xmllint
 	$(PY) -m pytest $(PYTEST_ARGS) test
@@ -25,7 +25,7 @@ test: interfaces xmllint
 # Figure 2 of the paper (Section 3 value sets, four spaces, the 12 demonstrations of
 # config/figure2_demonstrations.yaml): docs/figure2.csv and docs/figure2.png. Pure core, no ROS.
 figure2: venv
-	$(PY) -m lfd_ambiguity.figure2 --csv docs/figure2.csv --png docs/figure2.png \
+	$(PY) -m lfd_ambiguity.tools.figure2 --csv docs/figure2.csv --png docs/figure2.png \
 	  --unrestricted-offset 100 \
 	  --title 'Figure 2 reproduced (Section 3: 144 instances, 12 demonstrations)'
 

@@ -37,12 +37,12 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'ambiguity_node = lfd_ambiguity.ambiguity_node:main',
-            'teacher_node = lfd_ambiguity.teacher_node:main',
-            'lfd_demo = lfd_ambiguity.demo:main',
-            'lfd_figure2 = lfd_ambiguity.figure2:main',
-            'lfd_record = lfd_ambiguity.recorder:main',
-            'lfd_plot = lfd_ambiguity.plot:main',
+            'ambiguity_node = lfd_ambiguity.node.ambiguity_node:main',
+            'teacher_node = lfd_ambiguity.tools.teacher:main',
+            'lfd_demo = lfd_ambiguity.tools.demo:main',
+            'lfd_figure2 = lfd_ambiguity.tools.figure2:main',
+            'lfd_record = lfd_ambiguity.tools.recorder:main',
+            'lfd_plot = lfd_ambiguity.tools.plot:main',
         ],
     },
 )

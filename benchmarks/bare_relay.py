@@ -26,11 +26,10 @@ rclpy's single-threaded executor scans on every wake-up), to tell that cost apar
 import sys
 from typing import Optional
 
-from lfd_ambiguity.acting_interfaces import FEEDBACK_QOS
-from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
-from lfd_ambiguity.conversion import ambiguity_msg
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
-from lfd_ambiguity.spinning import EXECUTOR_KINDS, spin_until_shutdown
+from lfd_ambiguity.node.conversion import ambiguity_msg
+from lfd_ambiguity.node.interfaces import AMBIGUITY_QOS, DEMONSTRATION_QOS, FEEDBACK_QOS
+from lfd_ambiguity.node.spinning import EXECUTOR_KINDS, spin_until_shutdown
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Feedback
 from lfd_ambiguity_msgs.srv import ExplainHypotheses, GiveFeedback, Reset, SuggestDemonstration
 import rclpy

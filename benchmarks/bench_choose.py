@@ -29,7 +29,7 @@ import time
 from typing import Any, Callable
 
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
-from lfd_ambiguity.message_handlers import on_choose
+from lfd_ambiguity.node.message_handlers import on_choose
 from lfd_ambiguity_msgs.srv import ChooseParameters
 from rclpy.serialization import deserialize_message, serialize_message
 from std_srvs.srv import Trigger

@@ -43,8 +43,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from lfd_ambiguity.core import (Ambiguity, CartesianSpace, CartSet,  # noqa: E402
                                 IntentionLearner, load_params_file, PowerSetFamily, Primitive,
                                 primitives_config, ValueSet)
-from lfd_ambiguity.core.demonstration_sources import from_script  # noqa: E402
-from lfd_ambiguity.core.preference import Preference  # noqa: E402
+from lfd_ambiguity.core.bayes.preference import Preference  # noqa: E402
+from lfd_ambiguity.core.recordings.demonstration_sources import from_script  # noqa: E402
 
 from benchmarks.machine import cpu_model  # noqa: E402, I100
 

@@ -36,9 +36,9 @@ from typing import Any, Optional
 import uuid
 
 from lfd_ambiguity.core import DEMONSTRATION, Event, Journal, load_params_file, primitives_config
-from lfd_ambiguity.launching import (PACKAGE_ROOT, ros_environment, start_ambiguity_node,
-                                     start_module, stop)
-from lfd_ambiguity.spinning import EXECUTOR_KINDS
+from lfd_ambiguity.node.spinning import EXECUTOR_KINDS
+from lfd_ambiguity.tools.launching import (PACKAGE_ROOT, ros_environment, start_ambiguity_node,
+                                           start_module, stop)
 import numpy
 import rclpy
 import yaml

@@ -24,8 +24,8 @@ from dataclasses import dataclass
 import time
 from typing import Any, Callable, Optional
 
-from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS
-from lfd_ambiguity.spinning import make_executor
+from lfd_ambiguity.node.interfaces import AMBIGUITY_QOS, DEMONSTRATION_QOS
+from lfd_ambiguity.node.spinning import make_executor
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Instance
 from lfd_ambiguity_msgs.msg import ParameterValue
 from lfd_ambiguity_msgs.srv import ChooseParameters

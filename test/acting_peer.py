@@ -16,7 +16,7 @@
 
 from typing import Iterable
 
-from lfd_ambiguity.acting_interfaces import FEEDBACK_QOS
+from lfd_ambiguity.node.interfaces import FEEDBACK_QOS
 from lfd_ambiguity_msgs.msg import Feedback, Instance
 from lfd_ambiguity_msgs.srv import (ChooseParameters, ExplainHypotheses, GiveFeedback,
                                     SuggestDemonstration)

@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Shared test set-up: one ROS domain per test run, localhost-only discovery."""
+"""Shared test set-up: the source tree and test helpers importable, a private ROS_HOME."""
 
 import os
 from pathlib import Path
@@ -23,17 +23,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / 'test'))   # oracles, ros_peer, ros_domain, ... for every folder
 
-
-def _reserve_domain() -> int:
-    from lfd_ambiguity.launching import reserve_domain_id  # needs the path above
-    return reserve_domain_id()
-
-
-# Before anything imports rclpy: every node of this run, ours and the tests', shares a domain
-# no other concurrent run is likely to use, and discovery never leaves the machine.
-os.environ['ROS_DOMAIN_ID'] = str(_reserve_domain())
-os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
 # Nodes of this run keep their default journal and logs in a temp ROS_HOME, never in ~/.ros.
 _ROS_HOME = tempfile.TemporaryDirectory(prefix='lfd-test-ros-home-')
 os.environ['ROS_HOME'] = _ROS_HOME.name

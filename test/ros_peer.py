@@ -22,8 +22,8 @@ import time
 from typing import Callable, Iterable, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray
-from lfd_ambiguity.ambiguity_node import AMBIGUITY_QOS, DEMONSTRATION_QOS, DIAGNOSTICS_QOS
-from lfd_ambiguity.launching import ros_environment, start_ambiguity_node, stop
+from lfd_ambiguity.node.interfaces import AMBIGUITY_QOS, DEMONSTRATION_QOS, DIAGNOSTICS_QOS
+from lfd_ambiguity.tools.launching import ros_environment, start_ambiguity_node, stop
 from lfd_ambiguity_msgs.msg import Ambiguity, Demonstration, Instance, ParameterValue
 from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
 import rclpy

@@ -12,28 +12,50 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The pure-Python core of lfd_ambiguity: no ROS import anywhere below this package."""
+"""
+The pure-Python core of lfd_ambiguity: no ROS import anywhere below this package.
 
-from .ambiguity import Ambiguity
-from .cart_sets import (CartSet, CartSetFamily, ExplicitFamily, FAMILIES, PowerSetFamily,
-                        SingletonFamily, ValueOrWildcardFamily)
-from .choosers import Choice, choose, ParameterChoice
-from .config import load_params_file, primitive_config, PrimitiveConfig, primitives_config
-from .errors import ConfigError, DemonstrationError, JournalError, LfdError
-from .events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
-from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
-from .journal import default_journal_path, Journal, JournalHealth
-from .learner import CartSetReport, IntentionLearner, SpaceReport
-from .session import TeachingSession
-from .value_sets import Instance, Primitive, ValueSet
+Subpackages by concept, in reading order: ``spaces`` (the paper), ``feedback``, ``bayes``,
+``acting``, ``persistence``, ``recordings``; ``session.TeachingSession`` is the facade the node
+uses. The names below are re-exported lazily, so importing one subpackage (say the journal)
+loads nothing else.
+"""
 
-__all__ = [
-    'Applied', 'DEMONSTRATION', 'default_journal_path', 'Event', 'FEEDBACK', 'Journal',
-    'JournalError', 'JournalHealth', 'RESET',
-    'Ambiguity', 'CartesianSpace', 'CartSet', 'CartSetFamily', 'CartSetReport', 'Choice',
-    'choose', 'ConfigError', 'DemonstrationError', 'ExplicitFamily', 'FAMILIES',
-    'HypothesisSpace', 'Instance', 'IntentionLearner', 'LfdError', 'load_params_file',
-    'ParameterChoice', 'PowerSetFamily', 'Primitive', 'primitive_config', 'PrimitiveConfig',
-    'primitives_config', 'SingletonFamily', 'SpaceReport', 'TeachingSession', 'UnrestrictedSpace',
-    'ValueOrWildcardFamily', 'ValueSet',
-]
+from importlib import import_module
+
+_EXPORTS = {
+    'Ambiguity': 'spaces.ambiguity',
+    'CartSet': 'spaces.cart_sets', 'CartSetFamily': 'spaces.cart_sets',
+    'ExplicitFamily': 'spaces.cart_sets', 'FAMILIES': 'spaces.cart_sets',
+    'PowerSetFamily': 'spaces.cart_sets', 'SingletonFamily': 'spaces.cart_sets',
+    'ValueOrWildcardFamily': 'spaces.cart_sets',
+    'CartesianSpace': 'spaces.hypothesis_spaces', 'HypothesisSpace': 'spaces.hypothesis_spaces',
+    'UnrestrictedSpace': 'spaces.hypothesis_spaces',
+    'Instance': 'spaces.value_sets', 'Primitive': 'spaces.value_sets',
+    'ValueSet': 'spaces.value_sets',
+    'Choice': 'acting.choosers', 'choose': 'acting.choosers',
+    'ParameterChoice': 'acting.choosers',
+    'load_params_file': 'config', 'primitive_config': 'config', 'PrimitiveConfig': 'config',
+    'primitives_config': 'config',
+    'ConfigError': 'errors', 'DemonstrationError': 'errors', 'JournalError': 'errors',
+    'LfdError': 'errors',
+    'Applied': 'persistence.events', 'DEMONSTRATION': 'persistence.events',
+    'Event': 'persistence.events', 'FEEDBACK': 'persistence.events',
+    'RESET': 'persistence.events',
+    'default_journal_path': 'persistence.journal', 'Journal': 'persistence.journal',
+    'JournalHealth': 'persistence.journal',
+    'CartSetReport': 'learner', 'IntentionLearner': 'learner', 'SpaceReport': 'learner',
+    'TeachingSession': 'session',
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    """Import a re-exported name from its module on first use (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+    value = getattr(import_module(f'.{module}', __name__), name)
+    globals()[name] = value
+    return value

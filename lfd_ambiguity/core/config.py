@@ -38,13 +38,13 @@ from dataclasses import dataclass, field
 import re
 from typing import Any, Mapping
 
-from .cart_sets import CartSet, CartSetFamily, ExplicitFamily, FAMILIES
+from .bayes.preference import Preference, preference_config
 from .errors import ConfigError
-from .hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from .learner import IntentionLearner
 from .limits import MAX_TEXT
-from .preference import Preference, preference_config
-from .value_sets import Primitive, ValueSet
+from .spaces.cart_sets import CartSet, CartSetFamily, ExplicitFamily, FAMILIES
+from .spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
+from .spaces.value_sets import Primitive, ValueSet
 
 SPACE_KINDS = ('unrestricted',) + tuple(FAMILIES)
 _NAME = re.compile(r'^[A-Za-z][A-Za-z0-9_]*$')

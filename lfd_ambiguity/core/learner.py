@@ -19,16 +19,16 @@ from dataclasses import dataclass, field
 import math
 from typing import Mapping, Optional, Sequence
 
-from .ambiguity import Ambiguity
-from .cart_sets import CartSet
+from .acting.explanations import explain
+from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
+from .bayes.posterior_factors import PosteriorFactors
+from .bayes.preference import Preference
 from .errors import DemonstrationError
-from .explanations import explain
-from .feedback_space import with_negatives
-from .hypothesis_spaces import CartesianSpace, HypothesisSpace
-from .posterior import Observations, Posterior, PosteriorUnavailable
-from .posterior_factors import PosteriorFactors
-from .preference import Preference
-from .value_sets import Instance, Primitive
+from .feedback.feedback_space import with_negatives
+from .spaces.ambiguity import Ambiguity
+from .spaces.cart_sets import CartSet
+from .spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace
+from .spaces.value_sets import Instance, Primitive
 
 
 @dataclass(frozen=True)

@@ -28,18 +28,18 @@ from collections.abc import Mapping   # typing.Mapping's isinstance is ~10x slow
 from typing import Any, Callable, Optional, Sequence
 import uuid
 
-from .candidates import Candidates, validated
-from .choosers import Choice
+from .acting.candidates import Candidates, validated
+from .acting.choosers import Choice
+from .acting.explanations import explain, Explanations
+from .acting.strategies import check_strategy, choose_with, DEFAULT_STRATEGY
+from .acting.suggestions import DEFAULT_CRITERION, suggest, Suggestions
 from .config import PrimitiveConfig
 from .errors import ConfigError, DemonstrationError, JournalError, LfdError
-from .events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
-from .explanations import explain, Explanations
-from .fingerprint import describe
-from .journal import Journal, JournalHealth
 from .learner import IntentionLearner, SpaceReport
 from .limits import check_known, check_pairs, check_text
-from .strategies import check_strategy, choose_with, DEFAULT_STRATEGY
-from .suggestions import DEFAULT_CRITERION, suggest, Suggestions
+from .persistence.events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
+from .persistence.fingerprint import describe
+from .persistence.journal import Journal, JournalHealth
 
 Pairs = Sequence[tuple[str, str]]
 #: Most hypotheses one explanation lists.

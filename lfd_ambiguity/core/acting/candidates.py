@@ -1,0 +1,157 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Perceived candidates as their distinct instances, and the ranking of a choice over them.
+
+A robot perceives the same kind of object many times, so a request of n candidates holds few
+distinct instances. Each distinct one is validated and scored once; only the final ranking
+(candidate indices, best first) and the per-candidate columns are as long as the request.
+"""
+
+from dataclasses import dataclass
+from numbers import Real
+from operator import itemgetter
+from typing import Any, Callable, Hashable, NamedTuple, Sequence, Union
+
+from ..errors import LfdError
+from ..limits import check_count, check_pairs, check_text, MAX_CANDIDATES, MAX_PAIRS
+from ..spaces.value_sets import Instance, Primitive
+
+Pairs = Sequence[tuple[str, str]]
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """The distinct instances of a candidate list and, per candidate, which one it is."""
+
+    distinct: tuple[Instance, ...]
+    #: Per candidate, in request order: its index into ``distinct``.
+    which: tuple[int, ...]
+
+    @classmethod
+    def of(cls, instances: Union['Candidates', Sequence[Instance]]) -> 'Candidates':
+        """Group already-validated instances by distinct instance (first appearance first)."""
+        if isinstance(instances, Candidates):
+            return instances
+        slots: dict[Instance, int] = {}
+        which = tuple([slots.setdefault(x, len(slots)) for x in instances])
+        return cls(tuple(slots), which)
+
+    def __len__(self) -> int:
+        return len(self.which)
+
+    def instance(self, index: int) -> Instance:
+        """Return the instance of the candidate at ``index`` (request order)."""
+        return self.distinct[self.which[index]]
+
+    def instances(self) -> list[Instance]:
+        """Return every candidate's instance, in request order."""
+        return [self.distinct[j] for j in self.which]
+
+
+class Ranking(NamedTuple):
+    """Every candidate best first (``order``), and per candidate its score (request order)."""
+
+    #: Candidate indices, best first: acceptable ones by exact confidence (ties by index),
+    #: then the others the same way.
+    order: tuple[int, ...] = ()
+    #: Per candidate, in request order: confidence under the strategy, as a float.
+    confidence: tuple[float, ...] = ()
+    #: Per candidate, in request order: whether the strategy would execute it.
+    acceptable: tuple[bool, ...] = ()
+
+    def scores(self) -> list[tuple[int, float, bool]]:
+        """Return (index, confidence, acceptable) of every candidate, best first."""
+        return [(k, self.confidence[k], self.acceptable[k]) for k in self.order]
+
+
+def rank(candidates: Candidates, confidences: Sequence[Real],
+         acceptable: Sequence[bool]) -> Ranking:
+    """
+    Rank candidates from the exact confidence and acceptability of each DISTINCT instance.
+
+    The distinct instances are ordered once by (acceptable, exact confidence); equal ones form
+    one class. Candidates are then sorted stably by their class's place, so ties keep request
+    order: the same ranking as sorting every candidate by (acceptable, confidence, index).
+    """
+    acceptable = list(acceptable)
+    by_score = sorted(range(len(acceptable)), reverse=True,   # stable: equal keep their order
+                      key=lambda j: (acceptable[j], confidences[j]))
+    place, class_of = 0, [0] * len(acceptable)
+    for before, j in zip(by_score, by_score[1:]):
+        if (acceptable[j], confidences[j]) != (acceptable[before], confidences[before]):
+            place += 1
+        class_of[j] = place
+    which = candidates.which
+    if place == 0:   # one class: request order
+        order = tuple(range(len(which)))
+    else:
+        order = tuple(sorted(range(len(which)), key=column(class_of, which).__getitem__))
+    return Ranking(order, column([float(c) for c in confidences], which),
+                   column(acceptable, which))
+
+
+def column(values: Any, keys: Sequence) -> tuple:
+    """Return ``tuple(values[k] for k in keys)``, in one C call (operator.itemgetter)."""
+    if len(keys) > 1:
+        return itemgetter(*keys)(values)
+    return (values[keys[0]],) if keys else ()
+
+
+def validated(primitive: Primitive, rows: Sequence[Hashable],
+              pairs_of: Callable[[Hashable], Pairs],
+              names: Sequence[str] = ()) -> Candidates:
+    """
+    Validate candidates given as rows, each distinct row once; refusals name the candidate.
+
+    ``pairs_of(row)`` gives a row's (name, value) pairs. With ``names`` (every row has these
+    parameter names, in this order: the compact form) the names are checked once. A refusal
+    names the index of the first bad candidate, as a check of every candidate in order would.
+    """
+    check_count(rows, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
+    try:
+        first = dict.fromkeys(rows)   # the distinct rows, in order of first appearance
+    except TypeError:   # unhashable pieces (lists): every row on its own
+        return validated(primitive, range(len(rows)), lambda k: pairs_of(rows[k]))
+    check = _values_checker(names, primitive.name) if names else None
+    slots: dict[Instance, int] = {}
+    for row in first:
+        items = pairs_of(row)
+        try:
+            if check is None:
+                check_pairs(items, primitive.name)
+            else:
+                check(row)
+            first[row] = slots.setdefault(primitive.instance(items), len(slots))
+        except LfdError as error:
+            raise type(error)(f'candidate {rows.index(row)}: {error}', error.reason) from None
+    return Candidates(tuple(slots), column(first, rows))
+
+
+def _values_checker(names: Sequence[str], what: str) -> Callable[[Sequence[str]], None]:
+    """Check the shared names once; return the check of a row's values (as check_pairs)."""
+    try:
+        if len(names) > MAX_PAIRS:
+            raise LfdError('', 'too_many_parameters')
+        for index, name in enumerate(names):
+            check_text(name, f'{what}: name of parameter entry {index}')
+    except LfdError:   # a bad name: every row fails; let check_pairs word it, in its order
+        return lambda row: check_pairs(tuple(zip(names, row)), what)
+    labels = [f'{what}: value of parameter {name!r}' for name in names]
+
+    def check(row: Sequence[str]) -> None:
+        for value, label in zip(row, labels):
+            check_text(value, label)
+    return check

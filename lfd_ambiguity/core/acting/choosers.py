@@ -1,0 +1,84 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Choosing parameters to execute from a space that is still ambiguous.
+
+Confidence of an instance = the share of the remaining hypotheses that contain it (exact as a
+fraction, reported as a float). Without candidates the chosen instance is the one with the
+highest share (for Cartesian spaces the share factorises, so the per-parameter best values are
+the global best); the chosen hypothesis is the most specific remaining hypothesis containing it.
+"""
+
+from dataclasses import dataclass
+from typing import Sequence, Union
+
+from .candidates import Candidates, rank, Ranking
+from ..spaces.hypothesis_spaces import HypothesisSpace
+from ..spaces.value_sets import Instance
+
+
+@dataclass(frozen=True)
+class ParameterChoice:
+    """For one parameter: the values the chosen hypothesis accepts, and the one to use."""
+
+    name: str
+    acceptable_values: tuple[str, ...]
+    value: str
+
+
+@dataclass(frozen=True)
+class Choice:
+    """The answer to "which parameters should I use now?"."""
+
+    success: bool
+    message: str
+    assignment: tuple[ParameterChoice, ...] = ()
+    chosen_candidate: int = -1
+    confidence: float = 0.0
+    #: Every candidate best first, with each candidate's confidence and acceptability.
+    ranking: Ranking = Ranking()
+    strategy: str = 'support'
+
+
+def _assignment(space: HypothesisSpace, instance: Instance) -> tuple[ParameterChoice, ...]:
+    hypothesis = space.most_specific(instance)
+    assert hypothesis is not None, 'an instance with positive support has a hypothesis'
+    return tuple(
+        ParameterChoice(v.parameter, v.ordered(member), value)
+        for v, member, value in zip(space.primitive.value_sets, hypothesis, instance))
+
+
+def choose(space: HypothesisSpace,
+           candidates: Union[Candidates, Sequence[Instance], None] = None) -> Choice:
+    """Choose what to execute; ``candidates`` are already-validated perceived instances."""
+    name = space.primitive.name
+    if space.ambiguity().collapsed:
+        return Choice(False, f'the hypothesis space of {name!r} has collapsed (ambiguity 0): '
+                             'the demonstrations contradict every hypothesis; reset to relearn')
+    if not candidates:
+        instance = space.best_instance()
+        return Choice(True, f'most supported instance of {name!r}',
+                      _assignment(space, instance), -1, float(space.support(instance)))
+    # Perceived objects repeat: each distinct candidate is counted once.
+    candidates = Candidates.of(candidates)
+    shares = [space.support(x) for x in candidates.distinct]
+    ranking = rank(candidates, shares, [s > 0 for s in shares])
+    best = ranking.order[0]   # the highest share, the first such candidate on a tie
+    if not ranking.acceptable[best]:
+        return Choice(True, f'none of the {len(candidates)} candidates is contained in any '
+                            f'remaining hypothesis of {name!r}', (), -1, 0.0, ranking)
+    return Choice(True, f'candidate {best} of {len(candidates)} has the highest support',
+                  _assignment(space, candidates.instance(best)), best,
+                  ranking.confidence[best], ranking)

@@ -1,0 +1,151 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Explain what the robot believes: the N most probable intentions, each as a readable phrase.
+
+Hypotheses come best first from the posterior (:meth:`Posterior.top`, a lazy best-first search
+over per-parameter members), so a space of 2^100 hypotheses is never listed. A phrase reads
+like the paper's: "grip a ball of any colour", "grip a green or blue cube", "grip a green
+object"; the noun is the primitive's ``noun_parameter`` (``type`` by default).
+"""
+
+from dataclasses import dataclass
+from math import prod
+from typing import Hashable, Optional, Sequence
+
+from ..bayes.posterior import Posterior
+from ..spaces.value_sets import Instance, Primitive
+
+#: Instances listed per hypothesis of the unrestricted space.
+MAX_LISTED_INSTANCES = 50
+
+
+@dataclass(frozen=True)
+class ParameterSet:
+    """The values one parameter of a hypothesis accepts; ``wildcard`` when that is all of V."""
+
+    name: str
+    values: tuple[str, ...]
+    wildcard: bool
+
+
+@dataclass(frozen=True)
+class Explanation:
+    """One hypothesis with its posterior probability and a phrase."""
+
+    phrase: str
+    probability: float
+    size: int
+    parameter_sets: tuple[ParameterSet, ...] = ()
+    instances: tuple[Instance, ...] = ()
+
+
+@dataclass(frozen=True)
+class Explanations:
+    """The top hypotheses, best first; truncated when the search budget ran out."""
+
+    primitive: str
+    hypotheses: tuple[Explanation, ...]
+    truncated: bool
+
+
+def _join(words: Sequence[str]) -> str:
+    words = list(words)
+    return words[0] if len(words) == 1 else ', '.join(words[:-1]) + ' or ' + words[-1]
+
+
+def _and(words: Sequence[str]) -> str:
+    words = list(words)
+    return words[0] if len(words) == 1 else ', '.join(words[:-1]) + ' and ' + words[-1]
+
+
+def _article(word: str) -> str:
+    return 'an' if word[:1].lower() in 'aeiou' else 'a'
+
+
+def phrase(primitive: Primitive, sets: Sequence[ParameterSet], noun: str = '') -> str:
+    """Read a Cartesian hypothesis aloud, e.g. "grip a green or blue cube"."""
+    noun_set = next((s for s in sets if s.name == noun), None)
+    others = [s for s in sets if s is not noun_set]
+    specific = [s for s in others if not s.wildcard]
+    wildcards = [s.name for s in others if s.wildcard]
+    if noun_set is None:
+        if not specific:
+            return f'{primitive.name} with any {_and(wildcards)}'
+        text = ' and '.join(f'{s.name} {_join(s.values)}' for s in specific)
+        return f'{primitive.name} with {text}' + (
+            f', any {_and(wildcards)}' if wildcards else '')
+    if noun_set.wildcard and not specific:
+        wildcards = [noun_set.name] + wildcards
+    head = 'object' if noun_set.wildcard else _join(noun_set.values)
+    words = ([_join(specific[0].values)] if specific else []) + [head]
+    text = ' '.join(words)
+    text = f'{_article(text)} {text}'
+    if len(specific) > 1:
+        text += ' with ' + ' and '.join(f'{s.name} {_join(s.values)}' for s in specific[1:])
+    if wildcards:
+        text += f' of any {_and(wildcards)}'
+    return f'{primitive.name} {text}'
+
+
+def _sets(primitive: Primitive, members: Sequence[frozenset]) -> tuple[ParameterSet, ...]:
+    return tuple(ParameterSet(v.parameter, v.ordered(m), len(v) > 1 and len(m) == len(v))
+                 for v, m in zip(primitive.value_sets, members))
+
+
+def cartesian_phrase(primitive: Primitive, members: Sequence[frozenset], noun: str) -> str:
+    """Read the Cartesian hypothesis with these members (one per parameter) aloud."""
+    return phrase(primitive, _sets(primitive, members), noun)
+
+
+def _unrestricted_phrase(primitive: Primitive, instances: Sequence[Instance],
+                         noun: str) -> str:
+    if len(instances) == primitive.instance_space_size:
+        return f'{primitive.name} anything (every instance)'
+    parts = [phrase(primitive, _sets(primitive, [frozenset((x,)) for x in instance]), noun)
+             .split(' ', 1)[1] for instance in instances[:4]]
+    more = len(instances) - len(parts)
+    listed = _join(parts) if not more else ', '.join(parts) + f' or {more} more'
+    return f'{primitive.name} {listed}'
+
+
+def explain(posterior: Posterior, limit: int,
+            containing: Optional[Instance] = None) -> Explanations:
+    """Return the ``limit`` most probable hypotheses, those containing ``containing`` if given."""
+    primitive = posterior.primitive
+    noun = posterior.preference.noun_parameter
+    found = posterior.top(limit, containing)
+    result = []
+    for score, members in found.hypotheses:
+        probability = posterior.probability(score)
+        if posterior.cartesian:
+            sets = _sets(primitive, members)
+            result.append(Explanation(phrase(primitive, sets, noun), probability,
+                                      prod(len(m) for m in members), sets))
+        else:
+            order = _positions(primitive)
+            instances = tuple(sorted(members[0], key=order))
+            result.append(Explanation(_unrestricted_phrase(primitive, instances, noun),
+                                      probability, len(instances), (),
+                                      instances[:MAX_LISTED_INSTANCES]))
+    return Explanations(primitive.name, tuple(result), found.truncated)
+
+
+def _positions(primitive: Primitive):
+    value_sets = primitive.value_sets
+
+    def key(instance: Hashable) -> tuple[int, ...]:
+        return tuple(v.position(a) for v, a in zip(value_sets, instance))
+    return key

@@ -1,0 +1,162 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Strategies for choose-parameters, selectable per request.
+
+- ``support``: the candidate contained in the largest share of the remaining hypotheses
+  (closed form for Cartesian spaces; exact after negatives too).
+- ``most_specific``: Occam's razor / Find-S: accept only instances inside the most specific
+  remaining hypothesis, i.e. execute only what was demonstrated.
+- ``bayesian``: the highest posterior probability that the intention contains the instance
+  (size principle, priors, noise; see :mod:`posterior`).
+
+Every strategy ranks all candidates with their confidence; no acceptable candidate is an
+answer (``chosen_candidate`` -1), not an error.
+"""
+
+from typing import Callable, Sequence, Union
+
+from .candidates import Candidates, rank, Ranking
+from .choosers import Choice, choose, ParameterChoice
+from ..bayes.posterior import Posterior, PosteriorUnavailable
+from ..errors import LfdError
+from ..spaces.hypothesis_spaces import HypothesisSpace
+from ..spaces.value_sets import Instance, Primitive
+
+STRATEGIES = ('support', 'most_specific', 'bayesian')
+DEFAULT_STRATEGY = 'support'
+
+
+def check_strategy(strategy: str) -> str:
+    """Return ``strategy`` if known; refuse it by name otherwise."""
+    if strategy not in STRATEGIES:
+        raise LfdError(f'unknown strategy {strategy!r} (expected one of '
+                       f'{", ".join(STRATEGIES)})', 'unknown_strategy')
+    return strategy
+
+
+def _order(primitive: Primitive) -> Callable[[Instance], tuple[int, ...]]:
+    return lambda x: tuple(v.position(a) for v, a in zip(primitive.value_sets, x))
+
+
+def _assignment(primitive: Primitive, accepted: Sequence[frozenset],
+                instance: Instance) -> tuple[ParameterChoice, ...]:
+    return tuple(ParameterChoice(v.parameter, v.ordered(m), value)
+                 for v, m, value in zip(primitive.value_sets, accepted, instance))
+
+
+def _projections(instances: Sequence[Instance], k: int) -> list[frozenset]:
+    return [frozenset(x[i] for x in instances) for i in range(k)]
+
+
+def _none(name: str, count: int, why: str, ranking: Ranking, strategy: str) -> Choice:
+    return Choice(True, f'none of the {count} candidates is acceptable for {name!r}: {why}',
+                  (), -1, 0.0, ranking, strategy)
+
+
+def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Instance],
+                posterior: Callable[[], Posterior],
+                candidates: Union[Candidates, Sequence[Instance]] = ()) -> Choice:
+    """
+    Choose with a named strategy; ``posterior`` is called only by the Bayesian one.
+
+    Every strategy scores each distinct candidate instance once (see :mod:`candidates`).
+    """
+    check_strategy(strategy)
+    candidates = Candidates.of(candidates)
+    if strategy == 'support':
+        return choose(space, candidates)   # a Choice's strategy is 'support' by default
+    if strategy == 'most_specific':
+        return _most_specific(space, positives, candidates)
+    return _bayesian(space.primitive, posterior, candidates)
+
+
+def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
+                   candidates: Candidates) -> Choice:
+    primitive, strategy = space.primitive, 'most_specific'
+    name, k = primitive.name, len(primitive.value_sets)
+    if space.ambiguity().collapsed:
+        return Choice(False, f'the hypothesis space of {name!r} has collapsed (ambiguity 0): '
+                             'the demonstrations and feedback contradict every hypothesis',
+                      strategy=strategy)
+    if not positives:
+        count = len(candidates.distinct)
+        ranking = rank(candidates, [0] * count, [False] * count)
+        return Choice(True, f'nothing demonstrated for {name!r} yet: Find-S executes only what '
+                            'was demonstrated, so no instance is acceptable', (), -1, 0.0,
+                      ranking, strategy)
+    anchor = min(positives, key=_order(primitive))
+    if space.kind == 'cartesian':
+        accepted = list(space.most_specific(anchor))
+
+        def acceptable(x: Instance) -> bool:
+            return all(v in m for v, m in zip(x, accepted))
+    else:
+        accepted = _projections(sorted(positives), k)
+
+        def acceptable(x: Instance) -> bool:
+            return x in positives
+    if not candidates:
+        return Choice(True, f'the most specific remaining hypothesis of {name!r} (Find-S)',
+                      _assignment(primitive, accepted, anchor), -1,
+                      float(space.support(anchor)), Ranking(), strategy)
+    distinct = candidates.distinct
+    ranking = rank(candidates, [space.support(x) for x in distinct],
+                   [acceptable(x) for x in distinct])
+    best = ranking.order[0]
+    if not ranking.acceptable[best]:
+        return _none(name, len(candidates), 'none lies in the most specific hypothesis (only '
+                     'what was demonstrated is executed)', ranking, strategy)
+    return Choice(True, f'candidate {best} of {len(candidates)} lies in the most '
+                        'specific hypothesis, with the highest support',
+                  _assignment(primitive, accepted, candidates.instance(best)), best,
+                  ranking.confidence[best], ranking, strategy)
+
+
+def _map_assignment(posterior: Posterior, instance: Instance) -> tuple[ParameterChoice, ...]:
+    """Accept the values of the most probable hypothesis containing the instance."""
+    primitive = posterior.primitive
+    found = posterior.top(1, instance).hypotheses
+    members = found[0][1] if found else tuple(frozenset((v,)) for v in instance)
+    if not posterior.cartesian:
+        members = tuple(_projections(sorted(members[0]), len(primitive.value_sets)))
+    return _assignment(primitive, members, instance)
+
+
+def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
+              candidates: Candidates) -> Choice:
+    strategy, name = 'bayesian', primitive.name
+    try:
+        posterior = posterior_of()
+        posterior.normaliser
+    except PosteriorUnavailable as error:
+        return Choice(False, str(error), strategy=strategy)
+    if not candidates:
+        instance, probability = posterior.best_instance()
+        return Choice(True, f'the instance of {name!r} most probably in the intention '
+                            '(posterior predictive)',
+                      _map_assignment(posterior, instance), -1, probability, Ranking(),
+                      strategy)
+    probabilities = [posterior.predictive(x) for x in candidates.distinct]
+    ranking = rank(candidates, probabilities, [p > 0 for p in probabilities])
+    best = ranking.order[0]
+    confidence = ranking.confidence[best]
+    if not ranking.acceptable[best]:
+        return _none(name, len(candidates), 'no hypothesis with posterior weight contains one',
+                     ranking, strategy)
+    return Choice(True, f'candidate {best} of {len(candidates)} has the highest '
+                        f'posterior probability of being intended ({confidence:.4g})',
+                  _map_assignment(posterior, candidates.instance(best)), best,
+                  confidence, ranking, strategy)

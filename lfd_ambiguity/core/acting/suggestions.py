@@ -1,0 +1,180 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Best next demonstration: the instance whose showing would teach the robot the most.
+
+Showing x answers one question: does the intention contain x? With probability p it does (the
+teacher demonstrates it: the hypotheses containing x stay), otherwise the teacher would call it
+wrong (those without x stay). Two criteria, both exact:
+
+- ``ambiguity``: p = support(x) = |H_x| / |H| and the expected ambiguity after the answer is
+  (|H_x|^2 + |H_not x|^2) / |H|, an exact fraction; the best x minimises it.
+- ``entropy``: p = posterior probability that the intention contains x; the expected posterior
+  entropy after the answer is p H(x in h) + (1 - p) H(x not in h), and the best x maximises the
+  information gain H - that (the mutual information of the answer; x is treated as a membership
+  answer, so the size principle does not count it as a demonstration).
+
+Without candidates, one instance per class of interchangeable instances is tried (values no
+demonstration or feedback mentions are symmetric), which is exact for the named families.
+"""
+
+from dataclasses import dataclass
+from fractions import Fraction
+from itertools import product
+import math
+from typing import Optional, Sequence
+
+from ..bayes.posterior import Observations, PosteriorUnavailable
+from ..errors import LfdError
+from ..feedback.feedback_space import with_negatives
+from ..spaces.ambiguity import Ambiguity
+from ..spaces.cart_sets import PowerSetFamily, SingletonFamily, ValueOrWildcardFamily
+from ..spaces.hypothesis_spaces import CartesianSpace
+from ..spaces.value_sets import Instance
+
+CRITERIA = ('ambiguity', 'entropy')
+DEFAULT_CRITERION = 'ambiguity'
+#: Interchangeable-instance classes tried when no candidates are given.
+MAX_REPRESENTATIVES = 512
+
+
+@dataclass(frozen=True)
+class Suggestion:
+    """What showing one candidate instance would do, in expectation."""
+
+    index: int
+    instance: Instance
+    support: Fraction
+    ambiguity_if_shown: Ambiguity
+    ambiguity_if_wrong: Ambiguity
+    #: Exact (|H_x|^2 + |H_not x|^2) / |H|; None when |H| is too large to hold exactly.
+    expected_ambiguity: Optional[Fraction]
+    expected_log2_ambiguity: float
+    probability: float = math.nan
+    expected_entropy_bits: float = math.nan
+    information_gain_bits: float = math.nan
+
+
+@dataclass(frozen=True)
+class Suggestions:
+    """Every candidate, best first under ``criterion``."""
+
+    criterion: str
+    ranked: tuple[Suggestion, ...]
+    message: str
+
+
+def check_criterion(criterion: str) -> str:
+    """Return ``criterion`` if known; refuse it by name otherwise."""
+    if criterion not in CRITERIA:
+        raise LfdError(f'unknown criterion {criterion!r} (expected one of '
+                       f'{", ".join(CRITERIA)})', 'unknown_criterion')
+    return criterion
+
+
+def representatives(learner) -> list[Instance]:
+    """One instance per class of instances no demonstration or feedback tells apart."""
+    primitive = learner.primitive
+    mentioned = learner.positives | learner.negatives
+    if not isinstance(learner.space, CartesianSpace):
+        order = {x: k for k, x in enumerate(product(*(v.values for v in primitive.value_sets)))}
+        anonymous = next((x for x in order if x not in mentioned), None)
+        chosen = sorted(mentioned, key=order.__getitem__) + ([anonymous] if anonymous else [])
+        return sorted(chosen, key=order.__getitem__)
+    choices = []
+    for k, cart_set in enumerate(learner.space.cart_sets):
+        values = cart_set.family.value_set.values
+        if not isinstance(cart_set.family, (PowerSetFamily, ValueOrWildcardFamily,
+                                            SingletonFamily)):
+            choices.append(list(values))
+            continue
+        marked = {x[k] for x in mentioned}
+        first_other = next((v for v in values if v not in marked), None)
+        choices.append([v for v in values if v in marked or v == first_other])
+    if math.prod(len(c) for c in choices) > MAX_REPRESENTATIVES:
+        raise LfdError(f'{primitive.name}: too many distinct instances to try; give the '
+                       'candidates the teacher could show', 'too_complex')
+    return list(product(*choices))
+
+
+def _log2(a: Ambiguity) -> float:
+    return a.log2 if a.value != 0 else -math.inf
+
+
+def suggest(learner, candidates: Sequence[Instance], criterion: str = DEFAULT_CRITERION
+            ) -> Suggestions:
+    """Rank ``candidates`` (or every class of instances) by the expected effect of showing each."""
+    check_criterion(criterion)
+    given = bool(candidates)
+    candidates = list(candidates) if given else representatives(learner)
+    space = learner.hypotheses
+    total = space.ambiguity()
+    posterior = None
+    note = ''
+    if criterion == 'entropy':
+        try:
+            posterior = learner.posterior()
+            entropy = posterior.entropy_bits()
+        except PosteriorUnavailable as error:
+            raise LfdError(f'{error}; use the ambiguity criterion', error.reason) from None
+    suggestions = []
+    for index, x in enumerate(candidates):
+        shown = space.successor(x).ambiguity()
+        wrong = Ambiguity.of(0) if x in learner.positives else with_negatives(
+            learner.space, learner.negatives | {x}).ambiguity()
+        support = space.support(x)
+        if total.value is not None and shown.value is not None and wrong.value is not None \
+                and total.value:
+            expected = Fraction(shown.value ** 2 + wrong.value ** 2, total.value)
+            log2_expected = math.log2(expected) if expected else -math.inf
+        else:
+            expected = None
+            mix = float(support) ** 2 + (1 - float(support)) ** 2
+            log2_expected = _log2(total) + math.log2(mix) if total.value != 0 else -math.inf
+        extra = {}
+        if posterior is not None:
+            p = posterior.predictive(x)
+            h_yes = _entropy(learner, confirmed=x) if p > 0 else 0.0
+            h_no = _entropy(learner, negative=x) if p < 1 else 0.0
+            expected_h = p * h_yes + (1 - p) * h_no
+            extra = {'probability': p, 'expected_entropy_bits': expected_h,
+                     'information_gain_bits': entropy - expected_h}
+        suggestions.append(Suggestion(index, x, support, shown, wrong, expected,
+                                      log2_expected, **extra))
+    if criterion == 'ambiguity':
+        ranked = sorted(suggestions, key=lambda s: (
+            s.expected_ambiguity if s.expected_ambiguity is not None
+            else s.expected_log2_ambiguity, s.index))
+        note = 'least expected ambiguity after the answer'
+    else:
+        ranked = sorted(suggestions, key=lambda s: (-s.information_gain_bits, s.index))
+        note = 'largest expected information gain about the intention'
+    what = 'candidate' if given else 'class representative'
+    message = (f'{what} {ranked[0].index} of {len(ranked)}: {note}' if ranked
+               else 'no candidate to rank')
+    return Suggestions(criterion, tuple(ranked), message)
+
+
+def _entropy(learner, confirmed: Optional[Instance] = None,
+             negative: Optional[Instance] = None) -> float:
+    """Posterior entropy after one more membership answer about an instance."""
+    observations = Observations(
+        dict(learner.demonstrated),
+        learner.confirmed | ({confirmed} if confirmed is not None else set()),
+        learner.negatives | ({negative} if negative is not None else set()))
+    try:
+        return learner.posterior(observations).entropy_bits()
+    except PosteriorUnavailable:
+        return 0.0

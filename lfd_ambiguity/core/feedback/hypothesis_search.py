@@ -1,0 +1,166 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Best-first search over a product of cart sets, without enumerating the product.
+
+Each parameter offers its members lazily, best first (smallest first, or heaviest posterior
+weight first); the product's score is the sum of the members' scores, so the k best hypotheses
+come from a heap over index tuples (the classic k-best of a sum of sorted lists). Hypotheses
+that contain a negative are skipped. Used for the most specific remaining hypothesis and for
+the top-N explanations.
+"""
+
+from dataclasses import dataclass
+import heapq
+from itertools import combinations
+import math
+from typing import Callable, Hashable, Iterator, Optional, Sequence
+
+from .negatives import ComplexityError
+from ..spaces.cart_sets import (CartSetFamily, ExplicitFamily, PowerSetFamily, SingletonFamily,
+                                ValueOrWildcardFamily)
+
+Member = frozenset[Hashable]
+Scored = tuple[float, Member]
+#: Hypotheses the search may pop (and reject) before it gives up.
+SEARCH_BUDGET = 200_000
+
+
+class LazyList:
+    """A stream materialised on demand, so a search can index deeper members as needed."""
+
+    def __init__(self, stream: Iterator[Scored]) -> None:
+        self._stream = stream
+        self._items: list[Scored] = []
+
+    def get(self, index: int) -> Optional[Scored]:
+        """Return item ``index``, or None past the end."""
+        while len(self._items) <= index:
+            item = next(self._stream, None)
+            if item is None:
+                return None
+            self._items.append(item)
+        return self._items[index]
+
+
+@dataclass(frozen=True)
+class Found:
+    """The best hypotheses, best first, each with its score; truncated if the budget ran out."""
+
+    hypotheses: tuple[tuple[float, tuple[Member, ...]], ...]
+    truncated: bool
+
+
+def best_first(streams: Sequence[Iterator[Scored]],
+               reject: Callable[[tuple[Member, ...]], bool], limit: int,
+               budget: int = SEARCH_BUDGET) -> Found:
+    """Return up to ``limit`` best hypotheses not rejected (each stream best first)."""
+    lists = [LazyList(s) for s in streams]
+    start = tuple(0 for _ in lists)
+    firsts = [lst.get(0) for lst in lists]
+    if limit <= 0 or any(f is None for f in firsts):
+        return Found((), False)
+    heap = [(-sum(f[0] for f in firsts), start)]
+    seen = {start}
+    found: list[tuple[float, tuple[Member, ...]]] = []
+    pops = 0
+    while heap and len(found) < limit:
+        pops += 1
+        if pops > budget:
+            return Found(tuple(found), True)
+        negative_score, index = heapq.heappop(heap)
+        members = tuple(lst.get(k)[1] for lst, k in zip(lists, index))
+        if not reject(members):
+            found.append((-negative_score, members))
+        for axis in range(len(lists)):
+            step = index[:axis] + (index[axis] + 1,) + index[axis + 1:]
+            if step in seen:
+                continue
+            items = [lst.get(k) for lst, k in zip(lists, step)]
+            if items[axis] is None:
+                continue
+            seen.add(step)
+            heapq.heappush(heap, (-sum(item[0] for item in items), step))
+    return Found(tuple(found), False)
+
+
+def _ordered(values: Sequence[Hashable], excluded: frozenset) -> list[Hashable]:
+    return [v for v in values if v not in excluded]
+
+
+def members_by_size(family: CartSetFamily, required: frozenset,
+                    forbidden: frozenset = frozenset()) -> Iterator[Scored]:
+    """Members containing R and avoiding X, smallest first (score -log size; ties as listed)."""
+    values = family.value_set.values
+    if required & forbidden:
+        return
+    if isinstance(family, PowerSetFamily):
+        free = _ordered(values, required | forbidden)
+        for extra_size in range(len(free) + 1):
+            if not required and extra_size == 0:
+                continue
+            for extra in combinations(free, extra_size):
+                member = required | frozenset(extra)
+                yield -math.log(len(member)), member
+        return
+    if isinstance(family, (SingletonFamily, ValueOrWildcardFamily)):
+        if len(required) <= 1:
+            for v in _ordered(values, forbidden):
+                if required <= {v}:
+                    yield 0.0, frozenset((v,))
+        wildcard = isinstance(family, ValueOrWildcardFamily) and len(values) > 1
+        if wildcard and not forbidden:
+            yield -math.log(len(values)), frozenset(values)
+        return
+    members = family.members if isinstance(family, ExplicitFamily) else tuple(
+        family.members_containing(frozenset()))
+    fitting = [m for m in members if required <= m and not m & forbidden]
+    for member in sorted(fitting, key=len):
+        yield -math.log(len(member)), member
+
+
+def contains_any(members: Sequence[Member], negatives: Sequence[Sequence[Hashable]]) -> bool:
+    """Tell whether the hypothesis (one member per parameter) contains one of the negatives."""
+    return any(all(v in m for v, m in zip(n, members)) for n in negatives)
+
+
+def best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
+                  evaluations: int = 32, slack: float = 1e-12):
+    """
+    Return (candidate, score) maximising ``exact`` (ties: earliest candidate), bound-pruned.
+
+    ``upper(c) >= exact(c)`` must hold (within ``slack``); candidates are scored exactly in
+    order of their bound, and the search stops once no bound can beat or tie the best.
+    """
+    bounds = [float(upper(c)) for c in candidates]
+    order = sorted(range(len(candidates)), key=lambda k: (-bounds[k], k))
+    best: Optional[tuple[int, object]] = None
+    spent = 0
+    for k in order:
+        if best is not None:
+            top = float(best[1])
+            if bounds[k] < top * (1 - slack) - slack:
+                break       # sorted by bound: nothing after can reach the best
+            if k > best[0] and bounds[k] <= top * (1 + slack) + slack:
+                continue    # could at most tie, and loses the tie to an earlier candidate
+        spent += 1
+        if spent > evaluations:
+            raise ComplexityError('the negatives leave too many instances to compare exactly; '
+                                  'give candidates instead')
+        score = exact(candidates[k])
+        if best is None or score > best[1] or (score == best[1] and k < best[0]):
+            best = (k, score)
+    assert best is not None, 'no candidates'
+    return candidates[best[0]], best[1]

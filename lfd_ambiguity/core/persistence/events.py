@@ -1,0 +1,67 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+State-changing events: the only things that change what a session has learned.
+
+Every event is journaled before it is applied, and replaying the journaled events in order
+rebuilds the state exactly. ``payload`` holds plain JSON values only.
+"""
+
+from dataclasses import dataclass, field
+import hashlib
+import json
+from typing import Any, Mapping, Optional
+
+from ..learner import SpaceReport
+
+#: A positive example: payload ``{'parameters': {name: value, ...}}`` in parameter order.
+DEMONSTRATION = 'demonstration'
+#: The teacher's verdict on an attempt: ``{'parameters': {...}, 'correct': bool}``.
+FEEDBACK = 'feedback'
+#: Forget one primitive's learning: empty payload.
+RESET = 'reset'
+
+
+@dataclass(frozen=True)
+class Event:
+    """One state change of one primitive, as journaled; ``event_id`` names it for idempotence."""
+
+    kind: str
+    primitive: str
+    event_id: str
+    payload: Mapping[str, Any] = field(default_factory=dict)
+
+    def content(self) -> str:
+        """Canonical JSON of what the event says: two deliveries with equal content are one."""
+        return canonical_json([self.kind, self.primitive, self.payload])
+
+    def digest(self) -> bytes:
+        """Short hash of the content, kept per id to recognise a re-sent event."""
+        return hashlib.blake2b(self.content().encode('utf-8'), digest_size=16).digest()
+
+
+@dataclass(frozen=True)
+class Applied:
+    """The outcome of an accepted event: the primitive's new state and where it was journaled."""
+
+    event: Event
+    report: SpaceReport
+    duplicate: bool = False
+    sequence: Optional[int] = None
+
+
+def canonical_json(value: Any) -> str:
+    """Serialise deterministically (sorted keys, no spaces), as journal and fingerprints do."""
+    return json.dumps(value, sort_keys=True, separators=(',', ':'))

@@ -1,0 +1,371 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Cart-set families (paper, Definition 6), counted symbolically.
+
+A cart set C_i is a family of non-empty subsets of the value set V_i. Algorithm 1 keeps, after
+each demonstration, only the members that contain the demonstrated value, so after any sequence
+the cart set is exactly "the members of the initial family that contain every value demonstrated
+so far". A family therefore only needs to count (and, when small, list) its members containing
+a given set of values: a power set over 10^4 values is never enumerated.
+
+The three named families count from |D| alone (O(1) per update). An explicit family keeps its
+surviving members as a bitmask, narrowed by one AND per new demonstrated value.
+"""
+
+from abc import ABC, abstractmethod
+from collections.abc import Iterator, Set
+from dataclasses import dataclass, field
+from itertools import chain, combinations
+from typing import Any, Optional, Sequence
+
+from .ambiguity import Ambiguity
+from .persistent_sets import PersistentSet
+from .value_sets import ValueSet
+from ..errors import ConfigError
+
+Subset = frozenset[str]
+#: What a family is told about the demonstrated values: any set (len, in, iteration).
+Values = Set
+
+
+class CartSetFamily(ABC):
+    """The initial cart set C_{i,0} of one parameter."""
+
+    #: Name used in configuration and messages.
+    name: str = ''
+
+    def __init__(self, value_set: ValueSet) -> None:
+        self.value_set = value_set
+
+    @abstractmethod
+    def count_containing(self, required: Values) -> int:
+        """Count the members that contain every value in ``required``."""
+
+    @abstractmethod
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        """Members containing ``required``; may be astronomically many, for small families."""
+
+    @abstractmethod
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        """Return the most specific member containing ``required`` (ties: value-set order)."""
+
+    # Incremental counting. ``survivors`` summarises the members still in the cart set; the
+    # defaults keep none and count from the demonstrated values, which the named families do
+    # in O(1) because their counts depend on |D| only.
+    def start(self) -> Any:
+        """Return the survivors record of the whole family (None: count from the values)."""
+        return None   # and keep_containing is then never needed
+
+    def keep_containing(self, survivors: Any, value: str) -> Any:
+        """Algorithm 1 on the survivors record: keep the members that contain ``value``."""
+        return None
+
+    def count(self, survivors: Any, demonstrated: Values) -> int:
+        """Count the members left after ``demonstrated``, given its survivors record."""
+        return self.count_containing(demonstrated)
+
+    def size(self, survivors: Any, demonstrated: Values) -> Ambiguity:
+        """Return the count as an Ambiguity (symbolic where a closed form allows)."""
+        return Ambiguity.of(self.count(survivors, demonstrated))
+
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        """Return the value in most remaining members (ties: value-set order)."""
+        def count_with(value: str) -> int:
+            if value in demonstrated:
+                return self.count(survivors, demonstrated)
+            return self.count(self.keep_containing(survivors, value), _With(demonstrated, value))
+        return max(self.value_set.values, key=count_with)
+
+    def _first_demonstrated(self, demonstrated: Values) -> str:
+        """Return the demonstrated value first in value-set order, else the first value."""
+        if not demonstrated:
+            return self.value_set.values[0]
+        return min(demonstrated, key=self.value_set.position)
+
+    def __repr__(self) -> str:
+        return f'{type(self).__name__}({self.value_set.parameter!r}, n={len(self.value_set)})'
+
+
+class PowerSetFamily(CartSetFamily):
+    """All non-empty subsets of V (the paper's H'): 2^|V| - 1 members."""
+
+    name = 'power_set'
+
+    def count_containing(self, required: Values) -> int:
+        free = len(self.value_set) - len(required)
+        return (1 << free) - (0 if required else 1)
+
+    def size(self, survivors: Any, demonstrated: Values) -> Ambiguity:
+        free = len(self.value_set.values) - len(demonstrated)
+        size = self._sizes.get(free)
+        if size is None:    # at most |V| + 1 sizes ever, each computed once
+            size = Ambiguity.power_of_two(free, minus_one=free == len(self.value_set.values))
+            self._sizes[free] = size
+        return size
+
+    def __init__(self, value_set: ValueSet) -> None:
+        super().__init__(value_set)
+        self._sizes: dict[int, Ambiguity] = {}
+
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        # A demonstrated value is in every member left, any other value in half of them.
+        return self._first_demonstrated(demonstrated)
+
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        required = frozenset(required)
+        rest = [v for v in self.value_set.values if v not in required]
+        for size in range(len(rest) + 1):
+            for extra in combinations(rest, size):
+                member = required.union(extra)
+                if member:
+                    yield member
+
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        return frozenset(required) if required else frozenset(self.value_set.values[:1])
+
+
+class ValueOrWildcardFamily(CartSetFamily):
+    """Each single value, or the wildcard '?' = V (the paper's H'', after Mitchell)."""
+
+    name = 'value_or_wildcard'
+
+    def _members(self) -> list[Subset]:
+        everything = frozenset(self.value_set.values)
+        singles = [frozenset((v,)) for v in self.value_set.values]
+        return singles if len(everything) == 1 else singles + [everything]
+
+    def count_containing(self, required: Values) -> int:
+        n = len(self.value_set)
+        wildcard = 1 if n > 1 else 0
+        if not required:
+            return n + wildcard
+        if len(required) == 1:
+            return 1 + wildcard
+        return 1
+
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        # With one value demonstrated it is in both members left; otherwise all values tie.
+        return self._first_demonstrated(demonstrated if len(demonstrated) == 1 else ())
+
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        if len(required) <= 1:
+            return (m for m in self._members() if required <= m)
+        return iter([frozenset(self.value_set.values)])
+
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        if len(required) == 1:
+            return frozenset(required)
+        if not required:
+            return frozenset(self.value_set.values[:1])
+        return frozenset(self.value_set.values)
+
+
+class SingletonFamily(CartSetFamily):
+    """Only single values (the paper's H'''): one demonstration settles the parameter."""
+
+    name = 'singletons'
+
+    def count_containing(self, required: Values) -> int:
+        if not required:
+            return len(self.value_set)
+        return 1 if len(required) == 1 else 0
+
+    def best_value(self, survivors: Any, demonstrated: Values) -> str:
+        # One value demonstrated: the only member left; none or several: all values tie.
+        return self._first_demonstrated(demonstrated if len(demonstrated) == 1 else ())
+
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        if not required:
+            return (frozenset((v,)) for v in self.value_set.values)
+        return iter([frozenset(required)] if len(required) == 1 else [])
+
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        if not required:
+            return frozenset(self.value_set.values[:1])
+        return frozenset(required) if len(required) == 1 else None
+
+
+class ExplicitFamily(CartSetFamily):
+    """A hand-written list of value subsets (any cart set allowed by Definition 6)."""
+
+    name = 'explicit'
+
+    def __init__(self, value_set: ValueSet, members: Sequence[Sequence[str]]) -> None:
+        super().__init__(value_set)
+        parameter = value_set.parameter
+        if not members:
+            raise ConfigError(f'explicit cart set of {parameter!r} has no members',
+                              'empty_cart_set')
+        seen: dict[Subset, int] = {}
+        for position, member in enumerate(members):
+            where = f'explicit cart set of {parameter!r}, member {position} {list(member)}'
+            if isinstance(member, str):
+                raise ConfigError(f'{where}: a member must be a list of values, not a string',
+                                  'bad_type')
+            subset = frozenset(member)
+            if not subset:
+                raise ConfigError(f'{where}: a member is empty (Definition 6 allows only '
+                                  'non-empty subsets)', 'empty_member')
+            if len(subset) != len(member):
+                raise ConfigError(f'{where}: repeats a value', 'duplicate_value')
+            outside = [v for v in member if v not in value_set]
+            if outside:
+                raise ConfigError(
+                    f'{where}: {", ".join(map(repr, outside))} not in the value set of '
+                    f'{parameter!r} ({", ".join(value_set.values)})', 'member_outside_value_set')
+            if subset in seen:
+                raise ConfigError(f'{where}: the same subset as member {seen[subset]}',
+                                  'duplicate_member')
+            seen[subset] = position
+        self.members = tuple(seen)
+        #: For each value, a bitmask of the members (by position) that contain it.
+        self._with: dict[str, int] = {}
+        for position, member in enumerate(self.members):
+            for value in member:
+                self._with[value] = self._with.get(value, 0) | (1 << position)
+        self._all = (1 << len(self.members)) - 1
+
+    def _mask(self, required: Values) -> int:
+        mask = self._all
+        for value in required:
+            mask &= self._with.get(value, 0)
+            if not mask:
+                break
+        return mask
+
+    def _listed(self, mask: int) -> Iterator[Subset]:
+        return (m for k, m in enumerate(self.members) if mask >> k & 1)
+
+    def count_containing(self, required: Values) -> int:
+        return self._mask(required).bit_count()
+
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        return self._listed(self._mask(required))
+
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        return min(self._listed(self._mask(required)), key=len, default=None)
+
+    def start(self) -> int:
+        return self._all
+
+    def keep_containing(self, survivors: int, value: str) -> int:
+        return survivors & self._with.get(value, 0)
+
+    def count(self, survivors: int, demonstrated: Values) -> int:
+        return survivors.bit_count()
+
+
+#: Families selectable by name in configuration.
+FAMILIES: dict[str, type[CartSetFamily]] = {
+    f.name: f for f in (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily)
+}
+
+
+class _With(Set):
+    """``values`` plus one more value, as a set view (no copy)."""
+
+    __slots__ = ('_values', '_extra')
+
+    def __init__(self, values: Values, extra: str) -> None:
+        self._values, self._extra = values, extra
+
+    def __contains__(self, item: object) -> bool:
+        return item == self._extra or item in self._values
+
+    def __len__(self) -> int:
+        return len(self._values) + (0 if self._extra in self._values else 1)
+
+    def __iter__(self) -> Iterator[str]:
+        if self._extra in self._values:
+            return iter(self._values)
+        return chain(self._values, (self._extra,))
+
+
+#: Marks a CartSet whose survivors record is still to be computed from ``demonstrated``.
+_UNSET: Any = object()
+_new, _set = object.__new__, object.__setattr__
+
+
+@dataclass(frozen=True)
+class CartSet:
+    """
+    The cart set C_{i,j}: the family's members containing every demonstrated value.
+
+    ``demonstrated`` is a persistent set, so ``successor`` costs O(1) whatever the size of
+    the value set or of what was demonstrated before.
+    """
+
+    family: CartSetFamily
+    demonstrated: PersistentSet[str] = field(default_factory=PersistentSet)
+    survivors: Any = field(default=_UNSET, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.demonstrated, PersistentSet):
+            object.__setattr__(self, 'demonstrated', PersistentSet(self.demonstrated))
+        if self.survivors is _UNSET:
+            survivors = self.family.start()
+            for value in self.demonstrated:
+                survivors = self.family.keep_containing(survivors, value)
+            object.__setattr__(self, 'survivors', survivors)
+
+    def successor(self, value: str) -> 'CartSet':
+        """Algorithm 1 for one parameter: C_{i,j+1} = {e in C_{i,j} | d_i in e}."""
+        demonstrated = self.demonstrated.add(value)
+        if demonstrated is self.demonstrated:
+            return self
+        # Built directly (no __post_init__): every field is already in its final form.
+        following = _new(type(self))
+        _set(following, 'family', self.family)
+        _set(following, 'demonstrated', demonstrated)
+        _set(following, 'survivors', None if self.survivors is None
+             else self.family.keep_containing(self.survivors, value))
+        return following
+
+    def size(self) -> int:
+        """|C_{i,j}|, exact."""
+        return self.family.count(self.survivors, self.demonstrated)
+
+    def size_ambiguity(self) -> Ambiguity:
+        """|C_{i,j}| as an Ambiguity: symbolic for power sets (2^(|V|-|D|) is never built)."""
+        cached = self.__dict__.get('_size')
+        if cached is None:
+            cached = self.family.size(self.survivors, self.demonstrated)
+            object.__setattr__(self, '_size', cached)   # immutable state: computed once
+        return cached
+
+    def count_with(self, value: str) -> int:
+        """How many members of C_{i,j} also contain ``value``."""
+        if value in self.demonstrated:
+            return self.size()
+        return self.family.count(self.family.keep_containing(self.survivors, value),
+                                 _With(self.demonstrated, value))
+
+    def best_value(self) -> str:
+        """Return the value in most members of C_{i,j} (ties: value-set order)."""
+        return self.family.best_value(self.survivors, self.demonstrated)
+
+    def members(self) -> Iterator[Subset]:
+        """Enumerate C_{i,j}; only for small families (tests, explanations)."""
+        return self.family.members_containing(self.demonstrated)
+
+    def demonstrated_values(self) -> tuple[str, ...]:
+        """Return the demonstrated values in value-set order (O(|D| log |D|), for reports)."""
+        return self.family.value_set.ordered(self.demonstrated)
+
+    @property
+    def parameter(self) -> str:
+        """Name of the parameter this cart set belongs to."""
+        return self.family.value_set.parameter

@@ -1,0 +1,93 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The node's health on /diagnostics (diagnostic_msgs/DiagnosticArray, as ros/diagnostics does).
+
+Two statuses: ``<node>: learning`` counts every input of this run by outcome (received,
+accepted, duplicate, refused, and refusals by reason), so a burst can be accounted for;
+``<node>: journal`` tells where learning is kept and whether it is being kept.
+"""
+
+from datetime import datetime, timezone
+from typing import Iterable
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from std_msgs.msg import Header
+
+from ..core import TeachingSession
+
+#: Ambiguities with more digits than this are shown as a power of two.
+_SHOWN_DIGITS = 64
+
+
+def _values(pairs: Iterable[tuple[str, object]]) -> list[KeyValue]:
+    return [KeyValue(key=key, value=str(value)) for key, value in pairs]
+
+
+def learning_status(session: TeachingSession, node_name: str) -> DiagnosticStatus:
+    """Count inputs by kind and outcome, refusals by reason, and each primitive's state."""
+    tally = session.tally
+    pairs: list[tuple[str, object]] = [(key, tally[key]) for key in sorted(tally)]
+    pairs += [(f'refused.{reason}', count) for reason, count in sorted(session.refused.items())]
+    pairs.append(('replayed', session.replayed))
+    for name in session.primitives:
+        report = session.report(name)
+        digits = report.ambiguity.decimal(_SHOWN_DIGITS)
+        pairs += [(f'{name}.demonstrations', report.demonstrations),
+                  (f'{name}.ambiguity', digits if digits is not None
+                   else f'2^{report.ambiguity.log2:.6f}')]
+    refused = sum(session.refused.values())
+    return DiagnosticStatus(
+        level=DiagnosticStatus.OK, name=f'{node_name}: learning', hardware_id='',
+        message=f'{tally["demonstration.accepted"]} demonstrations accepted, '
+                f'{tally["demonstration.duplicate"]} duplicates, {refused} requests refused',
+        values=_values(pairs))
+
+
+def _iso(stamp: float | None) -> str:
+    if stamp is None:
+        return ''
+    return datetime.fromtimestamp(stamp, timezone.utc).isoformat(timespec='milliseconds')
+
+
+def journal_status(session: TeachingSession, node_name: str) -> DiagnosticStatus:
+    """Report the journal's path, size, last commit and errors; WARN when there is none."""
+    name = f'{node_name}: journal'
+    health = session.journal_health()
+    if health is None:
+        return DiagnosticStatus(level=DiagnosticStatus.WARN, name=name, hardware_id='',
+                                message='journal disabled (journal_path is empty): learning '
+                                        'is lost when the node stops',
+                                values=_values([('path', ''), ('replayed', 0)]))
+    level = DiagnosticStatus.ERROR if health.errors else DiagnosticStatus.OK
+    message = (f'{health.errors} write error(s), last: {health.last_error}' if health.errors
+               else f'{health.events} events journaled')
+    fingerprint = session.journal.fingerprint if session.journal is not None else ''
+    return DiagnosticStatus(level=level, name=name, hardware_id='', message=message,
+                            values=_values([
+                                ('path', health.path), ('events', health.events),
+                                ('last_sequence', health.last_sequence),
+                                ('last_commit', _iso(health.last_commit)),
+                                ('errors', health.errors), ('last_error', health.last_error),
+                                ('synchronous', health.synchronous),
+                                ('replayed', session.replayed),
+                                ('configuration_fingerprint', fingerprint)]))
+
+
+def diagnostic_array(session: TeachingSession, node_name: str, stamp: Time) -> DiagnosticArray:
+    """Build the array the node publishes periodically."""
+    return DiagnosticArray(header=Header(stamp=stamp), status=[
+        learning_status(session, node_name), journal_status(session, node_name)])

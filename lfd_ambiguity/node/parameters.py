@@ -1,0 +1,246 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Declare the node's ROS parameters with descriptors and guard every later change in one place.
+
+Each parameter is a :class:`ParameterSpec` (type, description, default, read-only, choices,
+numeric range, an optional extra check). :class:`ParameterGuard` declares specs on a node and
+installs one on-set-parameters callback that refuses, with a reason naming the parameter, any
+change a spec forbids; rclpy itself refuses read-only, wrong-type and out-of-range changes
+from the descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it with
+``guard.value(name)`` or follow it with ``guard.on_change(name, listener)``.
+"""
+
+from dataclasses import dataclass
+from typing import Any, Callable, Iterable, Optional
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                SetParametersResult)
+from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterValueException,
+                              ParameterUninitializedException)
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from .spinning import EXECUTOR_KINDS
+from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
+from ..core.config import SPACE_KINDS
+from ..core.errors import ConfigError
+from ..core.persistence.journal import default_journal_path
+from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
+
+#: An extra rule for a value: return why it is invalid, or None when it is fine.
+Check = Callable[[Any], Optional[str]]
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """One ROS parameter of the node: how it is declared and which values it accepts."""
+
+    name: str
+    kind: Parameter.Type
+    description: str
+    default: Any = None                 # None: no default, the params file must set it
+    read_only: bool = True              # True where a change would invalidate learning
+    choices: tuple = ()
+    integer_range: Optional[tuple[int, int]] = None
+    float_range: Optional[tuple[float, float]] = None
+    check: Optional[Check] = None
+    constraints: str = ''
+    dynamic_typing: bool = False        # a number that YAML may write as 0 or 0.0
+
+    def descriptor(self) -> ParameterDescriptor:
+        """Return the rcl descriptor ``ros2 param describe`` shows."""
+        notes = [self.constraints] if self.constraints else []
+        if self.choices:
+            notes.append('one of: ' + ', '.join(map(str, self.choices)))
+        descriptor = ParameterDescriptor(
+            name=self.name, type=self.kind.value, description=self.description,
+            read_only=self.read_only, additional_constraints='; '.join(notes),
+            dynamic_typing=self.dynamic_typing)
+        if self.integer_range is not None:
+            descriptor.integer_range = [IntegerRange(
+                from_value=self.integer_range[0], to_value=self.integer_range[1], step=1)]
+        if self.float_range is not None:
+            descriptor.floating_point_range = [FloatingPointRange(
+                from_value=self.float_range[0], to_value=self.float_range[1], step=0.0)]
+        return descriptor
+
+    def problem(self, value: Any) -> Optional[str]:
+        """Say why ``value`` is not acceptable, or return None (type is rclpy's job)."""
+        if self.choices and value not in self.choices:
+            return (f'{value!r} is not one of {", ".join(map(str, self.choices))}')
+        for bounds in (self.integer_range, self.float_range):
+            if bounds is not None and not bounds[0] <= value <= bounds[1]:
+                return f'{value!r} is outside [{bounds[0]}, {bounds[1]}]'
+        return self.check(value) if self.check is not None else None
+
+
+#: Node-wide parameters (the per-primitive ones come from :func:`primitive_specs`).
+NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
+    ParameterSpec('executor', Parameter.Type.STRING,
+                  'Executor the node spins on: single_threaded (rclpy default) or events '
+                  "(rclpy's experimental EventsExecutor).",
+                  'single_threaded', choices=EXECUTOR_KINDS),
+    ParameterSpec('demonstration_log', Parameter.Type.STRING,
+                  'Which demonstrations are logged: refused (warnings only) or all (also each '
+                  'accepted one, at info, with the ambiguity left).',
+                  'refused', read_only=False, choices=('refused', 'all')),
+    ParameterSpec('max_decimal_digits', Parameter.Type.INTEGER,
+                  'Longest exact ambiguity sent in decimal; a longer one is sent with '
+                  'decimal_omitted true (log2_ambiguity stays exact). Changing it republishes.',
+                  MAX_DECIMAL_DIGITS, read_only=False, integer_range=(1, 1_000_000)),
+    ParameterSpec('choose_strategy', Parameter.Type.STRING,
+                  'Strategy of a choose_parameters request that names none. Changing it '
+                  'changes no learning, only how the robot acts.',
+                  DEFAULT_STRATEGY, read_only=False, choices=STRATEGIES),
+    ParameterSpec('journal_path', Parameter.Type.STRING,
+                  'SQLite journal of every accepted event, replayed at start; empty disables '
+                  'it (learning then dies with the process).', str(default_journal_path())),
+    ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
+                  'Seconds between /diagnostics messages; 0 disables them.', 1.0,
+                  float_range=(0.0, 3600.0)),
+)
+
+
+class ParameterGuard:
+    """The specs a node declared, and the one callback that checks every change against them."""
+
+    def __init__(self, node: Node) -> None:
+        self.node = node
+        self.specs: dict[str, ParameterSpec] = {}
+        self._listeners: dict[str, list[Callable[[Any], None]]] = {}
+        node.add_on_set_parameters_callback(self.validate)
+        node.add_post_set_parameters_callback(self._changed)
+
+    def declare(self, spec: ParameterSpec) -> Any:
+        """Declare ``spec`` on the node; return its value (None when unset and no default)."""
+        self.specs[spec.name] = spec
+        initial = spec.kind if spec.default is None else spec.default
+        try:
+            self.node.declare_parameter(spec.name, initial, spec.descriptor())
+        except (InvalidParameterValueException, InvalidParameterTypeException) as error:
+            reason = _reason(error, spec.name)
+            if not reason.startswith(f'{spec.name}: '):
+                reason = f'{spec.name}: {reason}'
+            raise ConfigError(reason, 'invalid_parameter') from None
+        return self.value(spec.name)
+
+    def declare_all(self, specs: Iterable[ParameterSpec]) -> dict[str, Any]:
+        """Declare several specs; return their values by name."""
+        return {spec.name: self.declare(spec) for spec in specs}
+
+    def value(self, name: str) -> Any:
+        """Return the current value of a declared parameter (None when unset)."""
+        try:
+            return self.node.get_parameter(name).value
+        except ParameterUninitializedException:
+            return None
+
+    def on_change(self, name: str, listener: Callable[[Any], None]) -> None:
+        """Call ``listener(new_value)`` after each accepted change of ``name``."""
+        self._listeners.setdefault(name, []).append(listener)
+
+    def validate(self, parameters: list[Parameter]) -> SetParametersResult:
+        """On-set-parameters callback: refuse the whole change if any value is invalid."""
+        for parameter in parameters:
+            spec = self.specs.get(parameter.name)
+            if spec is None or parameter.type_ == Parameter.Type.NOT_SET:
+                continue   # not ours (e.g. use_sim_time); rclpy refuses undeclaring
+            problem = spec.problem(parameter.value)
+            if problem is not None:
+                return SetParametersResult(successful=False,
+                                           reason=f'{parameter.name}: {problem}')
+        return SetParametersResult(successful=True)
+
+    def _changed(self, parameters: list[Parameter]) -> None:
+        for parameter in parameters:
+            for listener in self._listeners.get(parameter.name, ()):
+                listener(parameter.value)
+
+
+def _reason(error: Exception, name: str) -> str:
+    """Return the reason in one of rclpy's parameter exceptions, without its wrapping."""
+    text = str(error)
+    text = text[:-len(f': {name}')] if text.endswith(f': {name}') else text
+    return text.split('Reason: ', 1)[-1]
+
+
+def primitive_specs(primitive: str) -> tuple[ParameterSpec, ...]:
+    """Specs of a primitive's own settings; read-only, their values are checked by the core."""
+    return (
+        ParameterSpec(f'{primitive}.space', Parameter.Type.STRING,
+                      f'Hypothesis space of {primitive}.', 'power_set',
+                      constraints='one of: ' + ', '.join(SPACE_KINDS)),
+        ParameterSpec(f'{primitive}.parameters', Parameter.Type.STRING_ARRAY,
+                      f'Ordered parameter names of {primitive}.'),
+        ParameterSpec(f'{primitive}.noise', Parameter.Type.DOUBLE,
+                      f'Chance that a demonstrated value of {primitive} is recognition noise, '
+                      'in [0, 1); 0 makes demonstrations hard constraints.', 0.0,
+                      dynamic_typing=True),
+        ParameterSpec(f'{primitive}.noun_parameter', Parameter.Type.STRING,
+                      f'Parameter of {primitive} naming the object in explanations '
+                      '(default type).', ''),
+    )
+
+
+def parameter_specs(primitive: str, parameter: str) -> tuple[ParameterSpec, ...]:
+    """
+    Specs of one parameter of a primitive: values, cart_set, members, prior_relevant.
+
+    ``members`` is declared for every parameter, so members set without ``cart_set:
+    explicit`` is refused by the core instead of being silently ignored.
+    """
+    prefix = f'{primitive}.{parameter}'
+    specs = [
+        ParameterSpec(f'{prefix}.values', Parameter.Type.STRING_ARRAY,
+                      f'Value set of {parameter}.'),
+        ParameterSpec(f'{prefix}.cart_set', Parameter.Type.STRING,
+                      f'Cart-set family of {parameter}; empty means the primitive space.', '',
+                      constraints='empty, explicit or one of: ' + ', '.join(SPACE_KINDS[1:])),
+    ]
+    specs.append(ParameterSpec(f'{prefix}.members', Parameter.Type.STRING_ARRAY,
+                               f'Explicit cart set of {parameter}: comma-separated subsets.'))
+    specs.append(ParameterSpec(f'{prefix}.prior_relevant', Parameter.Type.DOUBLE,
+                               f'Prior probability that {parameter} matters (its member is '
+                               'not the wildcard), in (0, 1).', 0.5, dynamic_typing=True))
+    return tuple(specs)
+
+
+def _strings(value: Any) -> Optional[list[str]]:
+    return list(value) if value is not None else None
+
+
+def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> dict[str, Any]:
+    """
+    Declare ``primitives`` and every per-primitive parameter; return the nested mapping.
+
+    Learning depends on value sets and spaces, so all of them are read-only: changing one
+    would silently invalidate what was learned.
+    """
+    guard = guard if guard is not None else ParameterGuard(node)
+    mapping: dict[str, Any] = {'primitives': _strings(guard.declare(ParameterSpec(
+        'primitives', Parameter.Type.STRING_ARRAY,
+        'Names of the behaviour primitives to learn, e.g. [grip].')))}
+    for primitive in mapping['primitives'] or []:
+        space, parameters, noise, noun = (guard.declare(s) for s in primitive_specs(primitive))
+        section: dict[str, Any] = {'space': space, 'parameters': _strings(parameters),
+                                   'noise': noise, 'noun_parameter': noun}
+        mapping[primitive] = section
+        for parameter in section['parameters'] or []:
+            values, cart_set, members, prior = (
+                guard.declare(s) for s in parameter_specs(primitive, parameter))
+            section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
+                                  'members': _strings(members), 'prior_relevant': prior}
+    return mapping

@@ -1,0 +1,148 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Ranking each distinct candidate once equals scoring and sorting every candidate alone."""
+
+from pathlib import Path
+
+from hypothesis import given, settings, strategies as st
+from lfd_ambiguity.core import LfdError, load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core.acting.strategies import choose_with, STRATEGIES
+from lfd_ambiguity.core.limits import check_pairs
+import pytest
+from test_strategies import learners
+
+GRIP = Path(__file__).resolve().parents[2] / 'config' / 'grip.yaml'
+
+
+def _alone(learner, strategy, candidates):
+    return choose_with(strategy, learner.hypotheses, learner.positives, learner.posterior,
+                       candidates)
+
+
+def reference(learner, strategy: str, candidates: list):
+    """
+    Rank per candidate: each one scored on its own, then all sorted by the documented key.
+
+    Key: acceptable first, then exact confidence (highest first), then index. Return
+    (order, confidence per candidate, acceptable per candidate).
+    """
+    exact, acceptable = [], []
+    for x in candidates:
+        if strategy == 'bayesian':
+            exact.append(learner.posterior().predictive(x))
+        elif strategy == 'most_specific' and not learner.positives:
+            exact.append(0)   # Find-S accepts nothing before a demonstration: all score 0
+        else:
+            exact.append(learner.hypotheses.support(x))
+        # A choice among this one candidate alone: it is chosen iff the strategy accepts it.
+        acceptable.append(_alone(learner, strategy, [x]).chosen_candidate == 0)
+    order = sorted(range(len(candidates)), key=lambda k: (not acceptable[k], -exact[k], k))
+    return order, exact, acceptable
+
+
+@settings(max_examples=150, deadline=None)
+@given(learners(), st.data())
+def test_distinct_ranking_equals_the_per_candidate_reference(case, data):
+    learner, *_ = case
+    # A few distinct instances, repeated in random order: what a robot perceives.
+    pool = data.draw(st.lists(st.sampled_from(_all_instances(learner)), min_size=1,
+                              max_size=4, unique=True))
+    candidates = data.draw(st.lists(st.sampled_from(pool), min_size=1, max_size=40))
+    for strategy in STRATEGIES:
+        choice = _alone(learner, strategy, candidates)
+        first = _alone(learner, strategy, candidates[:1])
+        if not choice.success:   # collapsed, or no posterior: refused whatever the candidates
+            assert not first.success and choice.message == first.message
+            continue
+        order, exact, acceptable = reference(learner, strategy, candidates)
+        assert list(choice.ranking.order) == order, strategy
+        assert list(choice.ranking.confidence) == [float(c) for c in exact]
+        assert list(choice.ranking.acceptable) == acceptable
+        best, n = order[0], len(candidates)
+        if not acceptable[best]:
+            assert (choice.chosen_candidate, choice.confidence, choice.assignment) == (-1, 0.0, ())
+            assert choice.message.startswith((f'none of the {n} candidates',
+                                              'nothing demonstrated'))
+            continue
+        assert choice.chosen_candidate == best and choice.confidence == float(exact[best])
+        assert choice.message.startswith(f'candidate {best} of {n} ')
+        assert choice.assignment == _alone(learner, strategy, [candidates[best]]).assignment
+
+
+def _all_instances(learner) -> list:
+    rows = [()]
+    for v in learner.primitive.value_sets:
+        rows = [r + (value,) for r in rows for value in v.values]
+    return rows
+
+
+TYPES = ['cube', 'ball', 'pyramid']            # pyramid is not in the value set
+COLOURS = ['red', 'green', 'blue', 'purple', 'x' * 300]   # neither purple nor 300 x's
+
+
+@settings(max_examples=200, deadline=None)
+@given(rows=st.lists(st.tuples(st.sampled_from(TYPES), st.sampled_from(COLOURS)),
+                     max_size=30),
+       swapped=st.booleans(), strategy=st.sampled_from(STRATEGIES),
+       demonstrated=st.lists(st.tuples(st.sampled_from(TYPES[:2]),
+                                       st.sampled_from(COLOURS[:3])), max_size=3))
+def test_session_validates_distinct_rows_like_each_candidate_in_order(
+        rows, swapped, strategy, demonstrated):
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    for t, c in demonstrated:
+        session.demonstrate('grip', [('type', t), ('colour', c)])
+    names = ['colour', 'type'] if swapped else ['type', 'colour']
+    pairs = [[(n, {'type': t, 'colour': c}[n]) for n in names] for t, c in rows]
+    expected_error = None
+    for k, candidate in enumerate(pairs):   # the reference: every candidate, in order
+        try:
+            check_pairs(candidate, 'grip')
+            session.learners['grip'].primitive.instance(candidate)
+        except LfdError as error:
+            expected_error = (f'candidate {k}: {error}', error.reason)
+            break
+    answers = []
+    for ask in (lambda: session.choose('grip', pairs, strategy),
+                lambda: session.choose_rows('grip', names, [v for p in pairs for _, v in p],
+                                            strategy)):
+        refused = session.refused.total()
+        try:
+            answers.append(ask())
+        except LfdError as error:
+            assert (str(error), error.reason) == expected_error
+            assert session.refused.total() == refused + 1
+            continue
+        assert expected_error is None
+    if expected_error is None:
+        by_pairs, by_rows = answers
+        assert by_pairs == by_rows
+        learner = session.learners['grip']
+        instances = [learner.primitive.instance(p) for p in pairs]
+        assert by_rows == _alone(learner, strategy, instances)
+        if rows and by_rows.success:
+            assert list(by_rows.ranking.order) == reference(learner, strategy, instances)[0]
+
+
+def test_column_names_are_checked_once_and_still_worded_as_for_one_candidate():
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    with pytest.raises(LfdError) as refused:
+        session.choose_rows('grip', ['type', 'c' * 300], ['ball', 'red'] * 3)
+    assert str(refused.value).startswith('candidate 0: grip: name of parameter entry 1 is 300')
+    with pytest.raises(LfdError) as refused:
+        session.choose_rows('grip', ['type'] * 65, ['ball'] * 65)
+    assert str(refused.value) == 'candidate 0: grip has 65 parameter entries (limit 64)'
+    with pytest.raises(LfdError) as refused:
+        session.choose_rows('grip', ['type', 'colour'], ['ball', 'red', 'ball', 'x' * 300])
+    assert str(refused.value).startswith("candidate 1: grip: value of parameter 'colour' is 300")

@@ -1,0 +1,326 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The journal in the core: durable, private, replayed exactly, refused when it does not fit."""
+
+from contextlib import closing
+import os
+from pathlib import Path
+import sqlite3
+import stat
+import subprocess
+import sys
+
+from hypothesis import given, HealthCheck, settings, strategies as st
+from lfd_ambiguity.core import (default_journal_path, DEMONSTRATION, Event, Journal, JournalError,
+                                LfdError, primitives_config, RESET, TeachingSession)
+from lfd_ambiguity.core.persistence.journal import PAGE_SIZE
+import pytest
+
+CONFIG = {
+    'primitives': ['grip', 'place', 'point'],
+    'grip': {'space': 'power_set', 'parameters': ['type', 'colour'],
+             'type': {'values': ['cube', 'ball']},
+             'colour': {'values': ['red', 'green', 'blue'], 'cart_set': 'value_or_wildcard'}},
+    'place': {'space': 'unrestricted', 'parameters': ['where'],
+              'where': {'values': ['table', 'shelf', 'box']}},
+    'point': {'space': 'singletons', 'parameters': ['at'],
+              'at': {'values': ['a', 'b', 'c'], 'cart_set': 'explicit',
+                     'members': ['a', 'a,b', 'a,b,c']}},
+}
+VALUES = {'grip': {'type': ['cube', 'ball'], 'colour': ['red', 'green', 'blue']},
+          'place': {'where': ['table', 'shelf', 'box']}, 'point': {'at': ['a', 'b', 'c']}}
+
+
+def configs(mapping: dict = CONFIG):
+    return primitives_config(mapping)
+
+
+def states(session: TeachingSession) -> dict:
+    return {name: session.report(name) for name in session.primitives}
+
+
+def test_default_path_is_under_ros_home(monkeypatch):
+    assert default_journal_path({'ROS_HOME': '/srv/ros'}) == \
+        Path('/srv/ros/lfd_ambiguity/journal.sqlite3')
+    monkeypatch.setenv('HOME', '/home/teacher')
+    assert default_journal_path({}) == Path('/home/teacher/.ros/lfd_ambiguity/journal.sqlite3')
+
+
+def test_journal_is_private_wal_and_fully_synchronous(tmp_path):
+    path = tmp_path / 'new' / 'journal.sqlite3'
+    old_umask = os.umask(0o022)
+    try:
+        with Journal(path) as journal:
+            TeachingSession(configs(), journal).demonstrate(
+                'grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+            assert journal._db.execute('PRAGMA journal_mode').fetchone()[0] == 'wal'
+            assert journal._db.execute('PRAGMA synchronous').fetchone()[0] == 2   # FULL
+            files = sorted(p.name for p in path.parent.iterdir())
+            modes = {p.name: stat.S_IMODE(p.stat().st_mode) for p in path.parent.iterdir()}
+    finally:
+        os.umask(old_umask)
+    assert 'journal.sqlite3-wal' in files and set(modes.values()) == {0o600}, modes
+    assert stat.S_IMODE(path.parent.stat().st_mode) == 0o700
+
+
+def test_a_new_journal_uses_small_pages_and_an_older_one_keeps_its_own(tmp_path):
+    new = tmp_path / 'new.sqlite3'
+    with Journal(new) as journal:
+        assert journal._db.execute('PRAGMA page_size').fetchone()[0] == PAGE_SIZE
+    # A journal written before (SQLite's default 4 KiB pages) opens, appends and replays.
+    old = tmp_path / 'old.sqlite3'
+    with Journal(old) as journal:
+        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
+                                                                 'colour': 'red'}, 'd1')
+    with closing(sqlite3.connect(old)) as db:
+        db.execute('PRAGMA journal_mode=DELETE')
+        db.execute('PRAGMA page_size=4096')
+        db.execute('VACUUM')
+        assert db.execute('PRAGMA page_size').fetchone()[0] == 4096
+    with Journal(old) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'green'}, 'd2')
+        assert session.replayed == 1 and journal.health().events == 2
+        assert journal._db.execute('PRAGMA page_size').fetchone()[0] == 4096
+    with Journal(old) as journal:
+        assert TeachingSession(configs(), journal).report('grip').demonstrations == 2
+
+
+def test_a_world_readable_journal_is_tightened(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    Journal(path).close()
+    path.chmod(0o644)
+    Journal(path).close()
+    assert stat.S_IMODE(path.stat().st_mode) == 0o600
+
+
+def test_replay_reaches_the_same_state_and_remembers_ids(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')], 'd1')
+        session.demonstrate('place', {'where': 'box'}, 'd2')
+        session.reset('grip', 'r1')
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'd3')
+        session.demonstrate('point', {'at': 'b'}, 'd4')
+        before = states(session)
+        assert journal.health().events == 5
+    with Journal(path) as journal:
+        again = TeachingSession(configs(), journal)
+        assert states(again) == before and again.replayed == 5
+        # A re-sent demonstration after the restart is still recognised.
+        applied = again.apply(Event(DEMONSTRATION, 'grip', 'd1',
+                                    {'parameters': {'colour': 'green', 'type': 'ball'}}))
+        assert applied.duplicate and states(again) == before
+        with pytest.raises(LfdError) as refused:
+            again.demonstrate('grip', {'type': 'cube', 'colour': 'green'}, 'd1')
+        assert refused.value.reason == 'id_conflict'
+        assert journal.health().events == 5
+
+
+def test_a_resent_demonstration_counts_once_in_any_parameter_order():
+    session = TeachingSession(configs())
+    first = session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')], 'x')
+    for pairs in ([('colour', 'green'), ('type', 'ball')], {'type': 'ball', 'colour': 'green'}):
+        assert session.apply(Event(DEMONSTRATION, 'grip', 'x', {'parameters': pairs})).duplicate
+    assert session.report('grip') == first and first.demonstrations == 1
+    assert session.tally['demonstration.duplicate'] == 2
+
+
+def test_reset_is_journaled_and_replayed(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        initial = session.report('grip')
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'green'}, 'd1')
+        applied = session.reset('grip', 'r1')
+        assert applied.report == initial and applied.sequence == 2
+        assert session.reset('grip', 'r1').duplicate
+        with pytest.raises(LfdError) as refused:
+            session.reset('place', 'r1')     # same id, other primitive
+        assert refused.value.reason == 'id_conflict'
+    with Journal(path) as journal:
+        kinds = [e.event.kind for e in journal.entries()]
+        assert kinds == [DEMONSTRATION, RESET]
+        assert TeachingSession(configs(), journal).report('grip') == initial
+
+
+@pytest.mark.parametrize('change, fragment', [
+    (lambda c: c['grip']['colour'].update(values=['red', 'green']), 'grip.colour.values'),
+    (lambda c: c['grip'].update(space='singletons'), 'grip.type.cart_set'),
+    (lambda c: c['place'].update(space='power_set'), 'place.space'),
+    (lambda c: c['point']['at'].update(members=['a', 'a,b']), 'point.at.members'),
+    (lambda c: c['grip']['type'].update(values=['ball', 'cube']), 'grip.type.values'),
+    (lambda c: c.update(primitives=['grip', 'place']), 'point: in the journal but no longer'),
+])
+def test_a_journal_of_another_configuration_is_refused_untouched(tmp_path, change, fragment):
+    import copy
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
+                                                                 'colour': 'red'}, 'd1')
+    content = path.read_bytes()
+    changed = copy.deepcopy(CONFIG)
+    change(changed)
+    with Journal(path) as journal:
+        with pytest.raises(JournalError) as refused:
+            TeachingSession(configs(changed), journal)
+    assert refused.value.reason == 'journal_config_mismatch'
+    message = str(refused.value)
+    assert fragment in message and f'mv {path} {path}.old' in message, message
+    assert 'journal_path' in message
+    assert path.read_bytes() == content            # never wiped, never mixed
+    with Journal(path) as journal:                 # and still fine for its own configuration
+        assert TeachingSession(configs(), journal).report('grip').demonstrations == 1
+
+
+def test_a_newly_configured_primitive_joins_an_existing_journal(tmp_path):
+    import copy
+    path = tmp_path / 'journal.sqlite3'
+    smaller = copy.deepcopy(CONFIG)
+    smaller['primitives'] = ['grip']
+    with Journal(path) as journal:
+        TeachingSession(configs(smaller), journal).demonstrate(
+            'grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        assert session.report('grip').demonstrations == 1
+        session.demonstrate('place', {'where': 'box'}, 'd2')
+    with Journal(path) as journal:
+        with pytest.raises(JournalError):   # now 'place' belongs to the journal too
+            TeachingSession(configs(smaller), journal)
+
+
+def test_a_second_process_cannot_open_a_journal_in_use(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path):
+        probe = ('import sys\nfrom lfd_ambiguity.core import Journal, JournalError\n'
+                 'try:\n    Journal(sys.argv[1])\nexcept JournalError as e:\n'
+                 '    print(e.reason, e)\n')
+        env = {**os.environ, 'PYTHONPATH': str(Path(__file__).resolve().parents[2])}
+        result = subprocess.run([sys.executable, '-c', probe, str(path)], capture_output=True,
+                                text=True, timeout=60, env=env)
+    assert result.stdout.startswith('journal_locked'), result.stdout + result.stderr
+    assert 'in use by another process' in result.stdout
+    Journal(path).close()        # free again once the holder closed it
+
+
+@pytest.mark.parametrize('content, reason', [
+    (b'this is not a database at all, just some bytes' * 100, 'journal_corrupt'),
+    (None, 'journal_foreign'),
+    ('version', 'journal_version'),
+])
+def test_unusable_files_are_refused_with_a_way_out(tmp_path, content, reason):
+    path = tmp_path / 'journal.sqlite3'
+    if content is None:
+        with closing(sqlite3.connect(path)) as db, db:
+            db.execute('CREATE TABLE photos (name TEXT)')
+    elif content == 'version':
+        Journal(path).close()
+        with closing(sqlite3.connect(path)) as db, db:
+            db.execute('PRAGMA user_version=99')
+    else:
+        path.write_bytes(content)
+    before = path.read_bytes()
+    with pytest.raises(JournalError) as refused:
+        Journal(path)
+    assert refused.value.reason == reason
+    assert f'mv {path} {path}.old' in str(refused.value)
+    assert path.read_bytes() == before
+
+
+def test_an_unknown_event_kind_in_the_journal_stops_replay(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
+                                                                 'colour': 'red'}, 'd1')
+    with closing(sqlite3.connect(path)) as db, db:
+        db.execute('INSERT INTO events (stamp, kind, primitive, event_id, payload) '
+                   "VALUES (0, 'teleport', 'grip', 't1', '{}')")
+    with Journal(path) as journal:
+        with pytest.raises(JournalError) as refused:
+            TeachingSession(configs(), journal)
+    assert refused.value.reason == 'journal_corrupt'
+    assert "event #2 (teleport 't1')" in str(refused.value)
+
+
+def test_a_failed_write_refuses_the_event_and_changes_nothing(tmp_path):
+    with Journal(tmp_path / 'journal.sqlite3') as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+        before = states(session)
+        # A full disk, as SQLite sees it: no page may be added.
+        pages = journal._db.execute('PRAGMA page_count').fetchone()[0]
+        journal._db.execute(f'PRAGMA max_page_count={pages}')
+        refused = 0
+        for index in range(200):   # until the pages on hand are used up
+            try:
+                session.demonstrate('place', {'where': 'box'}, f'fill-{index}-' + 'x' * 200)
+            except LfdError as error:
+                assert error.reason == 'journal_write_failed', error
+                refused += 1
+                break
+        assert refused == 1
+        health = journal.health()
+        assert health.errors == 1 and 'full' in health.last_error
+        after = states(session)
+        assert after['grip'] == before['grip']
+        assert after['place'].demonstrations == index   # the refused one was not applied
+        journal._db.execute(f'PRAGMA max_page_count={pages * 100}')
+        session.demonstrate('place', {'where': 'box'}, f'fill-{index}-' + 'x' * 200)
+        assert session.report('place').demonstrations == index + 1
+
+
+# -- replay equals the live state, for any mix of good and bad events ----------------------
+
+_names = st.sampled_from(['grip', 'place', 'point', 'wave', ''])
+_ids = st.sampled_from([f'e{k}' for k in range(12)] + [''])
+
+
+@st.composite
+def _events(draw) -> Event:
+    primitive = draw(_names)
+    if draw(st.integers(0, 9)) == 0:
+        return Event(RESET, primitive, draw(_ids))
+    known = VALUES.get(primitive, {'type': ['ball']})
+    parameters = {name: draw(st.sampled_from(values + ['purple'])) for name, values in
+                  known.items() if draw(st.integers(0, 12)) > 0}
+    return Event(DEMONSTRATION, primitive, draw(_ids), {'parameters': parameters})
+
+
+@settings(max_examples=60, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(st.lists(_events(), max_size=25))
+def test_replay_of_any_event_stream_rebuilds_the_live_state(tmp_path_factory, events):
+    path = tmp_path_factory.mktemp('replay') / 'journal.sqlite3'
+    with Journal(path) as journal:
+        live = TeachingSession(configs(), journal)
+        memory = TeachingSession(configs())        # the same stream without a journal
+        for event in events:
+            outcomes = []
+            for session in (live, memory):
+                before = states(session)
+                try:
+                    outcomes.append(session.apply(event).duplicate)
+                except LfdError as error:
+                    outcomes.append(error.reason)
+                    assert states(session) == before
+            assert outcomes[0] == outcomes[1]
+        assert journal.health().events == live.tally['demonstration.accepted'] + \
+            live.tally['reset.accepted']
+        expected = states(live)
+        assert states(memory) == expected
+    with Journal(path) as journal:
+        assert states(TeachingSession(configs(), journal)) == expected
