@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Every ros2 topic pub / service call line in README.md fills its message type exactly."""
+"""Every ros2 topic pub / service call line in README.md and docs/ fills its type exactly."""
 
 import importlib
 from pathlib import Path
@@ -22,12 +22,13 @@ import shlex
 import pytest
 import yaml
 
-README = Path(__file__).resolve().parents[2] / 'README.md'
+REPO = Path(__file__).resolve().parents[2]
+PAGES = [REPO / 'README.md'] + sorted((REPO / 'docs').glob('*.md'))
 
 
-def _commands() -> list[list[str]]:
-    """Return the ros2 pub/call command lines of the README's shell blocks, as tokens."""
-    blocks = re.findall(r'```sh\n(.*?)```', README.read_text(), re.S)
+def _commands(page: Path) -> list[list[str]]:
+    """Return the ros2 pub/call command lines of a page's shell blocks, as tokens."""
+    blocks = re.findall(r'```sh\n(.*?)```', page.read_text(), re.S)
     lines = '\n'.join(blocks).replace('\\\n', ' ').splitlines()
     found = []
     for line in lines:
@@ -66,17 +67,33 @@ def _fill(message, data: dict) -> None:
             setattr(message, key, value)   # the generated setter checks the rest
 
 
-COMMANDS = _commands()
+COMMANDS = {page.relative_to(REPO).as_posix(): _commands(page) for page in PAGES}
+#: Where each interface must have a command line: the README shows the first step, the pages
+#: of docs/ the interfaces they describe.
+EXPECTED = {
+    'README.md': {'/demonstrations'},
+    'docs/interfaces.md': {'/demonstrations', '/choose_parameters', '/reset'},
+    'docs/journal.md': {'/reset'},
+    'docs/acting.md': {'/feedback', '/give_feedback', '/choose_parameters',
+                       '/explain_hypotheses', '/suggest_demonstration'},
+}
 
 
-def test_the_readme_has_commands_for_every_new_interface():
-    names = {c[0] for c in COMMANDS}
+def test_the_docs_have_commands_for_every_new_interface():
+    names = {c[0] for commands in COMMANDS.values() for c in commands}
     assert {'/demonstrations', '/choose_parameters', '/feedback', '/give_feedback',
-            '/explain_hypotheses', '/suggest_demonstration'} <= names
+            '/explain_hypotheses', '/suggest_demonstration', '/reset'} <= names
 
 
-@pytest.mark.parametrize('command', COMMANDS, ids=[c[0] for c in COMMANDS])
-def test_readme_command_fills_its_type(command):
+@pytest.mark.parametrize('page', sorted(EXPECTED))
+def test_each_page_has_commands_for_the_interfaces_it_describes(page):
+    assert EXPECTED[page] <= {c[0] for c in COMMANDS[page]}
+
+
+@pytest.mark.parametrize('command', [c for commands in COMMANDS.values() for c in commands],
+                         ids=[f'{page}:{c[0]}' for page, commands in COMMANDS.items()
+                              for c in commands])
+def test_docs_command_fills_its_type(command):
     name, type_name, text = command
     message = _type(type_name)()
     _fill(message, yaml.safe_load(text))
