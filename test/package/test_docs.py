@@ -22,6 +22,7 @@ import shutil
 import subprocess
 import sys
 
+from lfd_ambiguity.node import interfaces
 from lfd_ambiguity.node.parameters import declare_primitives
 from lfd_ambiguity.tools import docs
 import pytest
@@ -121,3 +122,26 @@ def test_every_relative_link_points_at_an_existing_file_and_heading(page):
 def test_the_anchor_rule_follows_github():
     text = '# Plotting: `lfd_plot`\n```\n# not a heading\n```\n## A b\n## A b\n'
     assert _anchors(text) == {'plotting-lfd_plot', 'a-b', 'a-b-1'}
+
+
+def _interfaces() -> list:
+    return [interfaces.DEMONSTRATIONS, interfaces.FEEDBACK,
+            interfaces.ambiguity_topic('<primitive>'), interfaces.DIAGNOSTICS,
+            *interfaces.SERVICES]
+
+
+def _qos_words(qos) -> list[str]:
+    history = 'KEEP_ALL' if qos.history.name == 'KEEP_ALL' else f'KEEP_LAST {qos.depth}'
+    return [qos.reliability.name, history, qos.durability.name]
+
+
+@pytest.mark.parametrize('page', ['README.md', 'docs/interfaces.md'])
+def test_the_interface_tables_match_node_interfaces(page):
+    rows = [line for line in (REPO / page).read_text().splitlines() if line.startswith('| `')]
+    for interface in _interfaces():
+        row = next((r for r in rows if r.startswith(f'| `{interface.name}` (')), None)
+        assert row is not None, f'{page}: no row for {interface.name}'
+        package, kind = interface.type_.__module__.split('.')[:2]
+        assert f'`{package}/{kind}/{interface.type_.__name__}`' in row, row
+        for word in _qos_words(interface.qos) if interface.qos else ['services default']:
+            assert word in row, f'{page}: {interface.name} is {word}: {row}'
