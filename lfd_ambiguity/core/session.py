@@ -17,15 +17,16 @@ The node's learning state for every primitive, behind one facade with no ROS in 
 
 The ROS adapter translates messages into these calls and their results back into messages;
 everything that decides (validation, learning, choosing, counting refusals) happens here.
-Every state change is an :class:`Event` that goes through :meth:`TeachingSession.apply`:
-validate, recognise a re-sent id, journal (durably), and only then change the state. A new
+Every state change is an :class:`Event` that goes through one pipeline, :meth:`_pipeline`:
+admit (validate), dedupe (recognise a re-sent id), journal (durably), apply, tally. Single
+events, bursts (one journal commit), replay and lfd_plot's journal reader all take it. A new
 kind of event (e.g. teacher feedback) adds a (check, apply) pair to ``_kinds`` and an entry
 method that builds its Event; journaling, replay and idempotence then come with it.
 """
 
 from collections import Counter
-from collections.abc import Mapping   # typing.Mapping's isinstance is ~10x slower
-from typing import Any, Callable, Optional, Sequence
+from collections.abc import Mapping   # typing.Mapping's isinstance is much slower
+from typing import Any, Callable, Iterator, NamedTuple, Optional, Sequence
 import uuid
 
 from .acting.candidates import Candidates, validated
@@ -44,6 +45,17 @@ from .persistence.journal import Journal, JournalHealth
 Pairs = Sequence[tuple[str, str]]
 #: Most hypotheses one explanation lists.
 MAX_TOP_N = 1000
+#: Records the admitted events of one pipeline run (one journal commit); returns their sequences.
+Recorder = Callable[[list[Event]], Sequence[Optional[int]]]
+
+
+class _Taken(NamedTuple):
+    """An event the pipeline took: applied (journaled as ``sequence``) or a duplicate."""
+
+    event: Event
+    duplicate: bool = False
+    sequence: Optional[int] = None
+    demonstrations_cleared: int = 0
 
 
 class TeachingSession:
@@ -67,15 +79,16 @@ class TeachingSession:
         #: Events rebuilt from the journal at start.
         self.replayed = 0
         self._seen: dict[tuple[str, str], bytes] = {}
-        #: Per event kind: validate (return the normalised event), then apply.
-        self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], None]]] = {
+        #: Per event kind: validate (return the normalised event), then apply (return the
+        #: demonstrations it forgot).
+        self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], int]]] = {
             DEMONSTRATION: (self._check_demonstration, self._apply_demonstration),
             FEEDBACK: (self._check_feedback, self._apply_feedback),
             RESET: (self._check_reset, self._apply_reset),
         }
         if journal is not None:
-            journal.bind({name: describe(c) for name, c in self.configs.items()})
-            self._replay(journal)
+            for _ in self.replay(journal):
+                pass
 
     @property
     def primitives(self) -> tuple[str, ...]:
@@ -92,12 +105,104 @@ class TeachingSession:
         return self.learners[check_known(primitive, self.primitives, 'primitive',
                                          'unknown_primitive')]
 
+    def parameter_names(self, primitive: str) -> tuple[str, ...]:
+        """Return a primitive's parameter names in order, to name the values of an instance."""
+        return tuple(self.learner(primitive).primitive.parameters)
+
     def refuse(self, error: LfdError) -> LfdError:
         """Count a refusal by its reason and hand the error back for logging."""
         self.refused[error.reason] += 1
         return error
 
+    def counts(self) -> list[tuple[str, int]]:
+        """Return this run's inputs by kind and outcome, refusals by reason, events replayed."""
+        return ([(key, self.tally[key]) for key in sorted(self.tally)]
+                + [(f'refused.{reason}', count) for reason, count in sorted(self.refused.items())]
+                + [('replayed', self.replayed)])
+
     # -- the one path that changes state ---------------------------------------------------
+
+    def _pipeline(self, events: Sequence[Event], record: Recorder,
+                  live: bool = True) -> list[_Taken | LfdError]:
+        """
+        Admit, dedupe, journal, apply and tally events: the only way the learning state changes.
+
+        Each event is admitted alone (a refusal, returned as its LfdError, loses none of the
+        others); the admitted ones go to ONE ``record`` call (one journal commit) and are
+        applied only after it returned; if it fails, all of them are refused. A re-sent event
+        (same kind and id, same content) is a duplicate and changes nothing; the same id with
+        other content is refused (``id_conflict``). Replay (``live`` false) counts nothing.
+        """
+        tally = self.tally if live else Counter()
+        refuse = self.refuse if live else _same
+        taken: list[_Taken | LfdError | Event] = []   # an admitted Event awaits its record
+        pending: dict[tuple[str, str], bytes] = {}
+        for event in events:
+            tally[f'{event.kind}.received'] += 1
+            try:
+                event = self._admit(event, pending)
+            except LfdError as error:
+                tally[f'{event.kind}.refused'] += 1
+                taken.append(refuse(error))
+                continue
+            key = (event.kind, event.event_id)
+            if key in self._seen or key in pending:
+                tally[f'{event.kind}.duplicate'] += 1
+                taken.append(_Taken(event, duplicate=True))
+                continue
+            pending[key] = event.digest()
+            taken.append(event)
+        admitted = [t for t in taken if isinstance(t, Event)]
+        try:
+            sequences = iter(record(admitted))
+        except LfdError as error:
+            for event in admitted:
+                tally[f'{event.kind}.refused'] += 1
+                refuse(error)
+            return [error if isinstance(t, Event) else t for t in taken]
+        cleared = {}
+        for event in admitted:
+            key = (event.kind, event.event_id)
+            cleared[key] = self._kinds[event.kind][1](event)
+            self._seen[key] = pending[key]
+            tally[f'{event.kind}.accepted'] += 1
+        return [_Taken(t, False, next(sequences), cleared[(t.kind, t.event_id)])
+                if isinstance(t, Event) else t for t in taken]
+
+    def _admit(self, event: Event, pending: Mapping[tuple[str, str], bytes]) -> Event:
+        """Validate and normalise an event; refuse an id already used for other content."""
+        handlers = self._kinds.get(event.kind)
+        if handlers is None:
+            raise LfdError(f'unknown event kind {event.kind!r}', 'unknown_event_kind')
+        event = handlers[0](event)
+        key = (event.kind, event.event_id)
+        seen = self._seen.get(key, pending.get(key))
+        if seen is not None and seen != event.digest():
+            raise LfdError(f'{event.kind} id {event.event_id!r} was already used with other '
+                           f'content; a re-sent {event.kind} must repeat it exactly',
+                           'id_conflict')
+        return event
+
+    def _applied(self, taken: _Taken | LfdError) -> Applied | LfdError:
+        """Hand an outcome out with its primitive's state as it is now."""
+        if isinstance(taken, LfdError):
+            return taken
+        return Applied(taken.event, self.report(taken.event.primitive), taken.duplicate,
+                       taken.sequence, taken.demonstrations_cleared)
+
+    def _record_one(self, admitted: list[Event]) -> list[Optional[int]]:
+        """Journal a lone event in its own transaction (nothing when it was not admitted)."""
+        if self.journal is None:
+            return [None] * len(admitted)
+        return [self.journal.append(event) for event in admitted]
+
+    def _record_burst(self, admitted: list[Event]) -> list[Optional[int]]:
+        """Journal a burst in ONE transaction (group commit)."""
+        sequences = (self.journal.append_many(admitted) if self.journal is not None
+                     else [None] * len(admitted))
+        # A committed burst lists its accepted count on /diagnostics, none included.
+        self.tally[f'{DEMONSTRATION}.accepted'] += 0
+        return sequences
 
     def apply(self, event: Event) -> Applied:
         """
@@ -106,21 +211,10 @@ class TeachingSession:
         A re-sent event (same kind and id, same content) changes nothing and is reported as a
         duplicate; the same id with different content is refused (``id_conflict``).
         """
-        self.tally[f'{event.kind}.received'] += 1
-        try:
-            event = self._admit(event)
-            key = (event.kind, event.event_id)
-            if key in self._seen:
-                self.tally[f'{event.kind}.duplicate'] += 1
-                return Applied(event, self.report(event.primitive), duplicate=True)
-            sequence = self.journal.append(event) if self.journal is not None else None
-        except LfdError as error:
-            self.tally[f'{event.kind}.refused'] += 1
-            raise self.refuse(error)
-        self._kinds[event.kind][1](event)
-        self._seen[key] = event.digest()
-        self.tally[f'{event.kind}.accepted'] += 1
-        return Applied(event, self.report(event.primitive), sequence=sequence)
+        (outcome,) = self._pipeline([event], self._record_one)
+        if isinstance(outcome, LfdError):
+            raise outcome
+        return self._applied(outcome)
 
     def apply_many(self, events: Sequence[Event]) -> list[Applied | LfdError]:
         """
@@ -133,85 +227,30 @@ class TeachingSession:
         its primitive's state after the whole burst. Other kinds go one by one via apply.
         """
         if any(event.kind != DEMONSTRATION for event in events):
-            return [self._outcome(event) for event in events]
-        # Per event: its LfdError, the admitted Event, or (Event,) for a duplicate.
-        outcomes: list[LfdError | Event | tuple[Event]] = []
-        pending: dict[tuple[str, str], bytes] = {}
-        admitted: list[Event] = []
-        for event in events:
-            self.tally[f'{event.kind}.received'] += 1
-            try:
-                event = self._admit(event)
-                key = (event.kind, event.event_id)
-                if key in pending and pending[key] != event.digest():
-                    raise LfdError(f'{event.kind} id {event.event_id!r} was already used with '
-                                   f'other content; a re-sent {event.kind} must repeat it '
-                                   'exactly', 'id_conflict')
-            except LfdError as error:
-                self.tally[f'{event.kind}.refused'] += 1
-                outcomes.append(self.refuse(error))
-                continue
-            if key in self._seen or key in pending:
-                self.tally[f'{event.kind}.duplicate'] += 1
-                outcomes.append((event,))
-                continue
-            pending[key] = event.digest()
-            admitted.append(event)
-            outcomes.append(event)
-        try:
-            sequences = iter(self.journal.append_many(admitted) if self.journal is not None
-                             else [None] * len(admitted))
-        except LfdError as error:
-            self.tally[f'{DEMONSTRATION}.refused'] += len(admitted)
-            for _ in admitted:
-                self.refuse(error)
-            return [error if isinstance(o, Event) else self._finished(o) for o in outcomes]
-        for event in admitted:
-            self._kinds[event.kind][1](event)
-            self._seen[(event.kind, event.event_id)] = pending[(event.kind, event.event_id)]
-        self.tally[f'{DEMONSTRATION}.accepted'] += len(admitted)
-        return [Applied(o, self.report(o.primitive), sequence=next(sequences))
-                if isinstance(o, Event) else self._finished(o) for o in outcomes]
+            return [self._applied(self._pipeline([event], self._record_one)[0])
+                    for event in events]
+        return [self._applied(t) for t in self._pipeline(events, self._record_burst)]
 
-    def _outcome(self, event: Event) -> Applied | LfdError:
-        try:
-            return self.apply(event)
-        except LfdError as error:
-            return error
+    def replay(self, journal: Journal) -> Iterator[Event]:
+        """
+        Bind ``journal`` to this configuration and rebuild the state from it, event by event.
 
-    def _finished(self, outcome: LfdError | tuple[Event]) -> Applied | LfdError:
-        if isinstance(outcome, tuple):   # a duplicate: the state after the burst
-            return Applied(outcome[0], self.report(outcome[0].primitive), duplicate=True)
-        return outcome
-
-    def _admit(self, event: Event) -> Event:
-        """Validate and normalise an event; refuse an id already used for other content."""
-        handlers = self._kinds.get(event.kind)
-        if handlers is None:
-            raise LfdError(f'unknown event kind {event.kind!r}', 'unknown_event_kind')
-        event = handlers[0](event)
-        seen = self._seen.get((event.kind, event.event_id))
-        if seen is not None and seen != event.digest():
-            raise LfdError(f'{event.kind} id {event.event_id!r} was already used with other '
-                           f'content; a re-sent {event.kind} must repeat it exactly',
-                           'id_conflict')
-        return event
-
-    def _replay(self, journal: Journal) -> None:
-        """Rebuild the state from the journal, in order, exactly as it was applied."""
+        Every journaled event takes the live pipeline, already recorded and counted only in
+        ``replayed``; one it refuses, or an id journaled twice, means the journal is corrupt.
+        Yields each event once applied, for a reader of the state after each (lfd_plot).
+        """
+        journal.bind({name: describe(c) for name, c in self.configs.items()})
         for entry in journal.entries():
-            try:
-                event = self._admit(entry.event)
-                if (event.kind, event.event_id) in self._seen:
-                    raise LfdError('its id was journaled twice', 'duplicate_id')
-            except LfdError as error:
+            (outcome,) = self._pipeline([entry.event], _recorded(entry.sequence), live=False)
+            if not isinstance(outcome, LfdError) and outcome.duplicate:
+                outcome = LfdError('its id was journaled twice', 'duplicate_id')
+            if isinstance(outcome, LfdError):
                 raise JournalError(
                     f'journal {journal.path}: event #{entry.sequence} ({entry.event.kind} '
-                    f'{entry.event.event_id!r}) cannot be replayed: {error}',
-                    'journal_corrupt') from None
-            self._kinds[event.kind][1](event)
-            self._seen[(event.kind, event.event_id)] = event.digest()
+                    f'{entry.event.event_id!r}) cannot be replayed: {outcome}',
+                    'journal_corrupt')
             self.replayed += 1
+            yield outcome.event
 
     # -- event kinds -----------------------------------------------------------------------
 
@@ -231,8 +270,9 @@ class TeachingSession:
         return Event(DEMONSTRATION, event.primitive, event.event_id,
                      {'parameters': learner.primitive.named(instance)})
 
-    def _apply_demonstration(self, event: Event) -> None:
+    def _apply_demonstration(self, event: Event) -> int:
         self.learners[event.primitive].demonstrate(event.payload['parameters'])
+        return 0
 
     def _check_feedback(self, event: Event) -> Event:
         learner = self.learner(event.primitive)
@@ -246,9 +286,10 @@ class TeachingSession:
         return Event(FEEDBACK, event.primitive, event.event_id,
                      {'parameters': learner.primitive.named(instance), 'correct': correct})
 
-    def _apply_feedback(self, event: Event) -> None:
+    def _apply_feedback(self, event: Event) -> int:
         self.learners[event.primitive].feedback(event.payload['parameters'],
                                                 event.payload['correct'])
+        return 0
 
     def _check_reset(self, event: Event) -> Event:
         self.learner(event.primitive)
@@ -257,8 +298,11 @@ class TeachingSession:
             raise LfdError('a reset carries no payload', 'bad_payload')
         return Event(RESET, event.primitive, event.event_id, {})
 
-    def _apply_reset(self, event: Event) -> None:
-        self.learners[event.primitive].reset()
+    def _apply_reset(self, event: Event) -> int:
+        learner = self.learners[event.primitive]
+        cleared = learner.demonstrations
+        learner.reset()
+        return cleared
 
     # -- entry points ----------------------------------------------------------------------
 
@@ -272,12 +316,17 @@ class TeachingSession:
         """Forget every demonstration of one primitive (journaled like a demonstration)."""
         return self.apply(Event(RESET, primitive, _anonymous(event_id)))
 
+    def give_feedback(self, primitive: str, pairs: Pairs, correct: bool,
+                      event_id: Optional[str] = None) -> Applied:
+        """Apply the teacher's verdict on an attempt (right or wrong); None id: anonymous."""
+        return self.apply(Event(FEEDBACK, primitive, _anonymous(event_id),
+                                {'parameters': [list(p) for p in _items(pairs)],
+                                 'correct': correct}))
+
     def feedback(self, primitive: str, pairs: Pairs, correct: bool,
                  event_id: Optional[str] = None) -> SpaceReport:
         """Apply the teacher's verdict on an attempt (right or wrong); return the new state."""
-        return self.apply(Event(FEEDBACK, primitive, _anonymous(event_id),
-                                {'parameters': [list(p) for p in _items(pairs)],
-                                 'correct': correct})).report
+        return self.give_feedback(primitive, pairs, correct, event_id).report
 
     def _candidates(self, learner: IntentionLearner, candidates: Sequence[Pairs]
                     ) -> Candidates:
@@ -300,9 +349,27 @@ class TeachingSession:
             self.tally['choose.refused'] += 1
             raise self.refuse(error)
 
+    def _refused_choice(self, error: LfdError) -> LfdError:
+        """Count a choose request refused before it reached validation."""
+        self.tally['choose.received'] += 1
+        self.tally['choose.refused'] += 1
+        return self.refuse(error)
+
     def choose(self, primitive: str, candidates: Sequence[Pairs] = (),
-               strategy: str = '') -> Choice:
-        """Answer choose-parameters; candidates are validated, each named by its index."""
+               strategy: str = '', names: Sequence[str] = (),
+               values: Sequence[str] = ()) -> Choice:
+        """
+        Answer choose-parameters; candidates are validated, each named by its index.
+
+        Candidates come as instances (``candidates``) or in the compact form (``names`` and
+        ``values``, see :meth:`choose_rows`), never both.
+        """
+        if names or values:
+            if candidates:
+                raise self._refused_choice(DemonstrationError(
+                    'give candidates either as Instance[] or in the compact form '
+                    '(candidate_parameters, candidate_values), not both', 'mixed_candidates'))
+            return self.choose_rows(primitive, names, values, strategy)
         return self._chosen(primitive, strategy,
                             lambda learner: self._candidates(learner, candidates))
 
@@ -316,9 +383,7 @@ class TeachingSession:
         """
         width = len(names)
         if width == 0 or len(values) % width:
-            self.tally['choose.received'] += 1
-            self.tally['choose.refused'] += 1
-            raise self.refuse(DemonstrationError(
+            raise self._refused_choice(DemonstrationError(
                 f'compact candidates: {len(values)} values do not fill rows of the '
                 f'{width} names in candidate_parameters', 'ragged_candidates'))
         flat = iter(values)
@@ -360,6 +425,11 @@ class TeachingSession:
         """Return the journal's health, or None when running without one."""
         return self.journal.health() if self.journal is not None else None
 
+    def close(self) -> None:
+        """Close the journal, if any, releasing its lock."""
+        if self.journal is not None:
+            self.journal.close()
+
 
 def _anonymous(event_id: Optional[str]) -> str:
     """Give an event without an id one nobody else can send, so it is never a duplicate."""
@@ -368,6 +438,11 @@ def _anonymous(event_id: Optional[str]) -> str:
 
 def _same(row: Any) -> Any:
     return row
+
+
+def _recorded(sequence: int) -> Recorder:
+    """Record nothing: an event replayed from the journal keeps the sequence it has there."""
+    return lambda admitted: [sequence] * len(admitted)
 
 
 def _items(pairs: Any) -> list[tuple[str, str]]:

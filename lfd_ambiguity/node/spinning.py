@@ -20,8 +20,8 @@ rclpy 7.1's experimental EventsExecutor never runs a callback when it blocks wit
 and ignores Ctrl-C. Its queue then waits on a condition variable until
 ``steady_clock::time_point::max()``; the wheels' old libstdc++ converts that deadline to
 system_clock, which overflows, so the wait fails at once, over and over, and the events the
-DDS threads enqueue are never run. Measured here: a timeout of 7.4e9 s works, 7.6e9 s
-fails, and 2^63 ns minus the current Unix time is 7.43e9 s. So we only spin it in finite slices.
+DDS threads enqueue are never run: a timeout works only while now plus it stays below 2^63 ns
+(docs/benchmarks.md has the measured bound). So we only spin it in finite slices.
 """
 
 from typing import Optional

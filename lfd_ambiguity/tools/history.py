@@ -71,14 +71,14 @@ def journal_points(journal_path: str, params_file: str) -> Iterator[Point]:
     """
     Replay a stopped node's journal through the core, one point per state-changing event.
 
-    The params file must be the node's: the journal refuses another configuration, as the
-    node does (it records primitives the journal does not know yet, as the node would).
+    It takes the session's own replay path, so it reads a journal exactly as the node starts
+    from it. The params file must be the node's: the journal refuses another configuration,
+    as the node does (it records primitives the journal does not know yet, as the node would).
     """
     from pathlib import Path
 
     from ..core import (ConfigError, Journal, LfdError, load_params_file, primitives_config,
                         TeachingSession)
-    from ..core.persistence.fingerprint import describe
     if not Path(journal_path).is_file():
         raise SourceError(f'{journal_path}: no such journal')
     try:
@@ -88,9 +88,8 @@ def journal_points(journal_path: str, params_file: str) -> Iterator[Point]:
     session = TeachingSession(configs)
     try:
         with Journal(journal_path) as journal:
-            journal.bind({name: describe(c) for name, c in configs.items()})
-            for entry in journal.entries():
-                report = session.apply(entry.event).report
+            for event in session.replay(journal):
+                report = session.report(event.primitive)
                 yield report.primitive, report.demonstrations, report.ambiguity.log2
     except LfdError as error:   # JournalError included: a mismatch, a lock, a corrupt file
         raise SourceError(str(error)) from None

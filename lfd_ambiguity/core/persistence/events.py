@@ -22,9 +22,10 @@ rebuilds the state exactly. ``payload`` holds plain JSON values only.
 from dataclasses import dataclass, field
 import hashlib
 import json
-from typing import Any, Mapping, Optional
+from typing import Any, Mapping, Optional, TYPE_CHECKING
 
-from ..learner import SpaceReport
+if TYPE_CHECKING:   # the learner (numpy) stays out of the journal's imports
+    from ..learner import SpaceReport
 
 #: A positive example: payload ``{'parameters': {name: value, ...}}`` in parameter order.
 DEMONSTRATION = 'demonstration'
@@ -54,12 +55,18 @@ class Event:
 
 @dataclass(frozen=True)
 class Applied:
-    """The outcome of an accepted event: the primitive's new state and where it was journaled."""
+    """
+    The outcome of an accepted event: everything a response needs, so no adapter asks a learner.
+
+    The primitive's new state, whether the event was a duplicate, where it was journaled, and
+    how many demonstrations it forgot (a reset).
+    """
 
     event: Event
-    report: SpaceReport
+    report: 'SpaceReport'
     duplicate: bool = False
     sequence: Optional[int] = None
+    demonstrations_cleared: int = 0
 
 
 def canonical_json(value: Any) -> str:

@@ -39,7 +39,8 @@ APPLICATION_ID = 0x4C664441
 SCHEMA_VERSION = 1
 SYNCHRONOUS = 'FULL'
 #: Page size of a new journal: a lone event's commit writes (and fsyncs) a few WAL frames of
-#: one page each; 1 KiB frames made that commit ~10 % faster here than the 4 KiB default.
+#: one page each, and 1 KiB frames make that commit faster than the 4 KiB default
+#: (docs/benchmarks.md).
 PAGE_SIZE = 1024
 
 _SCHEMA = """
@@ -96,6 +97,8 @@ class JournalHealth:
     errors: int
     last_error: str
     synchronous: str = SYNCHRONOUS
+    #: Fingerprint of the configuration the journal was bound to ('' before bind).
+    fingerprint: str = ''
 
 
 def _create_private(path: Path) -> None:
@@ -308,7 +311,8 @@ class Journal:
     def health(self) -> JournalHealth:
         """Return path, event count, last commit and errors, for /diagnostics."""
         return JournalHealth(str(self.path), self._events, self._last_sequence,
-                             self.last_commit, self.errors, self.last_error)
+                             self.last_commit, self.errors, self.last_error,
+                             fingerprint=self.fingerprint)
 
     def close(self) -> None:
         """Close the database, releasing the lock."""
