@@ -28,10 +28,10 @@ from typing import Optional
 
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
 from lfd_ambiguity.node.conversion import ambiguity_msg
-from lfd_ambiguity.node.interfaces import AMBIGUITY_QOS, DEMONSTRATION_QOS, FEEDBACK_QOS
+from lfd_ambiguity.node.interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS,
+                                           FEEDBACK, SERVICES)
 from lfd_ambiguity.node.spinning import EXECUTOR_KINDS, spin_until_shutdown
-from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Feedback
-from lfd_ambiguity_msgs.srv import ExplainHypotheses, GiveFeedback, Reset, SuggestDemonstration
+from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
 import rclpy
 from rclpy.node import Node
 from std_srvs.srv import Trigger
@@ -62,10 +62,10 @@ class BareRelay(Node):
         self.executor_kind = self.declare_parameter('executor', 'single_threaded').value
         self.message = saturated_message(self.declare_parameter('config', '').value)
         self.message.demonstrations = 0
-        self.publisher = self.create_publisher(
-            AmbiguityMsg, f'ambiguity/{self.message.primitive}', AMBIGUITY_QOS)
-        self.create_subscription(Demonstration, 'demonstrations', self._on_demonstration,
-                                 DEMONSTRATION_QOS)
+        latched = ambiguity_topic(self.message.primitive)
+        self.publisher = self.create_publisher(latched.type_, latched.name, latched.qos)
+        self.create_subscription(DEMONSTRATIONS.type_, DEMONSTRATIONS.name,
+                                 self._on_demonstration, DEMONSTRATIONS.qos)
         self.create_service(Trigger, 'trigger', self._on_trigger)
         self.publisher.publish(self.message)
         if self.declare_parameter('entities_like_ours', False).value:
@@ -73,11 +73,11 @@ class BareRelay(Node):
 
     def _idle_twins(self) -> None:
         """Add what our node has beyond this relay, doing nothing: entities, not work."""
-        self.create_subscription(Feedback, 'feedback', lambda msg: None, FEEDBACK_QOS)
-        for service_type, name in ((Reset, 'reset'), (GiveFeedback, 'give_feedback'),
-                                   (ExplainHypotheses, 'explain_hypotheses'),
-                                   (SuggestDemonstration, 'suggest_demonstration')):
-            self.create_service(service_type, name, lambda request, response: response)
+        self.create_subscription(FEEDBACK.type_, FEEDBACK.name, lambda msg: None, FEEDBACK.qos)
+        for service in SERVICES:
+            if service is not CHOOSE_PARAMETERS:   # the Trigger service stands for it
+                self.create_service(service.type_, service.name,
+                                    lambda request, response: response)
         self.create_timer(1.0, lambda: None)   # our /diagnostics timer's default period
 
     def _on_demonstration(self, msg: Demonstration) -> None:

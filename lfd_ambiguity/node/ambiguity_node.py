@@ -16,25 +16,28 @@
 The ROS 2 node: demonstrations in, latched ambiguity out, choose_parameters on request.
 
 A thin adapter: it validates nothing itself, it translates messages and delegates to
-:mod:`lfd_ambiguity.core`.
+:mod:`lfd_ambiguity.core`. Every entity it has (publishers, subscriptions, services, the
+diagnostics timer) is created from one table, :meth:`AmbiguityNode.entities`, on the names,
+types and QoS of :mod:`.interfaces`; every callback is a pure handler of :mod:`.message_handlers`.
 """
 
+from dataclasses import dataclass
 import os
 import sys
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
-from diagnostic_msgs.msg import DiagnosticArray
-from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
-from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
+from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 import rclpy
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 
 from . import message_handlers
-from .acting_interfaces import ActingInterfaces
 from .conversion import AmbiguityMessages
 from .diagnostics import diagnostic_array
-from .interfaces import AMBIGUITY_QOS, DEMONSTRATION_QOS, DIAGNOSTICS_QOS
+from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS, DIAGNOSTICS,
+                         EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, Interface, RESET,
+                         SUGGEST_DEMONSTRATION)
+from .message_handlers import Outcome
 from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
 from ..core import (ConfigError, Journal, JournalError, primitives_config, SpaceReport,
@@ -42,6 +45,25 @@ from ..core import (ConfigError, Journal, JournalError, primitives_config, Space
 
 #: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
 MAX_BURST = 256
+
+PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
+#: A service's pure handler: fills the response, returns what to log and publish.
+ServiceHandler = Callable[[TeachingSession, Any, Any], Outcome]
+
+
+@dataclass(frozen=True)
+class Entity:
+    """One entity of the node: its role, its interface (none for a timer) and its callback."""
+
+    role: str
+    interface: Optional[Interface] = None
+    callback: Optional[Callable[..., Any]] = None
+    period: float = 0.0
+
+    @property
+    def key(self) -> str:
+        """Name the entity by its interface (a timer by its role)."""
+        return self.interface.name if self.interface is not None else self.role
 
 
 class AmbiguityNode(Node):
@@ -66,24 +88,18 @@ class AmbiguityNode(Node):
                 journal.close()
             raise
         self._messages = AmbiguityMessages()
-        self._ambiguity_publishers = {
-            name: self.create_publisher(AmbiguityMsg, f'ambiguity/{name}', AMBIGUITY_QOS)
-            for name in self.session.primitives}
-        self._demonstrations = self.create_subscription(
-            Demonstration, 'demonstrations', self._on_demonstration, DEMONSTRATION_QOS)
-        self.create_service(ChooseParameters, 'choose_parameters', self._on_choose)
-        self.create_service(Reset, 'reset', self._on_reset)
-        self._diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics',
-                                                  DIAGNOSTICS_QOS)
-        if settings['diagnostics_period'] > 0:
-            self.create_timer(settings['diagnostics_period'], self.publish_diagnostics)
+        created = {entity.key: self._create(entity)
+                   for entity in self.entities(settings['diagnostics_period'])}
+        self._ambiguity_publishers: dict[str, Publisher] = {
+            name: created[ambiguity_topic(name).name] for name in self.session.primitives}
+        self._demonstrations = created[DEMONSTRATIONS.name]
+        self._diagnostics = created[DIAGNOSTICS.name]
         if journal is None:
             self.get_logger().warning('journal disabled (journal_path is empty): what is '
                                       'learned is lost when the node stops')
         else:
             self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
                                    'events')
-        self.acting = ActingInterfaces(self, self.session, self._handled)
         self._publish_all()
         self.parameters.on_change('demonstration_log', self._set_demonstration_log)
         self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
@@ -92,6 +108,44 @@ class AmbiguityNode(Node):
             f'{r.primitive} ({r.space_kind}, demonstrations {r.demonstrations}, '
             f'ambiguity {r.ambiguity})'
             for r in map(self.session.report, self.session.primitives)))
+
+    def entities(self, diagnostics_period: float) -> tuple[Entity, ...]:
+        """Return the table of every entity the node has, in creation order."""
+        handlers = message_handlers
+        timer = Entity(TIMER, callback=self.publish_diagnostics, period=diagnostics_period)
+        return (
+            *(Entity(PUBLISHER, ambiguity_topic(name)) for name in self.session.primitives),
+            Entity(PUBLISHER, DIAGNOSTICS),
+            Entity(SUBSCRIPTION, DEMONSTRATIONS, self._on_demonstration),
+            Entity(SUBSCRIPTION, FEEDBACK, self._on_feedback),
+            Entity(SERVICE, CHOOSE_PARAMETERS, self._served(handlers.on_choose)),
+            Entity(SERVICE, RESET, self._served(handlers.on_reset)),
+            Entity(SERVICE, GIVE_FEEDBACK, self._served(
+                lambda session, request, response: handlers.on_give_feedback(
+                    session, request, response, self.get_clock().now().to_msg()))),
+            Entity(SERVICE, EXPLAIN_HYPOTHESES, self._served(handlers.on_explain)),
+            Entity(SERVICE, SUGGEST_DEMONSTRATION, self._served(handlers.on_suggest)),
+            *((timer,) if diagnostics_period > 0 else ()),   # 0 disables /diagnostics
+        )
+
+    def _create(self, entity: Entity) -> Any:
+        """Create one entity of the table on this node."""
+        interface = entity.interface
+        if entity.role == PUBLISHER:
+            return self.create_publisher(interface.type_, interface.name, interface.qos)
+        if entity.role == SUBSCRIPTION:
+            return self.create_subscription(interface.type_, interface.name, entity.callback,
+                                            interface.qos)
+        if entity.role == SERVICE:
+            return self.create_service(interface.type_, interface.name, entity.callback)
+        return self.create_timer(entity.period, entity.callback)
+
+    def _served(self, handler: ServiceHandler) -> Callable[[Any, Any], Any]:
+        """Make a service callback of a pure handler: it fills, the node logs and publishes."""
+        def serve(request: Any, response: Any) -> Any:
+            self._handled(handler(self.session, request, response))
+            return response
+        return serve
 
     def _publish(self, report: SpaceReport) -> None:
         self._send(self._ambiguity_publishers[report.primitive], self._messages.message(
@@ -124,7 +178,7 @@ class AmbiguityNode(Node):
     def _set_choose_strategy(self, value: str) -> None:
         self.session.choose_strategy = value
 
-    def _handled(self, outcome: message_handlers.Outcome) -> None:
+    def _handled(self, outcome: Outcome) -> None:
         # One call site per severity: rclpy refuses a call site whose severity changes.
         logger = self.get_logger()
         if outcome.level == 'warning':
@@ -150,14 +204,8 @@ class AmbiguityNode(Node):
                                                           self._log_accepted):
             self._handled(outcome)
 
-    def _on_choose(self, request: ChooseParameters.Request,
-                   response: ChooseParameters.Response) -> ChooseParameters.Response:
-        self._handled(message_handlers.on_choose(self.session, request, response))
-        return response
-
-    def _on_reset(self, request: Reset.Request, response: Reset.Response) -> Reset.Response:
-        self._handled(message_handlers.on_reset(self.session, request, response))
-        return response
+    def _on_feedback(self, msg: Feedback) -> None:
+        self._handled(message_handlers.on_feedback(self.session, msg))
 
     def publish_diagnostics(self) -> None:
         """Publish counters and journal health on /diagnostics."""
@@ -166,8 +214,7 @@ class AmbiguityNode(Node):
 
     def destroy_node(self) -> None:
         """Close the journal (releasing its lock) with the node."""
-        if self.session.journal is not None:
-            self.session.journal.close()
+        self.session.close()
         super().destroy_node()
 
 

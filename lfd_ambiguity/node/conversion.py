@@ -15,21 +15,36 @@
 """Translate between lfd_ambiguity_msgs messages and the core's plain values."""
 
 from array import array
-from typing import Sequence
+from fractions import Fraction
+from typing import Optional, Sequence
 
 from builtin_interfaces.msg import Time
-from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState,
-                                    Instance as InstanceMsg, ParameterChoice as ParameterChoiceMsg,
-                                    ParameterValue)
-from lfd_ambiguity_msgs.srv import ChooseParameters
+from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Demonstration,
+                                    Feedback, HypothesisExplanation, Instance as InstanceMsg,
+                                    ParameterChoice as ParameterChoiceMsg, ParameterSet,
+                                    ParameterValue, SuggestedDemonstration)
+from lfd_ambiguity_msgs.srv import ChooseParameters, ExplainHypotheses, SuggestDemonstration
 
-from ..core import Choice, SpaceReport
+from ..core import Choice, DEMONSTRATION, Event, FEEDBACK, SpaceReport
+from ..core.acting.explanations import Explanations
+from ..core.acting.suggestions import Suggestions
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
 
 
 def pairs(values: Sequence[ParameterValue]) -> list[tuple[str, str]]:
     """Named values of a message as (name, value) pairs, duplicates kept for validation."""
     return [(p.name, p.value) for p in values]
+
+
+def demonstration_event(msg: Demonstration) -> Event:
+    """Return the (not yet validated) event a demonstration message asks for."""
+    return Event(DEMONSTRATION, msg.primitive, msg.id, {'parameters': pairs(msg.parameters)})
+
+
+def feedback_event(msg: Feedback) -> Event:
+    """Return the (not yet validated) event a verdict of the feedback topic asks for."""
+    return Event(FEEDBACK, msg.primitive, msg.id,
+                 {'parameters': pairs(msg.parameters), 'correct': bool(msg.correct)})
 
 
 def instance_msg(named: dict[str, str]) -> InstanceMsg:
@@ -115,3 +130,43 @@ def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
     response.ranking = array('i', ranking.order)
     response.candidate_confidence = array('d', ranking.confidence)
     response.candidate_acceptable = list(ranking.acceptable)
+
+
+def _fraction(value: Optional[Fraction]) -> str:
+    if value is None:
+        return ''
+    return str(value.numerator) if value.denominator == 1 else str(value)
+
+
+def fill_explanations(response: ExplainHypotheses.Response, result: Explanations,
+                      report: SpaceReport, parameters: Sequence[str]) -> None:
+    """Copy the core's explanations into an ExplainHypotheses response."""
+    response.success = True
+    response.message = (f'the {len(result.hypotheses)} most probable hypotheses of '
+                        f'{result.primitive!r}')
+    response.truncated = result.truncated
+    response.ambiguity = report.ambiguity.decimal() or ''
+    response.posterior_entropy_bits = report.posterior.entropy_bits
+    response.hypotheses = [HypothesisExplanation(
+        phrase=h.phrase, probability=h.probability, size=str(h.size),
+        parameter_sets=[ParameterSet(name=s.name, values=list(s.values), wildcard=s.wildcard)
+                        for s in h.parameter_sets],
+        instances=[instance_msg(dict(zip(parameters, x))) for x in h.instances])
+        for h in result.hypotheses]
+
+
+def fill_suggestions(response: SuggestDemonstration.Response, result: Suggestions,
+                     parameters: Sequence[str]) -> None:
+    """Copy the core's ranked suggestions into a SuggestDemonstration response."""
+    response.success = True
+    response.message = result.message
+    response.criterion = result.criterion
+    response.best = result.ranked[0].index if result.ranked else -1
+    response.suggestions = [SuggestedDemonstration(
+        index=s.index, instance=instance_msg(dict(zip(parameters, s.instance))),
+        support=float(s.support), ambiguity_if_shown=s.ambiguity_if_shown.decimal() or '',
+        ambiguity_if_wrong=s.ambiguity_if_wrong.decimal() or '',
+        expected_ambiguity=_fraction(s.expected_ambiguity),
+        expected_log2_ambiguity=s.expected_log2_ambiguity, probability=s.probability,
+        expected_entropy_bits=s.expected_entropy_bits,
+        information_gain_bits=s.information_gain_bits) for s in result.ranked]

@@ -39,21 +39,21 @@ def _values(pairs: Iterable[tuple[str, object]]) -> list[KeyValue]:
 
 def learning_status(session: TeachingSession, node_name: str) -> DiagnosticStatus:
     """Count inputs by kind and outcome, refusals by reason, and each primitive's state."""
-    tally = session.tally
-    pairs: list[tuple[str, object]] = [(key, tally[key]) for key in sorted(tally)]
-    pairs += [(f'refused.{reason}', count) for reason, count in sorted(session.refused.items())]
-    pairs.append(('replayed', session.replayed))
+    counts = session.counts()
+    pairs: list[tuple[str, object]] = list(counts)
     for name in session.primitives:
         report = session.report(name)
         digits = report.ambiguity.decimal(_SHOWN_DIGITS)
         pairs += [(f'{name}.demonstrations', report.demonstrations),
                   (f'{name}.ambiguity', digits if digits is not None
                    else f'2^{report.ambiguity.log2:.6f}')]
-    refused = sum(session.refused.values())
+    count = dict(counts)
+    refused = sum(n for key, n in counts if key.startswith('refused.'))
     return DiagnosticStatus(
         level=DiagnosticStatus.OK, name=f'{node_name}: learning', hardware_id='',
-        message=f'{tally["demonstration.accepted"]} demonstrations accepted, '
-                f'{tally["demonstration.duplicate"]} duplicates, {refused} requests refused',
+        message=f'{count.get("demonstration.accepted", 0)} demonstrations accepted, '
+                f'{count.get("demonstration.duplicate", 0)} duplicates, '
+                f'{refused} requests refused',
         values=_values(pairs))
 
 
@@ -75,7 +75,6 @@ def journal_status(session: TeachingSession, node_name: str) -> DiagnosticStatus
     level = DiagnosticStatus.ERROR if health.errors else DiagnosticStatus.OK
     message = (f'{health.errors} write error(s), last: {health.last_error}' if health.errors
                else f'{health.events} events journaled')
-    fingerprint = session.journal.fingerprint if session.journal is not None else ''
     return DiagnosticStatus(level=level, name=name, hardware_id='', message=message,
                             values=_values([
                                 ('path', health.path), ('events', health.events),
@@ -84,7 +83,7 @@ def journal_status(session: TeachingSession, node_name: str) -> DiagnosticStatus
                                 ('errors', health.errors), ('last_error', health.last_error),
                                 ('synchronous', health.synchronous),
                                 ('replayed', session.replayed),
-                                ('configuration_fingerprint', fingerprint)]))
+                                ('configuration_fingerprint', health.fingerprint)]))
 
 
 def diagnostic_array(session: TeachingSession, node_name: str, stamp: Time) -> DiagnosticArray:

@@ -15,21 +15,23 @@
 """
 What the node does with each incoming message, without rclpy: translate, delegate, describe.
 
-The node's callbacks only log the returned line and publish the returned state, so these
-functions can be driven (and fuzzed) directly with generated messages.
+Every callback of the node (the demonstrations and feedback topics, all services) is one of
+these pure handlers: it fills the response, if any, and returns an :class:`Outcome`; the node
+only logs the line and publishes the state. So they can be driven (and fuzzed) directly with
+generated messages. Deciding (counting, refusing, ids) is the session's; filling is conversion's.
 """
 
 from dataclasses import dataclass
 from typing import Optional, Sequence
-import uuid
 
 from builtin_interfaces.msg import Time
 from lfd_ambiguity_msgs.msg import Demonstration, Feedback
-from lfd_ambiguity_msgs.srv import ChooseParameters, GiveFeedback, Reset
+from lfd_ambiguity_msgs.srv import (ChooseParameters, ExplainHypotheses, GiveFeedback, Reset,
+                                    SuggestDemonstration)
 
-from .conversion import ambiguity_msg, fill_choice, pairs
-from ..core import (DEMONSTRATION, DemonstrationError, Event, FEEDBACK, LfdError, SpaceReport,
-                    TeachingSession)
+from .conversion import (ambiguity_msg, demonstration_event, feedback_event, fill_choice,
+                         fill_explanations, fill_suggestions, pairs)
+from ..core import Applied, LfdError, SpaceReport, TeachingSession
 
 
 @dataclass(frozen=True)
@@ -48,6 +50,20 @@ def shown(text: str, limit: int = 80) -> str:
     return f'{text[:limit]!r}... ({len(text)} characters)'
 
 
+def _demonstrated(msg: Demonstration, result: Applied | LfdError, log_accepted: bool,
+                  after: str = '') -> Outcome:
+    """Describe what became of one demonstration message; ``after`` ends an accepted line."""
+    if isinstance(result, LfdError):
+        return Outcome('warning', f'refused demonstration {shown(msg.id)}: {result}')
+    if result.duplicate:
+        return Outcome('info', f'duplicate demonstration {shown(msg.id)} ignored: '
+                               'already applied')
+    return Outcome('info' if log_accepted else 'debug',
+                   f'accepted demonstration {shown(msg.id)} (journaled as event '
+                   f'#{result.sequence}): {result.report.primitive} ambiguity '
+                   f'{result.report.ambiguity}{after}', result.report)
+
+
 def on_demonstration(session: TeachingSession, msg: Demonstration,
                      log_accepted: bool = False) -> Outcome:
     """
@@ -56,17 +72,10 @@ def on_demonstration(session: TeachingSession, msg: Demonstration,
     An accepted one is logged at info when ``log_accepted`` (demonstration_log: all).
     """
     try:
-        applied = session.apply(Event(DEMONSTRATION, msg.primitive, msg.id,
-                                      {'parameters': pairs(msg.parameters)}))
+        result: Applied | LfdError = session.apply(demonstration_event(msg))
     except LfdError as error:
-        return Outcome('warning', f'refused demonstration {shown(msg.id)}: {error}')
-    if applied.duplicate:
-        return Outcome('info', f'duplicate demonstration {shown(msg.id)} ignored: '
-                               'already applied')
-    return Outcome('info' if log_accepted else 'debug',
-                   f'accepted demonstration {shown(msg.id)} (journaled as event '
-                   f'#{applied.sequence}): {applied.report.primitive} ambiguity '
-                   f'{applied.report.ambiguity}', applied.report)
+        result = error
+    return _demonstrated(msg, result, log_accepted)
 
 
 def on_demonstrations(session: TeachingSession, msgs: Sequence[Demonstration],
@@ -77,26 +86,14 @@ def on_demonstrations(session: TeachingSession, msgs: Sequence[Demonstration],
     Only the last accepted one of each primitive carries the state to publish (the latched
     topic keeps one state): it is the state after the whole burst, which counts every one.
     """
-    results = session.apply_many([Event(DEMONSTRATION, m.primitive, m.id,
-                                        {'parameters': pairs(m.parameters)}) for m in msgs])
-    outcomes = []
-    last: dict[str, int] = {}
-    for msg, result in zip(msgs, results):
-        if isinstance(result, LfdError):
-            outcomes.append(Outcome('warning', f'refused demonstration {shown(msg.id)}: '
-                                               f'{result}'))
-        elif result.duplicate:
-            outcomes.append(Outcome('info', f'duplicate demonstration {shown(msg.id)} '
-                                            'ignored: already applied'))
-        else:
-            last[result.report.primitive] = len(outcomes)
-            outcomes.append(Outcome('info' if log_accepted else 'debug',
-                                    f'accepted demonstration {shown(msg.id)} (journaled as '
-                                    f'event #{result.sequence}): {result.report.primitive} '
-                                    f'ambiguity {result.report.ambiguity} after its burst of '
-                                    f'{len(msgs)}', result.report))
-    latest = set(last.values())
-    return [o if o.report is None or index in latest else Outcome(o.level, o.text)
+    results = session.apply_many([demonstration_event(m) for m in msgs])
+    after = f' after its burst of {len(msgs)}'
+    outcomes = [_demonstrated(msg, result, log_accepted, after)
+                for msg, result in zip(msgs, results)]
+    latest = {o.report.primitive: index for index, o in enumerate(outcomes)
+              if o.report is not None}
+    keep = set(latest.values())
+    return [o if o.report is None or index in keep else Outcome(o.level, o.text)
             for index, o in enumerate(outcomes)]
 
 
@@ -104,9 +101,7 @@ def on_feedback(session: TeachingSession, msg: Feedback) -> Outcome:
     """Apply one verdict of the feedback topic: journaled and applied, a duplicate, or refused."""
     verdict = 'right' if msg.correct else 'wrong'
     try:
-        applied = session.apply(Event(FEEDBACK, msg.primitive, msg.id,
-                                      {'parameters': pairs(msg.parameters),
-                                       'correct': bool(msg.correct)}))
+        applied = session.apply(feedback_event(msg))
     except LfdError as error:
         return Outcome('warning', f'refused feedback {shown(msg.id)}: {error}')
     if applied.duplicate:
@@ -120,10 +115,8 @@ def on_give_feedback(session: TeachingSession, request: GiveFeedback.Request,
     """Apply a verdict given through the service; the response carries the resulting state."""
     verdict = 'right' if request.correct else 'wrong'
     try:
-        applied = session.apply(Event(FEEDBACK, request.primitive,
-                                      request.id or f'anonymous:{uuid.uuid4().hex}',
-                                      {'parameters': pairs(request.parameters),
-                                       'correct': bool(request.correct)}))
+        applied = session.give_feedback(request.primitive, pairs(request.parameters),
+                                        bool(request.correct), request.id or None)
     except LfdError as error:
         response.success = False
         response.message = str(error)
@@ -145,19 +138,10 @@ def on_choose(session: TeachingSession, request: ChooseParameters.Request,
               response: ChooseParameters.Response) -> Outcome:
     """Fill a choose_parameters response; a bad request gets success false and the reason."""
     try:
-        if not (request.candidate_parameters or request.candidate_values):
-            choice = session.choose(request.primitive,
-                                    [pairs(c.parameters) for c in request.candidates],
-                                    request.strategy)
-        elif request.candidates:
-            session.tally['choose.received'] += 1
-            session.tally['choose.refused'] += 1
-            raise session.refuse(DemonstrationError(
-                'give candidates either as Instance[] or in the compact form '
-                '(candidate_parameters, candidate_values), not both', 'mixed_candidates'))
-        else:
-            choice = session.choose_rows(request.primitive, request.candidate_parameters,
-                                         request.candidate_values, request.strategy)
+        choice = session.choose(request.primitive,
+                                [pairs(c.parameters) for c in request.candidates],
+                                request.strategy, request.candidate_parameters,
+                                request.candidate_values)
     except LfdError as error:
         response.success = False
         response.message = str(error)
@@ -171,8 +155,6 @@ def on_choose(session: TeachingSession, request: ChooseParameters.Request,
 def on_reset(session: TeachingSession, request: Reset.Request,
              response: Reset.Response) -> Outcome:
     """Reset one primitive (journaled); an empty id means the request is not deduplicated."""
-    learner = session.learners.get(request.primitive)
-    before = learner.demonstrations if learner is not None else 0
     try:
         applied = session.reset(request.primitive, request.id or None)
     except LfdError as error:
@@ -184,8 +166,40 @@ def on_reset(session: TeachingSession, request: Reset.Request,
     if applied.duplicate:
         response.message = f'reset {shown(request.id)} was already applied; nothing changed'
         return Outcome('info', response.message)
-    response.demonstrations_cleared = before
-    response.message = (f'{request.primitive}: forgot {before} demonstration(s); ambiguity '
-                        f'{applied.report.ambiguity}')
+    response.demonstrations_cleared = applied.demonstrations_cleared
+    response.message = (f'{request.primitive}: forgot {applied.demonstrations_cleared} '
+                        f'demonstration(s); ambiguity {applied.report.ambiguity}')
     return Outcome('info', f'reset {response.message} (journaled as event '
                            f'#{applied.sequence})', applied.report)
+
+
+def on_explain(session: TeachingSession, request: ExplainHypotheses.Request,
+               response: ExplainHypotheses.Response) -> Outcome:
+    """Fill an explain_hypotheses response: the most probable hypotheses with phrases."""
+    try:
+        result = session.explain(request.primitive, request.top_n, pairs(request.containing))
+    except LfdError as error:
+        response.success = False
+        response.message = str(error)
+        return Outcome('warning', f'refused explain_hypotheses request: {error}')
+    fill_explanations(response, result, session.report(request.primitive),
+                      session.parameter_names(request.primitive))
+    return Outcome('debug', f'explain_hypotheses {shown(request.primitive)}: '
+                            f'{response.message}')
+
+
+def on_suggest(session: TeachingSession, request: SuggestDemonstration.Request,
+               response: SuggestDemonstration.Response) -> Outcome:
+    """Fill a suggest_demonstration response: what to show next, ranked by expected effect."""
+    try:
+        result = session.suggest(request.primitive,
+                                 [pairs(c.parameters) for c in request.candidates],
+                                 request.criterion)
+    except LfdError as error:
+        response.success = False
+        response.message = str(error)
+        response.best = -1
+        return Outcome('warning', f'refused suggest_demonstration request: {error}')
+    fill_suggestions(response, result, session.parameter_names(request.primitive))
+    return Outcome('debug', f'suggest_demonstration {shown(request.primitive)}: '
+                            f'{response.message}')

@@ -16,10 +16,10 @@
 Declare the node's ROS parameters with descriptors and guard every later change in one place.
 
 Each parameter is a :class:`ParameterSpec` (type, description, default, read-only, choices,
-numeric range, an optional extra check). :class:`ParameterGuard` declares specs on a node and
-installs one on-set-parameters callback that refuses, with a reason naming the parameter, any
-change a spec forbids; rclpy itself refuses read-only, wrong-type and out-of-range changes
-from the descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it with
+numeric range). :class:`ParameterGuard` declares specs on a node and installs one
+on-set-parameters callback that refuses, with a reason naming the parameter, any change a spec
+forbids; rclpy itself refuses read-only, wrong-type and out-of-range changes from the
+descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it with
 ``guard.value(name)`` or follow it with ``guard.on_change(name, listener)``.
 """
 
@@ -40,9 +40,6 @@ from ..core.errors import ConfigError
 from ..core.persistence.journal import default_journal_path
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
 
-#: An extra rule for a value: return why it is invalid, or None when it is fine.
-Check = Callable[[Any], Optional[str]]
-
 
 @dataclass(frozen=True)
 class ParameterSpec:
@@ -56,7 +53,6 @@ class ParameterSpec:
     choices: tuple = ()
     integer_range: Optional[tuple[int, int]] = None
     float_range: Optional[tuple[float, float]] = None
-    check: Optional[Check] = None
     constraints: str = ''
     dynamic_typing: bool = False        # a number that YAML may write as 0 or 0.0
 
@@ -84,7 +80,7 @@ class ParameterSpec:
         for bounds in (self.integer_range, self.float_range):
             if bounds is not None and not bounds[0] <= value <= bounds[1]:
                 return f'{value!r} is outside [{bounds[0]}, {bounds[1]}]'
-        return self.check(value) if self.check is not None else None
+        return None
 
 
 #: Node-wide parameters (the per-primitive ones come from :func:`primitive_specs`).
