@@ -23,8 +23,9 @@ import subprocess
 import sys
 
 from hypothesis import given, HealthCheck, settings, strategies as st
-from lfd_ambiguity.core import (default_journal_path, DEMONSTRATION, Event, Journal, JournalError,
-                                LfdError, primitives_config, RESET, TeachingSession)
+from lfd_ambiguity.core import (default_journal_path, DEMONSTRATION, Event, FEEDBACK, Journal,
+                                JournalError, LfdError, primitives_config, RESET,
+                                TeachingSession)
 from lfd_ambiguity.core.persistence.journal import PAGE_SIZE
 import pytest
 
@@ -254,6 +255,39 @@ def test_an_unknown_event_kind_in_the_journal_stops_replay(tmp_path):
             TeachingSession(configs(), journal)
     assert refused.value.reason == 'journal_corrupt'
     assert "event #2 (teleport 't1')" in str(refused.value)
+
+
+def test_replay_yields_each_event_once_applied_and_counts_nothing_live(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        live = [session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1'),
+                session.feedback('grip', {'type': 'cube', 'colour': 'blue'}, False, 'f1'),
+                session.reset('grip', 'r1').report]
+    reader = TeachingSession(configs())          # as lfd_plot reads a stopped node's journal
+    with Journal(path) as journal:
+        replayed = [(e.kind, e.event_id, reader.report(e.primitive))
+                    for e in reader.replay(journal)]
+    assert replayed == [(DEMONSTRATION, 'd1', live[0]), (FEEDBACK, 'f1', live[1]),
+                        (RESET, 'r1', live[2])]
+    assert reader.replayed == 3 and not reader.tally and not reader.refused
+
+
+def test_an_id_journaled_twice_stops_replay(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
+                                                                 'colour': 'red'}, 'd1')
+    with closing(sqlite3.connect(path)) as db, db:
+        db.execute('DROP INDEX events_by_id')
+        db.execute('INSERT INTO events (stamp, kind, primitive, event_id, payload) '
+                   'SELECT stamp, kind, primitive, event_id, payload FROM events')
+    with Journal(path) as journal:
+        with pytest.raises(JournalError) as refused:
+            TeachingSession(configs(), journal)
+    assert refused.value.reason == 'journal_corrupt'
+    assert "event #2 (demonstration 'd1') cannot be replayed: its id was journaled twice" \
+        in str(refused.value)
 
 
 def test_a_failed_write_refuses_the_event_and_changes_nothing(tmp_path):
