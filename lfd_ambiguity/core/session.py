@@ -135,7 +135,8 @@ class TeachingSession:
         """
         tally = self.tally if live else Counter()
         refuse = self.refuse if live else _same
-        taken: list[_Taken | LfdError | Event] = []   # an admitted Event awaits its record
+        taken: list[_Taken | LfdError] = []
+        admitted: list[tuple[int, Event]] = []   # (index in taken, event) awaiting the record
         pending: dict[tuple[str, str], bytes] = {}
         for event in events:
             tally[f'{event.kind}.received'] += 1
@@ -146,28 +147,27 @@ class TeachingSession:
                 taken.append(refuse(error))
                 continue
             key = (event.kind, event.event_id)
-            if key in self._seen or key in pending:
+            duplicate = key in self._seen or key in pending
+            if duplicate:
                 tally[f'{event.kind}.duplicate'] += 1
-                taken.append(_Taken(event, duplicate=True))
-                continue
-            pending[key] = event.digest()
-            taken.append(event)
-        admitted = [t for t in taken if isinstance(t, Event)]
+            else:
+                pending[key] = event.digest()
+                admitted.append((len(taken), event))
+            taken.append(_Taken(event, duplicate))
         try:
-            sequences = iter(record(admitted))
+            sequences = record([event for _, event in admitted])
         except LfdError as error:
-            for event in admitted:
+            for index, event in admitted:
                 tally[f'{event.kind}.refused'] += 1
-                refuse(error)
-            return [error if isinstance(t, Event) else t for t in taken]
-        cleared = {}
-        for event in admitted:
+                taken[index] = refuse(error)
+            return taken
+        for (index, event), sequence in zip(admitted, sequences):
             key = (event.kind, event.event_id)
-            cleared[key] = self._kinds[event.kind][1](event)
+            cleared = self._kinds[event.kind][1](event)
             self._seen[key] = pending[key]
             tally[f'{event.kind}.accepted'] += 1
-        return [_Taken(t, False, next(sequences), cleared[(t.kind, t.event_id)])
-                if isinstance(t, Event) else t for t in taken]
+            taken[index] = _Taken(event, False, sequence, cleared)
+        return taken
 
     def _admit(self, event: Event, pending: Mapping[tuple[str, str], bytes]) -> Event:
         """Validate and normalise an event; refuse an id already used for other content."""
