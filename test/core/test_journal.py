@@ -242,19 +242,27 @@ def test_unusable_files_are_refused_with_a_way_out(tmp_path, content, reason):
     assert path.read_bytes() == before
 
 
-def test_an_unknown_event_kind_in_the_journal_stops_replay(tmp_path):
+@pytest.mark.parametrize('statements, fragment', [
+    (['INSERT INTO events (stamp, kind, primitive, event_id, payload) '
+      "VALUES (0, 'teleport', 'grip', 't1', '{}')"], "event #2 (teleport 't1')"),
+    (['DROP INDEX events_by_id',
+      'INSERT INTO events (stamp, kind, primitive, event_id, payload) '
+      'SELECT stamp, kind, primitive, event_id, payload FROM events'],
+     "event #2 (demonstration 'd1') cannot be replayed: its id was journaled twice"),
+], ids=['unknown event kind', 'id journaled twice'])
+def test_an_event_replay_refuses_stops_it(tmp_path, statements, fragment):
     path = tmp_path / 'journal.sqlite3'
     with Journal(path) as journal:
         TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
                                                                  'colour': 'red'}, 'd1')
     with closing(sqlite3.connect(path)) as db, db:
-        db.execute('INSERT INTO events (stamp, kind, primitive, event_id, payload) '
-                   "VALUES (0, 'teleport', 'grip', 't1', '{}')")
+        for statement in statements:
+            db.execute(statement)
     with Journal(path) as journal:
         with pytest.raises(JournalError) as refused:
             TeachingSession(configs(), journal)
     assert refused.value.reason == 'journal_corrupt'
-    assert "event #2 (teleport 't1')" in str(refused.value)
+    assert fragment in str(refused.value)
 
 
 def test_replay_yields_each_event_once_applied_and_counts_nothing_live(tmp_path):
@@ -271,23 +279,6 @@ def test_replay_yields_each_event_once_applied_and_counts_nothing_live(tmp_path)
     assert replayed == [(DEMONSTRATION, 'd1', live[0]), (FEEDBACK, 'f1', live[1]),
                         (RESET, 'r1', live[2])]
     assert reader.replayed == 3 and not reader.tally and not reader.refused
-
-
-def test_an_id_journaled_twice_stops_replay(tmp_path):
-    path = tmp_path / 'journal.sqlite3'
-    with Journal(path) as journal:
-        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
-                                                                 'colour': 'red'}, 'd1')
-    with closing(sqlite3.connect(path)) as db, db:
-        db.execute('DROP INDEX events_by_id')
-        db.execute('INSERT INTO events (stamp, kind, primitive, event_id, payload) '
-                   'SELECT stamp, kind, primitive, event_id, payload FROM events')
-    with Journal(path) as journal:
-        with pytest.raises(JournalError) as refused:
-            TeachingSession(configs(), journal)
-    assert refused.value.reason == 'journal_corrupt'
-    assert "event #2 (demonstration 'd1') cannot be replayed: its id was journaled twice" \
-        in str(refused.value)
 
 
 def test_a_failed_write_refuses_the_event_and_changes_nothing(tmp_path):
