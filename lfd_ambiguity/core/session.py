@@ -206,7 +206,7 @@ class TeachingSession:
 
     def apply(self, event: Event) -> Applied:
         """
-        Validate, journal, then apply one event; the only way the learning state changes.
+        Validate, journal (its own commit), then apply one event, through the pipeline.
 
         A re-sent event (same kind and id, same content) changes nothing and is reported as a
         duplicate; the same id with different content is refused (``id_conflict``).
