@@ -29,6 +29,13 @@ MAX_TEXT = 256
 MAX_PAIRS = 64
 #: Most candidates in one choose-parameters request.
 MAX_CANDIDATES = 1024
+#: Most hypotheses one explanation lists.
+MAX_TOP_N = 1000
+#: Candidate instances a best-instance search (count or posterior) may score before it gives up.
+BEST_INSTANCE_BUDGET = 4096
+#: Free instances past which a support of 2^(free-1) / (2^free - 1) is given as exactly 1/2:
+#: it exceeds 1/2 by less than 2^-4096, below what any float confidence can show.
+EXACT_HALF_BEYOND = 4096
 
 
 def check_text(text: str, what: str) -> str:
@@ -66,6 +73,19 @@ def check_count(items: Sequence[object], limit: int, what: str, reason: str) -> 
     """Refuse a list longer than ``limit``."""
     if len(items) > limit:
         raise LfdError(f'{what}: {len(items)} given (limit {limit})', reason)
+
+
+def check_choice(choice: str, allowed: Sequence[str], what: str, reason: str) -> str:
+    """
+    Return ``choice`` if it is one of ``allowed``; refuse it by name otherwise.
+
+    >>> check_choice('entropy', ('ambiguity', 'entropy'), 'criterion', 'unknown_criterion')
+    'entropy'
+    """
+    if choice not in allowed:
+        raise LfdError(f'unknown {what} {choice!r} (expected one of {", ".join(allowed)})',
+                       reason)
+    return choice
 
 
 def check_known(name: str, known: Sequence[str], what: str, reason: str) -> str:

@@ -31,19 +31,17 @@ import uuid
 from .acting.candidates import Candidates, validated
 from .acting.choosers import Choice
 from .acting.explanations import explain, Explanations
-from .acting.strategies import check_strategy, choose_with, DEFAULT_STRATEGY
+from .acting.strategies import choose_with, DEFAULT_STRATEGY, STRATEGIES
 from .acting.suggestions import DEFAULT_CRITERION, suggest, Suggestions
 from .config import PrimitiveConfig
 from .errors import ConfigError, DemonstrationError, JournalError, LfdError
 from .learner import IntentionLearner, SpaceReport
-from .limits import check_known, check_pairs, check_text
+from .limits import check_choice, check_known, check_pairs, check_text, MAX_TOP_N
 from .persistence.events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
 from .persistence.fingerprint import describe
 from .persistence.journal import Journal, JournalHealth
 
 Pairs = Sequence[tuple[str, str]]
-#: Most hypotheses one explanation lists.
-MAX_TOP_N = 1000
 
 
 class TeachingSession:
@@ -54,7 +52,8 @@ class TeachingSession:
                  choose_strategy: str = DEFAULT_STRATEGY) -> None:
         self.configs = dict(configs)
         try:
-            self.choose_strategy = check_strategy(choose_strategy)
+            self.choose_strategy = check_choice(choose_strategy, STRATEGIES, 'strategy',
+                                                'unknown_strategy')
         except LfdError as error:
             raise ConfigError(f'choose_strategy: {error}', error.reason) from None
         self.learners: dict[str, IntentionLearner] = {
@@ -293,7 +292,8 @@ class TeachingSession:
         try:
             learner = self.learner(primitive)
             given = candidates(learner)
-            chosen = check_strategy(check_text(strategy, 'strategy') or self.choose_strategy)
+            chosen = check_choice(check_text(strategy, 'strategy') or self.choose_strategy,
+                                  STRATEGIES, 'strategy', 'unknown_strategy')
             return choose_with(chosen, learner.hypotheses, learner.positives,
                                learner.posterior, given)
         except LfdError as error:

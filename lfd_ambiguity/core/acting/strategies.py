@@ -31,24 +31,12 @@ from typing import Callable, Sequence, Union
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, ParameterChoice
 from ..bayes.posterior import Posterior, PosteriorUnavailable
-from ..errors import LfdError
+from ..limits import check_choice
 from ..spaces.hypothesis_spaces import HypothesisSpace
 from ..spaces.value_sets import Instance, Primitive
 
 STRATEGIES = ('support', 'most_specific', 'bayesian')
 DEFAULT_STRATEGY = 'support'
-
-
-def check_strategy(strategy: str) -> str:
-    """Return ``strategy`` if known; refuse it by name otherwise."""
-    if strategy not in STRATEGIES:
-        raise LfdError(f'unknown strategy {strategy!r} (expected one of '
-                       f'{", ".join(STRATEGIES)})', 'unknown_strategy')
-    return strategy
-
-
-def _order(primitive: Primitive) -> Callable[[Instance], tuple[int, ...]]:
-    return lambda x: tuple(v.position(a) for v, a in zip(primitive.value_sets, x))
 
 
 def _assignment(primitive: Primitive, accepted: Sequence[frozenset],
@@ -74,7 +62,7 @@ def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Inst
 
     Every strategy scores each distinct candidate instance once (see :mod:`candidates`).
     """
-    check_strategy(strategy)
+    check_choice(strategy, STRATEGIES, 'strategy', 'unknown_strategy')
     candidates = Candidates.of(candidates)
     if strategy == 'support':
         return choose(space, candidates)   # a Choice's strategy is 'support' by default
@@ -97,7 +85,7 @@ def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
         return Choice(True, f'nothing demonstrated for {name!r} yet: Find-S executes only what '
                             'was demonstrated, so no instance is acceptable', (), -1, 0.0,
                       ranking, strategy)
-    anchor = min(positives, key=_order(primitive))
+    anchor = min(positives, key=primitive.order_key)
     if space.kind == 'cartesian':
         accepted = list(space.most_specific(anchor))
 

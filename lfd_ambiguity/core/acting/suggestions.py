@@ -39,8 +39,8 @@ from typing import Optional, Sequence
 from ..bayes.posterior import Observations, PosteriorUnavailable
 from ..errors import LfdError
 from ..feedback.feedback_space import with_negatives
+from ..limits import check_choice
 from ..spaces.ambiguity import Ambiguity
-from ..spaces.cart_sets import PowerSetFamily, SingletonFamily, ValueOrWildcardFamily
 from ..spaces.hypothesis_spaces import CartesianSpace
 from ..spaces.value_sets import Instance
 
@@ -76,14 +76,6 @@ class Suggestions:
     message: str
 
 
-def check_criterion(criterion: str) -> str:
-    """Return ``criterion`` if known; refuse it by name otherwise."""
-    if criterion not in CRITERIA:
-        raise LfdError(f'unknown criterion {criterion!r} (expected one of '
-                       f'{", ".join(CRITERIA)})', 'unknown_criterion')
-    return criterion
-
-
 def representatives(learner) -> list[Instance]:
     """One instance per class of instances no demonstration or feedback tells apart."""
     primitive = learner.primitive
@@ -95,14 +87,9 @@ def representatives(learner) -> list[Instance]:
         return sorted(chosen, key=order.__getitem__)
     choices = []
     for k, cart_set in enumerate(learner.space.cart_sets):
-        values = cart_set.family.value_set.values
-        if not isinstance(cart_set.family, (PowerSetFamily, ValueOrWildcardFamily,
-                                            SingletonFamily)):
-            choices.append(list(values))
-            continue
-        marked = {x[k] for x in mentioned}
-        first_other = next((v for v in values if v not in marked), None)
-        choices.append([v for v in values if v in marked or v == first_other])
+        # Nothing is certain here: marked values and one unmarked one, in value-set order.
+        choices.append(cart_set.family.representative_values(frozenset(),
+                                                             {x[k] for x in mentioned}))
     if math.prod(len(c) for c in choices) > MAX_REPRESENTATIVES:
         raise LfdError(f'{primitive.name}: too many distinct instances to try; give the '
                        'candidates the teacher could show', 'too_complex')
@@ -116,7 +103,7 @@ def _log2(a: Ambiguity) -> float:
 def suggest(learner, candidates: Sequence[Instance], criterion: str = DEFAULT_CRITERION
             ) -> Suggestions:
     """Rank ``candidates`` (or every class of instances) by the expected effect of showing each."""
-    check_criterion(criterion)
+    check_choice(criterion, CRITERIA, 'criterion', 'unknown_criterion')
     given = bool(candidates)
     candidates = list(candidates) if given else representatives(learner)
     space = learner.hypotheses

@@ -51,6 +51,14 @@ class Ambiguity:
     (e.g. 2^(10^8) for an unrestricted space over 10^8 instances); ``log2`` is then still
     exact to float precision because it is computed from the closed form (exponents and the
     factors' own log2s), never from a float approximation of the value.
+
+    The 8 hypotheses left of Section 3's 19 845, and a power set far too large to print:
+
+    >>> Ambiguity.product([Ambiguity.of(2), Ambiguity.of(4)]).value
+    8
+    >>> huge = Ambiguity.power_of_two(10_000)
+    >>> huge.log2, huge.decimal_digits
+    (10000.0, 3011)
     """
 
     __slots__ = ('_odd', '_shift', 'log2', '_value', '_text')

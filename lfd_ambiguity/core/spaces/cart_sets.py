@@ -23,13 +23,25 @@ a given set of values: a power set over 10^4 values is never enumerated.
 
 The three named families count from |D| alone (O(1) per update). An explicit family keeps its
 surviving members as a bitmask, narrowed by one AND per new demonstrated value.
+
+Every question about a family is a method of its class: counts with required and forbidden
+values (negative feedback), members smallest first, the most specific member, which values are
+interchangeable, and what a journal fingerprint records. The base class answers by enumerating
+``members_containing``, so a new family only has to list its members; the named families
+override with closed forms. For example, the power set over three colours:
+
+>>> colours = PowerSetFamily(ValueSet('colour', ('red', 'green', 'blue')))
+>>> colours.count_containing({'red'}), colours.count_members({'red'}, {'blue'})
+(4, 2)
+>>> [sorted(m) for m in colours.members_by_size({'red'}, {'blue'})]
+[['red'], ['green', 'red']]
 """
 
 from abc import ABC, abstractmethod
 from collections.abc import Iterator, Set
 from dataclasses import dataclass, field
 from itertools import chain, combinations
-from typing import Any, Optional, Sequence
+from typing import Any, Iterable, Optional, Sequence
 
 from .ambiguity import Ambiguity
 from .persistent_sets import PersistentSet
@@ -46,6 +58,8 @@ class CartSetFamily(ABC):
 
     #: Name used in configuration and messages.
     name: str = ''
+    #: Whether members treat values not yet told apart alike (so one stands for all of them).
+    symmetric: bool = False
 
     def __init__(self, value_set: ValueSet) -> None:
         self.value_set = value_set
@@ -61,6 +75,46 @@ class CartSetFamily(ABC):
     @abstractmethod
     def smallest_containing(self, required: Values) -> Optional[Subset]:
         """Return the most specific member containing ``required`` (ties: value-set order)."""
+
+    def count_members(self, required: Iterable[str], forbidden: Iterable[str] = ()) -> int:
+        """Count the members e with ``required`` within e and e disjoint from ``forbidden``."""
+        required, forbidden = frozenset(required), frozenset(forbidden)
+        return sum(1 for m in self.members_containing(required) if not m & forbidden)
+
+    def members_by_size(self, required: frozenset, forbidden: frozenset = frozenset()
+                        ) -> Iterator[Subset]:
+        """Members containing ``required`` and avoiding ``forbidden``, smallest first."""
+        fitting = [m for m in self.members_containing(required) if not m & forbidden]
+        return iter(sorted(fitting, key=len))   # ties: as listed
+
+    def representative_values(self, hard: Values, marked: Values) -> list[str]:
+        """
+        Pick one value per class of values that count (or weigh) alike, certain ones first.
+
+        In a symmetric family a value's share depends only on whether it is certain (``hard``:
+        in every remaining member), marked (named by evidence or a negative), or neither: one
+        certain value, every marked one and one unmarked one cover every class. Other families
+        keep every value, certain ones first.
+        """
+        values = self.value_set.values
+        if not self.symmetric:
+            return sorted(values, key=lambda v: v not in hard)
+        hard_first, picked, hard_seen, anonymous_seen = [], [], False, False
+        for v in values:
+            if v in hard:
+                if not hard_seen:
+                    hard_first.append(v)
+                hard_seen = True
+            elif v in marked:
+                picked.append(v)
+            elif not anonymous_seen:
+                picked.append(v)
+                anonymous_seen = True
+        return hard_first + picked
+
+    def description(self) -> dict[str, Any]:
+        """Return what a journal fingerprint records of this family (plain JSON)."""
+        return {'cart_set': self.name}
 
     # Incremental counting. ``survivors`` summarises the members still in the cart set; the
     # defaults keep none and count from the demonstrated values, which the named families do
@@ -99,10 +153,43 @@ class CartSetFamily(ABC):
         return f'{type(self).__name__}({self.value_set.parameter!r}, n={len(self.value_set)})'
 
 
+def power_set_count(universe: int, required: Values, forbidden: Values) -> int:
+    """
+    Count non-empty subsets of a ``universe``-sized set containing R and avoiding X.
+
+    >>> power_set_count(3, frozenset(), frozenset()), power_set_count(3, {'a'}, {'b'})
+    (7, 2)
+    """
+    if required & forbidden:
+        return 0
+    free = universe - len(required) - len(forbidden)
+    return (1 << free) - (0 if required else 1)
+
+
+def _single_count(universe: int, required: Values, forbidden: Values) -> int:
+    """Count singletons {v} with R within {v} and v outside X."""
+    if len(required) > 1 or required & forbidden:
+        return 0
+    return 1 if required else universe - len(forbidden)
+
+
+def _singles_by_size(family: CartSetFamily, required: frozenset, forbidden: frozenset,
+                     wildcard: bool) -> Iterator[Subset]:
+    """Singletons {v} containing R and avoiding X in value-set order, then the wildcard V."""
+    values = family.value_set.values
+    if len(required) <= 1:
+        for v in values:
+            if v not in forbidden and required <= {v}:
+                yield frozenset((v,))
+    if wildcard and len(values) > 1 and not forbidden:
+        yield frozenset(values)
+
+
 class PowerSetFamily(CartSetFamily):
     """All non-empty subsets of V (the paper's H'): 2^|V| - 1 members."""
 
     name = 'power_set'
+    symmetric = True
 
     def count_containing(self, required: Values) -> int:
         free = len(self.value_set) - len(required)
@@ -136,11 +223,26 @@ class PowerSetFamily(CartSetFamily):
     def smallest_containing(self, required: Values) -> Optional[Subset]:
         return frozenset(required) if required else frozenset(self.value_set.values[:1])
 
+    def count_members(self, required: Iterable[str], forbidden: Iterable[str] = ()) -> int:
+        return power_set_count(len(self.value_set), frozenset(required), frozenset(forbidden))
+
+    def members_by_size(self, required: frozenset, forbidden: frozenset = frozenset()
+                        ) -> Iterator[Subset]:
+        if required & forbidden:
+            return
+        free = [v for v in self.value_set.values if v not in required and v not in forbidden]
+        for extra_size in range(len(free) + 1):
+            if not required and extra_size == 0:
+                continue
+            for extra in combinations(free, extra_size):
+                yield required | frozenset(extra)
+
 
 class ValueOrWildcardFamily(CartSetFamily):
     """Each single value, or the wildcard '?' = V (the paper's H'', after Mitchell)."""
 
     name = 'value_or_wildcard'
+    symmetric = True
 
     def _members(self) -> list[Subset]:
         everything = frozenset(self.value_set.values)
@@ -172,11 +274,23 @@ class ValueOrWildcardFamily(CartSetFamily):
             return frozenset(self.value_set.values[:1])
         return frozenset(self.value_set.values)
 
+    def count_members(self, required: Iterable[str], forbidden: Iterable[str] = ()) -> int:
+        required, forbidden = frozenset(required), frozenset(forbidden)
+        size = len(self.value_set)
+        if size == 1:   # the only member is {v}, which is also V
+            return _single_count(size, required, forbidden)
+        return _single_count(size, required, forbidden) + (0 if forbidden else 1)
+
+    def members_by_size(self, required: frozenset, forbidden: frozenset = frozenset()
+                        ) -> Iterator[Subset]:
+        return _singles_by_size(self, required, forbidden, wildcard=True)
+
 
 class SingletonFamily(CartSetFamily):
     """Only single values (the paper's H'''): one demonstration settles the parameter."""
 
     name = 'singletons'
+    symmetric = True
 
     def count_containing(self, required: Values) -> int:
         if not required:
@@ -196,6 +310,13 @@ class SingletonFamily(CartSetFamily):
         if not required:
             return frozenset(self.value_set.values[:1])
         return frozenset(required) if len(required) == 1 else None
+
+    def count_members(self, required: Iterable[str], forbidden: Iterable[str] = ()) -> int:
+        return _single_count(len(self.value_set), frozenset(required), frozenset(forbidden))
+
+    def members_by_size(self, required: frozenset, forbidden: frozenset = frozenset()
+                        ) -> Iterator[Subset]:
+        return _singles_by_size(self, required, forbidden, wildcard=False)
 
 
 class ExplicitFamily(CartSetFamily):
@@ -267,6 +388,11 @@ class ExplicitFamily(CartSetFamily):
     def count(self, survivors: int, demonstrated: Values) -> int:
         return survivors.bit_count()
 
+    def description(self) -> dict[str, Any]:
+        """Return the family's name and its members, each in value-set order."""
+        return {'cart_set': self.name,
+                'members': [list(self.value_set.ordered(m)) for m in self.members]}
+
 
 #: Families selectable by name in configuration.
 FAMILIES: dict[str, type[CartSetFamily]] = {
@@ -303,6 +429,10 @@ _new, _set = object.__new__, object.__setattr__
 class CartSet:
     """
     The cart set C_{i,j}: the family's members containing every demonstrated value.
+
+    >>> colours = CartSet(PowerSetFamily(ValueSet('colour', ('red', 'green', 'blue'))))
+    >>> colours.size(), colours.successor('green').size()
+    (7, 4)
 
     ``demonstrated`` is a persistent set, so ``successor`` costs O(1) whatever the size of
     the value set or of what was demonstrated before.

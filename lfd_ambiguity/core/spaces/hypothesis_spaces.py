@@ -28,6 +28,7 @@ from .ambiguity import Ambiguity
 from .cart_sets import CartSet, Subset
 from .persistent_sets import PersistentSet
 from .value_sets import Instance, Primitive
+from ..limits import EXACT_HALF_BEYOND
 
 #: Most instances whose support one space remembers (bounded: instance spaces can be huge).
 SUPPORT_MEMO_SIZE = 4096
@@ -94,9 +95,7 @@ class UnrestrictedSpace(HypothesisSpace):
         # empty set is excluded from the total but never contains the instance.
         if self.demonstrated:
             return Fraction(1, 2)
-        if free > 4096:
-            # 2^(free-1) / (2^free - 1) exceeds 1/2 by less than 2^-4096: below what any
-            # float confidence can show, so skip building two huge integers.
+        if free > EXACT_HALF_BEYOND:    # skip building two huge integers
             return Fraction(1, 2)
         return Fraction(1 << (free - 1), (1 << free) - 1)
 
@@ -105,12 +104,10 @@ class UnrestrictedSpace(HypothesisSpace):
         return tuple(frozenset(i[k] for i in members) for k in range(len(instance)))
 
     def best_instance(self) -> Instance:
-        value_sets = self.primitive.value_sets
         if self.demonstrated:
             # Demonstrated instances are in every remaining hypothesis (support 1).
-            return min(self.demonstrated, key=lambda i: tuple(
-                v.position(x) for v, x in zip(value_sets, i)))
-        return tuple(v.values[0] for v in value_sets)
+            return min(self.demonstrated, key=self.primitive.order_key)
+        return tuple(v.values[0] for v in self.primitive.value_sets)
 
 
 @dataclass(frozen=True)

@@ -147,6 +147,17 @@ class Primitive:
                 f'{self.name}: missing parameter(s) {", ".join(missing)}', 'missing_parameter')
         return tuple(by_name[p] for p in self.parameters)
 
+    def order_key(self, instance: Instance) -> tuple[int, ...]:
+        """
+        Return the sort key of an instance in value-set order (parameter by parameter).
+
+        >>> grip = Primitive('grip', (ValueSet('type', ('cube', 'ball')),
+        ...                           ValueSet('colour', ('red', 'green'))))
+        >>> sorted([('ball', 'red'), ('cube', 'green')], key=grip.order_key)
+        [('cube', 'green'), ('ball', 'red')]
+        """
+        return tuple(v.position(a) for v, a in zip(self.value_sets, instance))
+
     def named(self, instance: Instance) -> dict[str, str]:
         """Return the instance as a parameter-name to value mapping."""
         return dict(zip(self.parameters, instance))
