@@ -21,7 +21,8 @@ Benchmark of the core (not a test): prints two ratios, each against a baseline r
    |V| = 10^4 (same primitive shape, same demonstrations). Target <= 2x.
 
 For information it also prints 50 parameters of 10^4 values (3.), and (4.) the report published
-after each demonstration with the factored posterior against the general path, side by side.
+after each demonstration (exact count, cart sets and the posterior from its per-parameter
+factors) for the configured primitives, grip and Section 3 first.
 
 Timings are medians of many repeats, the compared cases interleaved so load on a shared
 machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
@@ -247,11 +248,9 @@ def steady_cycle(primitive: Primitive) -> list[list[tuple[str, str]]]:
             for k in range(longest)]
 
 
-def report_times(primitive: Primitive, space, preference, factored: bool,
-                 demonstrations: int) -> list[float]:
+def report_times(primitive: Primitive, space, preference, demonstrations: int) -> list[float]:
     """Time learner.report() after each demonstration of a steady stream from a fresh learner."""
-    learner = IntentionLearner(primitive, space, preference=preference,
-                               factored_posterior=factored)
+    learner = IntentionLearner(primitive, space, preference=preference)
     cycle = steady_cycle(primitive)
     times = []
     for step in range(demonstrations):
@@ -263,23 +262,20 @@ def report_times(primitive: Primitive, space, preference, factored: bool,
 
 
 def posterior_report(demonstrations: int = 60) -> None:
-    """Print 4: the per-demonstration report with the factored posterior vs the general path."""
+    """Print 4: learner.report() after each demonstration, per configured primitive."""
     print('4. learner.report() after each demonstration (steady stream, every value in turn), '
-          f'{demonstrations} demonstrations per sample, median; general = the Posterior '
-          'rebuilt and searched (factored_posterior=False, what main computes)')
-    for name, (primitive, space, preference) in posterior_cases().items():
-        samples: dict[bool, list[float]] = {True: [], False: []}
-        gc.disable()
-        try:
-            for _ in range(max(5, REPEATS // 2)):
-                for factored in (True, False):
-                    samples[factored] += report_times(primitive, space, preference, factored,
-                                                      demonstrations)
-        finally:
-            gc.enable()
-        fast, general = (statistics.median(samples[f]) * 1e6 for f in (True, False))
-        print(f'   {name:28s} factored {fast:8.1f} us   general {general:8.1f} us'
-              f'   ratio general/factored {general / fast:5.1f}x')
+          f'{demonstrations} demonstrations per sample, median')
+    cases = posterior_cases()
+    samples: dict[str, list[float]] = {name: [] for name in cases}
+    gc.disable()
+    try:
+        for _ in range(max(5, REPEATS // 2)):
+            for name, (primitive, space, preference) in cases.items():   # interleaved
+                samples[name] += report_times(primitive, space, preference, demonstrations)
+    finally:
+        gc.enable()
+    for name, times in samples.items():
+        print(f'   {name:28s} {statistics.median(times) * 1e6:8.1f} us')
 
 
 def main() -> int:

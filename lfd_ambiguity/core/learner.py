@@ -19,9 +19,9 @@ from dataclasses import dataclass, field
 import math
 from typing import Mapping, Optional, Sequence
 
-from .acting.explanations import explain
+from .acting.explanations import hypothesis_phrase
 from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
-from .bayes.posterior_factors import PosteriorFactors
+from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
 from .bayes.preference import Preference
 from .errors import DemonstrationError
 from .feedback.feedback_space import with_negatives
@@ -82,9 +82,6 @@ class IntentionLearner:
     space: HypothesisSpace = field(init=False)
     demonstrations: int = 0
     preference: Preference = field(default_factory=Preference)
-    #: Report the posterior of a Cartesian space without negatives from per-parameter factors
-    #: kept up to date (same numbers); False always rebuilds it (tests compare the two).
-    factored_posterior: bool = True
     #: Teacher demonstrations with repeats (strong samples, for the posterior).
     demonstrated: Counter = field(init=False)
     #: Robot attempts the teacher called right (positives) and wrong (negatives).
@@ -182,9 +179,10 @@ class IntentionLearner:
         self.positive_feedback = 0
         self.negative_feedback = 0
         self._cart_reports: dict[int, tuple[CartSet, CartSetReport]] = {}
+        # A Cartesian posterior's factors, kept up to date: the report without negatives.
         self._factors = PosteriorFactors(self.primitive, self.initial_space, self.preference) \
-            if self.factored_posterior and isinstance(self.initial_space, CartesianSpace) \
-            else None
+            if isinstance(self.initial_space, CartesianSpace) else None
+        self._phrase: tuple = (None, '')
         self._changed()
 
     @property
@@ -231,23 +229,25 @@ class IntentionLearner:
         return '(' + ', '.join(f'{k}={v}' for k, v in self.primitive.named(instance).items()) + ')'
 
     def _posterior_report(self) -> PosteriorReport:
-        if self._factors is not None and not self.negatives:
-            try:
-                summary = self._factors.summary()
-            except PosteriorUnavailable as error:
-                return PosteriorReport(False, note=str(error))
-            return PosteriorReport(True, summary.entropy_bits, summary.effective_hypotheses,
-                                   summary.most_probable, summary.most_probable_probability)
         try:
-            posterior = self.posterior()
-            entropy = posterior.entropy_bits()
-            top = explain(posterior, 1).hypotheses
+            summary = self._factors.summary() if self._factors is not None and (
+                not self.negatives) else self.posterior().summary()
         except PosteriorUnavailable as error:
             return PosteriorReport(False, note=str(error))
-        best = top[0] if top else None
-        return PosteriorReport(True, entropy, posterior.effective_hypotheses(),
-                               best.phrase if best else '',
-                               best.probability if best else math.nan)
+        return PosteriorReport(True, summary.entropy_bits, summary.effective_hypotheses,
+                               self._most_probable_phrase(summary),
+                               summary.most_probable_probability)
+
+    def _most_probable_phrase(self, summary: PosteriorSummary) -> str:
+        """Read the most probable hypothesis aloud ('' if none); an unchanged one is reused."""
+        members = summary.most_probable
+        if members is None:
+            return ''
+        if self._phrase[0] != members:
+            self._phrase = (members, hypothesis_phrase(
+                self.primitive, members, isinstance(self.initial_space, CartesianSpace),
+                self.preference.noun_parameter))
+        return self._phrase[1]
 
     def _cart_set_report(self, k: int, cart_set: CartSet) -> CartSetReport:
         """Report one cart set; a cart set is immutable, so an unchanged one reuses its report."""

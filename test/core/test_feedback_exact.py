@@ -21,9 +21,9 @@ from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import (CartesianSpace, CartSet, FAMILIES, Primitive, UnrestrictedSpace,
                                 ValueSet)
 from lfd_ambiguity.core.feedback.feedback_space import with_negatives
-from lfd_ambiguity.core.feedback.member_counts import count_members
 from lfd_ambiguity.core.feedback.negatives import (ComplexityError, constrained_total,
-                                                   CountSemiring, ParameterTerms)
+                                                   ParameterTerms)
+from lfd_ambiguity.core.feedback.semirings import CountSemiring
 import oracles
 import pytest
 
@@ -119,7 +119,7 @@ def test_count_members_matches_enumeration(data):
     forbidden = frozenset(data.draw(st.sets(st.sampled_from(values), max_size=3)))
     expected = sum(1 for m in family.members_containing(frozenset())
                    if required <= m and not m & forbidden)
-    assert count_members(family, required, forbidden) == expected
+    assert family.count_members(required, forbidden) == expected
 
 
 def test_paper_example_after_one_wrong_attempt():

@@ -12,9 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The per-parameter posterior report (fast path) against the general Posterior path."""
+"""The posterior report (factors, or the exact programme with negatives) against exact sums."""
 
-from collections import Counter
 from itertools import product
 import math
 from pathlib import Path
@@ -23,38 +22,110 @@ from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import (CartesianSpace, CartSet, DemonstrationError, ExplicitFamily,
                                 IntentionLearner, load_params_file, PowerSetFamily, Primitive,
                                 primitives_config, ValueSet)
-from lfd_ambiguity.core.acting.explanations import explain
-from lfd_ambiguity.core.bayes.posterior import Observations, Posterior, PosteriorUnavailable
+from lfd_ambiguity.core.acting.explanations import cartesian_phrase
+from lfd_ambiguity.core.bayes.member_weights import (MAX_GRID_CELLS, no_weight,
+                                                     PosteriorUnavailable, value_set_too_large)
 from lfd_ambiguity.core.bayes.posterior_factors import PosteriorFactors
 from lfd_ambiguity.core.bayes.power_set_sums import noisy_power_set, SMALL_FREE
 from lfd_ambiguity.core.bayes.preference import Preference
+import oracles
 from oracles import drawn_cartesian_space
 import pytest
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config'
+#: Agreement asked of a float against the exact sums (float rounding of log-space sums).
+TOLERANCE = 1e-9
 
 
 def _close(a: float, b: float) -> bool:
-    """Tell whether two reported floats agree to float rounding (nan and inf included)."""
+    """Tell whether a reported float agrees with the exact value (nan and inf included)."""
     if math.isnan(a) or math.isnan(b):
         return math.isnan(a) and math.isnan(b)
-    return a == b or math.isclose(a, b, rel_tol=1e-12, abs_tol=1e-12)
+    return a == b or math.isclose(a, b, rel_tol=TOLERANCE, abs_tol=TOLERANCE)
 
 
-def assert_same_report(fast, general):
-    """Check two posterior reports: same availability, note, phrase and numbers."""
-    assert (fast.available, fast.note, fast.most_probable) == (
-        general.available, general.note, general.most_probable)
+class Taught:
+    """What a learner accepted: the oracle's view of its demonstrations and feedback."""
+
+    def __init__(self, primitive: Primitive, space: CartesianSpace,
+                 preference: Preference) -> None:
+        self.primitive, self.space, self.preference = primitive, space, preference
+        self.relevant = [preference.relevance(p) for p in primitive.parameters]
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything, as the learner does on a reset."""
+        self.demonstrations: list[tuple] = []
+        self.confirmed: set = set()
+        self.negatives: set = set()
+
+    def refuses(self, kind: str, instance: tuple) -> bool:
+        """Tell whether the learner must refuse this event (it contradicts earlier ones)."""
+        if kind in ('demo', 'right'):
+            return instance in self.negatives
+        if kind == 'wrong':
+            return instance not in self.negatives and (
+                instance in self.demonstrations or instance in self.confirmed)
+        return False
+
+    def apply(self, kind: str, instance: tuple) -> None:
+        """Record an accepted event."""
+        if kind == 'demo':
+            self.demonstrations.append(instance)
+        elif kind == 'right':
+            self.confirmed.add(instance)
+        elif kind == 'wrong':
+            self.negatives.add(instance)
+        else:
+            self.reset()
+
+    def truth(self) -> oracles.Truth:
+        """Return the exact posterior of what was accepted."""
+        return oracles.exact_posterior(self.space, self.relevant, self.preference.noise,
+                                       self.demonstrations, self.confirmed, self.negatives)
+
+    def weight(self, members) -> float:
+        """Return the exact weight of one hypothesis (0 if it breaks the feedback)."""
+        if any(not all(v in m for v, m in zip(x, members)) for x in self.confirmed) or any(
+                all(v in m for v, m in zip(n, members)) for n in self.negatives):
+            return 0
+        return oracles.hypothesis_weight(self.space, self.relevant, self.preference.noise,
+                                         self.demonstrations, members)
+
+
+def assert_exact_summary(summary, taught: Taught, truth: oracles.Truth) -> None:
+    """Check a posterior summary: evidence, entropy, and a most probable hypothesis."""
+    assert _close(summary.log_evidence, math.log(truth.evidence))
+    assert _close(summary.entropy_bits, truth.entropy_bits), (summary.entropy_bits, truth)
+    assert _close(summary.effective_hypotheses, 2.0 ** truth.entropy_bits)
+    assert summary.most_probable is not None, 'a posterior with weight has a most probable one'
+    weight = taught.weight(summary.most_probable)
+    assert weight >= truth.heaviest * (1 - TOLERANCE), (summary.most_probable, truth)
+    assert _close(summary.most_probable_probability, truth.probability(weight))
+
+
+def assert_exact_report(learner: IntentionLearner, taught: Taught) -> None:
+    """Check the learner's posterior report against the exact sums of what it accepted."""
+    report = learner.report().posterior
+    truth = taught.truth()
+    if not truth.evidence:
+        assert (report.available, report.note) == (False, str(no_weight(learner.primitive.name)))
+        assert (report.most_probable, math.isnan(report.entropy_bits)) == ('', True)
+        return
+    assert (report.available, report.note) == (True, '')
+    summary = learner.posterior().summary()    # the members behind the reported phrase
+    assert_exact_summary(summary, taught, truth)
+    assert report.most_probable == cartesian_phrase(
+        learner.primitive, summary.most_probable, learner.preference.noun_parameter)
     for name in ('entropy_bits', 'effective_hypotheses', 'most_probable_probability'):
-        assert _close(getattr(fast, name), getattr(general, name)), (
-            name, getattr(fast, name), getattr(general, name))
+        assert getattr(report, name) == getattr(summary, name), name
 
 
 @st.composite
 def cartesian_cases(draw):
     """Draw a Cartesian primitive (mixed families, sometimes a big power set) and a bias."""
     k = draw(st.integers(1, 4))
-    # Now and then a power set with more than 64 free values (the general path's NumPy grid).
+    # Now and then a power set with more than 64 free values (the NumPy grid's side).
     sizes = [draw(st.integers(66, 80)) if draw(st.integers(0, 9)) == 0 else draw(
         st.integers(1, 5)) for _ in range(k)]
     value_sets = tuple(ValueSet(f'p{i}', tuple(f'v{i}_{j}' for j in range(n)))
@@ -95,15 +166,17 @@ def _apply(learner: IntentionLearner, kind: str, instance: tuple) -> bool:
 
 @settings(max_examples=300, deadline=None)
 @given(st.data())
-def test_learner_report_is_the_general_path_after_every_event(data):
+def test_learner_report_is_the_exact_posterior_after_every_event(data):
     primitive, space, preference = data.draw(cartesian_cases())
-    fast = IntentionLearner(primitive, space, preference=preference)
-    general = IntentionLearner(primitive, space, preference=preference,
-                               factored_posterior=False)
-    assert_same_report(fast.report().posterior, general.report().posterior)
+    learner = IntentionLearner(primitive, space, preference=preference)
+    taught = Taught(primitive, space, preference)
+    assert_exact_report(learner, taught)
     for kind, instance in data.draw(event_sequences(primitive)):
-        assert _apply(fast, kind, instance) == _apply(general, kind, instance)
-        assert_same_report(fast.report().posterior, general.report().posterior)
+        refused = taught.refuses(kind, instance)
+        assert _apply(learner, kind, instance) == (not refused)
+        if not refused:
+            taught.apply(kind, instance)
+        assert_exact_report(learner, taught)
 
 
 @settings(max_examples=300, deadline=None)
@@ -111,32 +184,21 @@ def test_learner_report_is_the_general_path_after_every_event(data):
 def test_factors_give_the_normaliser_entropy_and_top_hypothesis(data):
     primitive, space, preference = data.draw(cartesian_cases())
     factors = PosteriorFactors(primitive, space, preference)
-    demonstrated: Counter = Counter()
-    confirmed: set = set()
+    taught = Taught(primitive, space, preference)
     for kind, instance in data.draw(event_sequences(primitive, 10)):
         if kind == 'right':
             factors.confirm(instance)
-            confirmed.add(instance)
+            taught.apply('right', instance)
         else:
             factors.demonstrate(instance)
-            demonstrated[instance] += 1
-    posterior = Posterior(primitive, space, preference,
-                          Observations(dict(demonstrated), frozenset(confirmed)))
-    try:
-        log_z = posterior.normaliser.log_total
-    except PosteriorUnavailable as error:
+            taught.apply('demo', instance)
+    truth = taught.truth()
+    if not truth.evidence:
         with pytest.raises(PosteriorUnavailable) as refused:
             factors.summary()
-        assert str(refused.value) == str(error)
+        assert str(refused.value) == str(no_weight(primitive.name))
         return
-    summary = factors.summary()
-    assert _close(summary.log_evidence, log_z)
-    assert _close(summary.entropy_bits, posterior.entropy_bits())
-    assert _close(summary.effective_hypotheses, posterior.effective_hypotheses())
-    top = explain(posterior, 1).hypotheses
-    assert top, 'a posterior with weight has a most probable hypothesis'
-    assert summary.most_probable == top[0].phrase
-    assert _close(summary.most_probable_probability, top[0].probability)
+    assert_exact_summary(factors.summary(), taught, truth)
 
 
 def _steady_cycle(primitive: Primitive) -> list[list[tuple[str, str]]]:
@@ -146,19 +208,17 @@ def _steady_cycle(primitive: Primitive) -> list[list[tuple[str, str]]]:
 
 
 @pytest.mark.parametrize('name', ['grip', 'section3', 'mixed_cart_sets', 'two_primitives'])
-def test_configured_streams_match_the_general_path(name):
+def test_configured_streams_are_the_exact_posterior(name):
     for config in primitives_config(load_params_file(str(CONFIG / f'{name}.yaml'))).values():
-        fast = config.learner()
-        general = IntentionLearner(config.primitive, config.initial_space,
-                                   preference=config.preference, factored_posterior=False)
+        learner = config.learner()
+        taught = Taught(config.primitive, config.initial_space, config.preference)
         cycle = _steady_cycle(config.primitive)
         for step in range(4 * len(cycle) + 3):
             pairs = cycle[step % len(cycle)]
-            fast.demonstrate(pairs)
-            general.demonstrate(pairs)
-            assert_same_report(fast.report().posterior, general.report().posterior)
+            taught.apply('demo', learner.demonstrate(pairs))
+            assert_exact_report(learner, taught)
             # Without noise only a collapsed space (no consistent hypothesis) has no posterior.
-            report = fast.report()
+            report = learner.report()
             assert report.posterior.available == (
                 config.preference.noise > 0 or not report.collapsed)
 
@@ -174,56 +234,56 @@ def _power_set_primitive(size: int, noise: float, explicit: bool = False):
 
 
 @pytest.mark.parametrize('explicit', [False, True])
-def test_refusals_are_the_general_paths(explicit):
+def test_refusals_name_their_reason(explicit):
     # A value set past the posterior's limit.
     primitive, space, preference = _power_set_primitive(20_001, 0.0)
-    fast = IntentionLearner(primitive, space, preference=preference)
-    general = IntentionLearner(primitive, space, preference=preference,
-                               factored_posterior=False)
-    assert not fast.report().posterior.available
-    assert_same_report(fast.report().posterior, general.report().posterior)
+    learner = IntentionLearner(primitive, space, preference=preference)
+    report = learner.report().posterior
+    assert not report.available
+    assert report.note == str(value_set_too_large('grip'))
+    with pytest.raises(PosteriorUnavailable, match='a value set is too large'):
+        learner.posterior()
     # 200 noisy demonstrations over 20 000 values pass the grid limit; with explicit cubes and
     # balls both confirmed, the first parameter has no weight left and is what is reported.
     primitive, space, preference = _power_set_primitive(20_000, 0.1, explicit)
-    learners = [IntentionLearner(primitive, space, preference=preference, factored_posterior=f)
-                for f in (True, False)]
-    for learner in learners:
-        learner.feedback([('type', 'cube'), ('colour', 'v0')], True)
-        learner.feedback([('type', 'ball'), ('colour', 'v0')], True)
-        for j in range(200):
-            learner.demonstrate([('type', 'cube'), ('colour', f'v{1 + j % 3}')])
-    fast, general = (learner.report().posterior for learner in learners)
-    assert not fast.available
-    assert ('no hypothesis is consistent' in fast.note) == explicit
-    assert_same_report(fast, general)
+    learner = IntentionLearner(primitive, space, preference=preference)
+    learner.feedback([('type', 'cube'), ('colour', 'v0')], True)
+    learner.feedback([('type', 'ball'), ('colour', 'v0')], True)
+    for j in range(200):
+        learner.demonstrate([('type', 'cube'), ('colour', f'v{1 + j % 3}')])
+    report = learner.report().posterior
+    assert not report.available
+    assert ('no hypothesis is consistent' in report.note) == explicit
+    assert report.note == (str(no_weight('grip')) if explicit else (
+        f'200 noisy demonstrations over 20000 values exceed the posterior grid limit '
+        f'({MAX_GRID_CELLS} cells)'))
+    with pytest.raises(PosteriorUnavailable) as refused:
+        learner.posterior().summary()
+    assert str(refused.value) == report.note
 
 
-def test_big_noise_free_power_set_uses_the_same_sums():
-    # More than 64 free values: the general path sums a NumPy grid, the factors a size row.
+def test_big_noise_free_power_set_is_the_exact_posterior():
+    # More than 64 free values: a Posterior's weights sum a NumPy grid, the factors a size row.
     primitive, space, preference = _power_set_primitive(500, 0.0)
-    fast = IntentionLearner(primitive, space, preference=preference)
-    general = IntentionLearner(primitive, space, preference=preference,
-                               factored_posterior=False)
+    learner = IntentionLearner(primitive, space, preference=preference)
+    taught = Taught(primitive, space, preference)
     for instance in product(('cube', 'ball'), ('v3', 'v1', 'v3', 'v7')):
-        fast.demonstrate(list(zip(('type', 'colour'), instance)))
-        general.demonstrate(list(zip(('type', 'colour'), instance)))
-        assert_same_report(fast.report().posterior, general.report().posterior)
-    assert fast.report().posterior.most_probable == 'grip a v1, v3 or v7 object'
+        taught.apply('demo', learner.demonstrate(list(zip(('type', 'colour'), instance))))
+        assert_exact_report(learner, taught)
+    assert learner.report().posterior.most_probable == 'grip a v1, v3 or v7 object'
 
 
 @pytest.mark.parametrize('shown', [3, 12])
 def test_noisy_power_set_in_python_and_on_the_grid(shown):
     # 3 demonstrated colours: exact subset counts in plain Python; 12: too many, the NumPy grid.
     primitive, space, preference = _power_set_primitive(30, 0.1)
-    fast = IntentionLearner(primitive, space, preference=preference)
-    general = IntentionLearner(primitive, space, preference=preference,
-                               factored_posterior=False)
+    learner = IntentionLearner(primitive, space, preference=preference)
+    taught = Taught(primitive, space, preference)
     for step in range(3 * shown):
         pairs = [('type', ('cube', 'ball')[step % 2]), ('colour', f'v{step % shown}')]
-        fast.demonstrate(pairs)
-        general.demonstrate(pairs)
-        assert_same_report(fast.report().posterior, general.report().posterior)
-    colour = fast._factors.factors[1]
+        taught.apply('demo', learner.demonstrate(pairs))
+        assert_exact_report(learner, taught)
+    colour = learner._factors.factors[1]
     free = primitive.value_sets[1].ordered(colour.counts)
     in_python = noisy_power_set(30, 0.5, 0.1, colour.counts, frozenset(), free, lambda: ())
     assert (in_python is None) == (shown > SMALL_FREE)

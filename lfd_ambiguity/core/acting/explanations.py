@@ -23,7 +23,7 @@ object"; the noun is the primitive's ``noun_parameter`` (``type`` by default).
 
 from dataclasses import dataclass
 from math import prod
-from typing import Hashable, Optional, Sequence
+from typing import Optional, Sequence
 
 from ..bayes.posterior import Posterior
 from ..spaces.value_sets import Instance, Primitive
@@ -121,6 +121,14 @@ def _unrestricted_phrase(primitive: Primitive, instances: Sequence[Instance],
     return f'{primitive.name} {listed}'
 
 
+def hypothesis_phrase(primitive: Primitive, members: Sequence[frozenset], cartesian: bool,
+                      noun: str) -> str:
+    """Read a hypothesis aloud: one member per parameter, or (unrestricted) a set of instances."""
+    if cartesian:
+        return cartesian_phrase(primitive, members, noun)
+    return _unrestricted_phrase(primitive, sorted(members[0], key=primitive.order_key), noun)
+
+
 def explain(posterior: Posterior, limit: int,
             containing: Optional[Instance] = None) -> Explanations:
     """Return the ``limit`` most probable hypotheses, those containing ``containing`` if given."""
@@ -135,17 +143,8 @@ def explain(posterior: Posterior, limit: int,
             result.append(Explanation(phrase(primitive, sets, noun), probability,
                                       prod(len(m) for m in members), sets))
         else:
-            order = _positions(primitive)
-            instances = tuple(sorted(members[0], key=order))
+            instances = tuple(sorted(members[0], key=primitive.order_key))
             result.append(Explanation(_unrestricted_phrase(primitive, instances, noun),
                                       probability, len(instances), (),
                                       instances[:MAX_LISTED_INSTANCES]))
     return Explanations(primitive.name, tuple(result), found.truncated)
-
-
-def _positions(primitive: Primitive):
-    value_sets = primitive.value_sets
-
-    def key(instance: Hashable) -> tuple[int, ...]:
-        return tuple(v.position(a) for v, a in zip(value_sets, instance))
-    return key

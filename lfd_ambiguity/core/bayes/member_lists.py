@@ -24,7 +24,7 @@ import math
 from typing import Hashable, Iterator, Sequence
 
 from .member_weights import Evidence, Member, MemberWeights, NEG_INF, pool, Scored
-from ..feedback.negatives import WeightSum
+from ..feedback.semirings import WeightSum
 
 
 class SingleOrWildcardWeights(MemberWeights):

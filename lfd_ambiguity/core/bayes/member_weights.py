@@ -41,11 +41,13 @@ from typing import Callable, Hashable, Iterator, Mapping, Optional, Sequence
 import numpy as np
 
 from ..errors import LfdError
-from ..feedback.negatives import WeightSum
+from ..feedback.semirings import WeightSum
 
 Member = frozenset[Hashable]
 Scored = tuple[float, Member]
 NEG_INF = -math.inf
+#: Largest value set (or instance space, for Ĥ) whose binomial sums the posterior runs.
+POSTERIOR_MAX_UNIVERSE = 20_000
 #: Most (count inside, size) cells one power-set sum may hold (memory bound, 8 bytes each).
 MAX_GRID_CELLS = 4_000_000
 #: Up to this many free values, a noise-free power-set sum runs in plain Python.
@@ -57,6 +59,19 @@ class PosteriorUnavailable(LfdError):
 
     def __init__(self, message: str) -> None:
         super().__init__(message, 'posterior_unavailable')
+
+
+def value_set_too_large(primitive: str) -> PosteriorUnavailable:
+    """Return the refusal for a value set past POSTERIOR_MAX_UNIVERSE."""
+    return PosteriorUnavailable(f'{primitive}: a value set is too large for the posterior '
+                                f'(limit {POSTERIOR_MAX_UNIVERSE})')
+
+
+def no_weight(primitive: str) -> PosteriorUnavailable:
+    """Return the refusal for a state in which no hypothesis has posterior weight."""
+    return PosteriorUnavailable(
+        f'{primitive}: no hypothesis is consistent with the demonstrations and feedback '
+        '(set a noise rate > 0 to tolerate an inconsistent demonstration)')
 
 
 def log_comb(n: int, k: int) -> float:

@@ -21,37 +21,37 @@ Cartesian space the prior and the (per-value) noise model factorise over paramet
 negatives every quantity is a product of per-parameter closed forms (:mod:`member_weights`);
 negatives go through the same exact programme as the count (:mod:`negatives`). The unrestricted
 space is the power set of I: one "parameter" whose values are the instances, every size
-equally likely a priori. Demonstrations are strong samples (the teacher picked them from the
+equally likely a priori. A Cartesian posterior is built on the per-parameter factors of
+:mod:`posterior_factors` (the one representation); the exact programme over them runs only
+when there are negatives. Demonstrations are strong samples (the teacher picked them from the
 intention); confirmed attempts were picked by the robot, so they only constrain membership.
 """
 
-from collections import Counter
 from dataclasses import dataclass
 from functools import cached_property
 from itertools import product
 import math
 from typing import Hashable, Mapping, Optional, Sequence
 
-from .member_lists import ListedWeights, SingleOrWildcardWeights
-from .member_weights import Evidence, MemberWeights, PosteriorUnavailable, PowerSetWeights
+from .family_weights import family_weights
+from .member_weights import (Evidence, MemberWeights, no_weight, POSTERIOR_MAX_UNIVERSE,
+                             PosteriorUnavailable, PowerSetWeights, value_set_too_large)
+from .posterior_factors import effective_hypotheses, PosteriorFactors, PosteriorSummary
 from .preference import Preference
 from ..feedback.hypothesis_search import best_by_bound, best_first, contains_any, Found
-from ..feedback.member_counts import count_members, power_set_count, representative_values
-from ..feedback.negatives import (ComplexityError, constrained_total, normalise, ParameterTerms,
-                                  WeightSemiring, WeightSum)
-from ..spaces.cart_sets import (CartSetFamily, ExplicitFamily, PowerSetFamily, SingletonFamily,
-                                ValueOrWildcardFamily)
+from ..feedback.negatives import ComplexityError, constrained_total, normalise, ParameterTerms
+from ..feedback.semirings import WeightSemiring, WeightSum
+from ..limits import BEST_INSTANCE_BUDGET
+from ..spaces.cart_sets import CartSetFamily, power_set_count
 from ..spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace
 from ..spaces.value_sets import Instance, Primitive
 
-#: Largest value set (or instance space, for Ĥ) whose binomial sums the posterior runs.
-POSTERIOR_MAX_UNIVERSE = 20_000
-#: Candidate instances the Bayesian best-instance search may score.
-BEST_INSTANCE_BUDGET = 4096
 _LN2 = math.log(2)
+_EMPTY: frozenset = frozenset()
 
 __all__ = ['effective_hypotheses', 'family_weights', 'no_weight', 'Observations', 'Posterior',
-           'PosteriorUnavailable', 'value_set_too_large']
+           'POSTERIOR_MAX_UNIVERSE', 'PosteriorSummary', 'PosteriorUnavailable',
+           'value_set_too_large']
 
 
 @dataclass(frozen=True)
@@ -71,19 +71,6 @@ class _Parameter:
     values: Sequence[Hashable]
 
 
-def family_weights(family: CartSetFamily, relevant: float, evidence: Evidence) -> MemberWeights:
-    """Return the weighted members of one cart-set family under ``evidence``."""
-    values = family.value_set.values
-    if isinstance(family, PowerSetFamily):
-        return PowerSetWeights(len(values), lambda: values, relevant, evidence)
-    if isinstance(family, (ValueOrWildcardFamily, SingletonFamily)):
-        return SingleOrWildcardWeights(values, isinstance(family, ValueOrWildcardFamily),
-                                       relevant, evidence)
-    members = family.members if isinstance(family, ExplicitFamily) else tuple(
-        family.members_containing(frozenset()))
-    return ListedWeights(members, len(values), relevant, evidence)
-
-
 class Posterior:
     """The posterior of one primitive's current state; each query is exact closed form."""
 
@@ -96,19 +83,15 @@ class Posterior:
         demos = observations.demonstrated
         self.cartesian = isinstance(initial_space, CartesianSpace)
         self.parameters: list[_Parameter] = []
+        #: The per-parameter factors (Cartesian spaces only).
+        self.factors: Optional[PosteriorFactors] = None
         if self.cartesian:
-            for k, cart_set in enumerate(initial_space.cart_sets):
-                family = cart_set.family
-                counts: Counter = Counter()
-                for instance, times in demos.items():
-                    counts[instance[k]] += times
-                evidence = Evidence(len(family.value_set), counts, noise)
-                hard = {x[k] for x in observations.confirmed}
-                if noise == 0:
-                    hard |= set(counts)
-                self.parameters.append(_Parameter(
-                    family_weights(family, preference.relevance(cart_set.parameter), evidence),
-                    frozenset(hard), family, family.value_set.values))
+            self.factors = PosteriorFactors.observed(primitive, initial_space, preference, demos,
+                                                     observations.confirmed)
+            if self.factors.too_large:
+                raise value_set_too_large(primitive.name)
+            self.parameters = [_Parameter(f.weights(), f.hard, f.family, f.values)
+                               for f in self.factors.factors]
         else:
             size = primitive.instance_space_size
             if size > POSTERIOR_MAX_UNIVERSE:
@@ -119,9 +102,6 @@ class Posterior:
             weights = PowerSetWeights(size, instances.get, None, Evidence(size, demos, noise))
             hard = set(observations.confirmed) | (set(demos) if noise == 0 else set())
             self.parameters.append(_Parameter(weights, frozenset(hard), None, ()))
-        for p in self.parameters:
-            if p.family is not None and len(p.family.value_set) > POSTERIOR_MAX_UNIVERSE:
-                raise value_set_too_large(primitive.name)
 
     def _negatives(self) -> list[tuple]:
         negatives = self.observations.negatives
@@ -136,8 +116,7 @@ class Posterior:
         for k, p in enumerate(self.parameters):
             hard = p.hard | ({key[k]} if key is not None else frozenset())
             if p.family is not None:
-                def count(r, x, family=p.family):
-                    return count_members(family, r, x)
+                count = p.family.count_members
             else:
                 def count(r, x, universe=self.primitive.instance_space_size):
                     return power_set_count(universe, r, x)
@@ -146,7 +125,29 @@ class Posterior:
 
     def total(self, extra: Optional[Instance] = None) -> WeightSum:
         """Posterior mass (unnormalised) of the hypotheses, those containing ``extra`` if given."""
-        return constrained_total(self._terms(extra), self._negatives(), WeightSemiring())
+        semiring = WeightSemiring()
+        if self.observations.negatives:
+            return constrained_total(self._terms(extra), self._negatives(), semiring)
+        # No negatives: a product over the parameters, in order, stopping at the first empty.
+        result = semiring.one
+        for term in self._terms(extra):
+            result = semiring.mul(result, term.measure(term.hard, _EMPTY))
+            if semiring.is_zero(result):
+                return semiring.zero
+        return result
+
+    def summary(self) -> PosteriorSummary:
+        """Return entropy and the most probable hypothesis; refuse (PosteriorUnavailable)."""
+        if self.factors is not None and not self.observations.negatives:
+            return self.factors.summary()
+        log_z = self.normaliser.log_total
+        bits = self.entropy_bits()
+        found = self.top(1)
+        if not found.hypotheses:
+            return PosteriorSummary(log_z, bits, effective_hypotheses(bits), None, math.nan)
+        score, members = found.hypotheses[0]
+        return PosteriorSummary(log_z, bits, effective_hypotheses(bits), members,
+                                self.probability(score))
 
     @cached_property
     def normaliser(self) -> WeightSum:
@@ -199,8 +200,7 @@ class Posterior:
                               if x not in self.observations.negatives
                               and x not in candidates), None)
             candidates += [anonymous] if anonymous is not None else []
-            order = _positions(self.primitive)
-            candidates.sort(key=order)
+            candidates.sort(key=self.primitive.order_key)
         else:
             choices = [self._representatives(k) for k in range(len(self.parameters))]
             if math.prod(len(c) for c in choices) > BEST_INSTANCE_BUDGET:
@@ -224,25 +224,7 @@ class Posterior:
         """Pick one value per class of equally probable values, certain ones first."""
         p = self.parameters[k]
         marked = set(p.weights.evidence.counts) | {n[k] for n in self.observations.negatives}
-        return representative_values(p.family, p.values, p.hard, marked)
-
-
-def effective_hypotheses(bits: float) -> float:
-    """Return 2^bits, the number of equally likely hypotheses as uncertain (inf past 2^1023)."""
-    return 2.0 ** bits if bits < 1024 else math.inf
-
-
-def value_set_too_large(primitive: str) -> PosteriorUnavailable:
-    """Return the refusal for a value set past POSTERIOR_MAX_UNIVERSE."""
-    return PosteriorUnavailable(f'{primitive}: a value set is too large for the posterior '
-                                f'(limit {POSTERIOR_MAX_UNIVERSE})')
-
-
-def no_weight(primitive: str) -> PosteriorUnavailable:
-    """Return the refusal for a state in which no hypothesis has posterior weight."""
-    return PosteriorUnavailable(
-        f'{primitive}: no hypothesis is consistent with the demonstrations and feedback '
-        '(set a noise rate > 0 to tolerate an inconsistent demonstration)')
+        return p.family.representative_values(p.hard, marked)
 
 
 class _LazyInstances:
@@ -257,8 +239,3 @@ class _LazyInstances:
         if self._listed is None:
             self._listed = list(product(*(v.values for v in self._primitive.value_sets)))
         return self._listed
-
-
-def _positions(primitive: Primitive):
-    value_sets = primitive.value_sets
-    return lambda x: tuple(v.position(a) for v, a in zip(value_sets, x))

@@ -13,30 +13,29 @@
 # limitations under the License.
 
 """
-The posterior summary of a Cartesian space without negatives, kept parameter by parameter.
+The posterior of a Cartesian space, kept parameter by parameter: the one representation.
 
 Without negatives the prior and the likelihood factorise over the parameters, so the evidence
 Z is the product of per-parameter sums, the entropy the sum of per-parameter entropies, and the
 most probable hypothesis takes the heaviest member of every cart set. Each parameter keeps its
 value counts up to date (O(1) per demonstration) and what only depends on the configuration
-(the prior tables, for the noise-free power set the size rows of each number of given values),
-so the report published after each demonstration costs a few short sums instead of a
-:class:`~posterior.Posterior` rebuilt from every demonstration. The numbers, the tie rules and
-the refusals are those of the general path (``entropy_bits`` and ``explain(posterior, 1)``):
-the same per-parameter sums, multiplied in the same order.
+(the prior tables, for the power set the closed forms of :mod:`power_set_sums`), so the report
+published after each demonstration costs a few short sums. :class:`~posterior.Posterior` asks
+the same factors for its per-parameter weights, and runs the exact programme of
+:mod:`~lfd_ambiguity.core.feedback.negatives` over them only when negatives need it.
 """
 
 from dataclasses import dataclass
+from functools import singledispatch
 import math
-from typing import Hashable, Optional, Sequence
+from typing import Hashable, Iterable, Mapping, Optional, Sequence
 
-from .member_weights import Evidence, Member, MemberWeights, Scored
-from .posterior import (effective_hypotheses, family_weights, no_weight, POSTERIOR_MAX_UNIVERSE,
-                        value_set_too_large)
+from .family_weights import family_weights
+from .member_weights import (Evidence, Member, MemberWeights, no_weight, POSTERIOR_MAX_UNIVERSE,
+                             Scored, value_set_too_large)
 from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
-from ..acting.explanations import cartesian_phrase
-from ..feedback.negatives import WeightSum
+from ..feedback.semirings import WeightSum
 from ..spaces.cart_sets import CartSetFamily, PowerSetFamily
 from ..spaces.hypothesis_spaces import CartesianSpace
 from ..spaces.value_sets import Instance, Primitive
@@ -45,15 +44,27 @@ _EMPTY: frozenset = frozenset()
 _LN2 = math.log(2)
 
 
+def effective_hypotheses(bits: float) -> float:
+    """
+    Return 2^bits, the number of equally likely hypotheses as uncertain (inf past 2^1023).
+
+    >>> effective_hypotheses(3.0), effective_hypotheses(2000.0)
+    (8.0, inf)
+    """
+    return 2.0 ** bits if bits < 1024 else math.inf
+
+
 @dataclass(frozen=True)
 class PosteriorSummary:
-    """Entropy, effective hypotheses and the most probable hypothesis ('' and nan if none)."""
+    """Entropy, effective hypotheses and the most probable hypothesis (None and nan if none)."""
 
     #: log Z, the posterior's normaliser (Posterior.normaliser.log_total).
     log_evidence: float
     entropy_bits: float
     effective_hypotheses: float
-    most_probable: str
+    #: The most probable hypothesis: one member per parameter (Cartesian), or the set of
+    #: instances (unrestricted space); None when no hypothesis has weight.
+    most_probable: Optional[tuple[Member, ...]]
     most_probable_probability: float
 
 
@@ -70,24 +81,16 @@ class ParameterFactor:
         self.n = 0
         #: Values every member must hold: confirmed ones, and demonstrated ones without noise.
         self.hard: frozenset = _EMPTY
-        power_set = isinstance(family, PowerSetFamily)
-        self._noise_free_power_set = power_set and noise == 0
-        self._noisy_power_set = power_set and noise != 0
-        # Weights of the other families, kept for their prior (not built past the limit).
+        # The prior tables (built once, on first use) and the weights of the current counts.
         self._template: Optional[MemberWeights] = None
-        if not self._noise_free_power_set and self.universe <= POSTERIOR_MAX_UNIVERSE:
-            self._template = family_weights(family, relevant, Evidence(self.universe, {}, noise))
         self._weights: Optional[MemberWeights] = None
-        self._size = 0
-        self._best: Optional[Scored] = None
-        self._anonymous: tuple = (None, 0, ())
-        self._member: tuple = (None, 0, _EMPTY)
 
-    def demonstrate(self, value: Hashable) -> None:
-        """Count one more demonstration of ``value``."""
+    def demonstrate(self, value: Hashable, times: int = 1) -> None:
+        """Count ``times`` more demonstrations of ``value``."""
         seen = self.counts.get(value, 0)
-        self.counts[value] = seen + 1
-        self.n += 1
+        self.counts[value] = seen + times
+        self.n += times
+        self._weights = None
         if not seen and self.noise == 0 and value not in self.hard:
             self.hard = self.hard | {value}
 
@@ -96,30 +99,58 @@ class ParameterFactor:
         if value not in self.hard:
             self.hard = self.hard | {value}
 
+    def weights(self) -> MemberWeights:
+        """Return the members weighed by the current counts (the prior tables are shared)."""
+        if self._weights is None:
+            if self._template is None:
+                self._template = family_weights(self.family, self.relevant,
+                                                Evidence(self.universe, {}, self.noise))
+            self._weights = self._template.with_evidence(
+                Evidence(self.universe, self.counts, self.noise))
+        return self._weights
+
     def measure(self) -> WeightSum:
         """Return the weight of the members holding the hard values, as Posterior.total's."""
-        self._weights = None
-        if self._noise_free_power_set:
-            total, self._size, log_w = noise_free_power_set(
-                self.universe, self.relevant, len(self.hard), self.n)
-            self._best = (log_w, _EMPTY) if total.log_total > -math.inf else None
-            return total
-        if self._noisy_power_set:
-            free = self.family.value_set.ordered(v for v in self.counts if v not in self.hard)
-            found = noisy_power_set(self.universe, self.relevant, self.noise, self.counts,
-                                    self.hard, free, self._anonymous_values)
-            if found is not None:
-                total, self._best = found
-                return total
-        self._weights = self._template.with_evidence(
-            Evidence(self.universe, self.counts, self.noise))
-        return self._weights.measure(self.hard, _EMPTY)
+        return self.weights().measure(self.hard, _EMPTY)
 
     def heaviest(self) -> Optional[Scored]:
         """Return the first member of Posterior.top's stream (after ``measure``), or None."""
-        if self._weights is not None:
-            return next(self._weights.stream(self.hard, _EMPTY), None)
-        if self._best is None or not self._noise_free_power_set:
+        return next(self.weights().stream(self.hard, _EMPTY), None)
+
+
+class PowerSetFactor(ParameterFactor):
+    """A power-set parameter: its total and heaviest member in closed form, without a grid."""
+
+    def __init__(self, family: CartSetFamily, relevant: float, noise: float) -> None:
+        super().__init__(family, relevant, noise)
+        #: How the last ``measure`` summed: 'noise_free', 'noisy' or 'weights' (the grid).
+        self._summed = ''
+        self._size = 0
+        self._best: Optional[Scored] = None
+        self._anonymous: tuple = (None, 0, ())
+        self._member: tuple = (None, 0, _EMPTY)
+
+    def measure(self) -> WeightSum:
+        if self.noise == 0:
+            total, self._size, log_w = noise_free_power_set(
+                self.universe, self.relevant, len(self.hard), self.n)
+            self._best = (log_w, _EMPTY) if total.log_total > -math.inf else None
+            self._summed = 'noise_free'
+            return total
+        free = self.family.value_set.ordered(v for v in self.counts if v not in self.hard)
+        found = noisy_power_set(self.universe, self.relevant, self.noise, self.counts,
+                                self.hard, free, self._anonymous_values)
+        if found is not None:
+            total, self._best = found
+            self._summed = 'noisy'
+            return total
+        self._summed = 'weights'
+        return super().measure()
+
+    def heaviest(self) -> Optional[Scored]:
+        if self._summed == 'weights':
+            return super().heaviest()
+        if self._best is None or self._summed == 'noisy':
             return self._best
         return self._best[0], self._power_member(self._size - len(self.hard))
 
@@ -140,22 +171,43 @@ class ParameterFactor:
         return member
 
 
+@singledispatch
+def parameter_factor(family: CartSetFamily, relevant: float, noise: float) -> ParameterFactor:
+    """Return the factor of one parameter: weighed through :func:`family_weights` by default."""
+    return ParameterFactor(family, relevant, noise)
+
+
+@parameter_factor.register
+def _(family: PowerSetFamily, relevant: float, noise: float) -> ParameterFactor:
+    return PowerSetFactor(family, relevant, noise)
+
+
 class PosteriorFactors:
     """The per-parameter factors of one primitive's posterior, updated per demonstration."""
 
     def __init__(self, primitive: Primitive, space: CartesianSpace,
                  preference: Preference) -> None:
         self.primitive = primitive
-        self.noun = preference.noun_parameter
-        self.factors = [ParameterFactor(c.family, preference.relevance(c.parameter),
-                                        preference.noise) for c in space.cart_sets]
-        self._too_large = any(f.universe > POSTERIOR_MAX_UNIVERSE for f in self.factors)
-        self._phrase: tuple = (None, '')
+        self.factors = [parameter_factor(c.family, preference.relevance(c.parameter),
+                                         preference.noise) for c in space.cart_sets]
+        self.too_large = any(f.universe > POSTERIOR_MAX_UNIVERSE for f in self.factors)
 
-    def demonstrate(self, instance: Instance) -> None:
+    @classmethod
+    def observed(cls, primitive: Primitive, space: CartesianSpace, preference: Preference,
+                 demonstrated: Mapping[Instance, int], confirmed: Iterable[Instance]
+                 ) -> 'PosteriorFactors':
+        """Return the factors after these demonstrations (with repeats) and confirmations."""
+        factors = cls(primitive, space, preference)
+        for instance, times in demonstrated.items():
+            factors.demonstrate(instance, times)
+        for instance in confirmed:
+            factors.confirm(instance)
+        return factors
+
+    def demonstrate(self, instance: Instance, times: int = 1) -> None:
         """Count a demonstration (a strong sample) on every parameter."""
         for factor, value in zip(self.factors, instance):
-            factor.demonstrate(value)
+            factor.demonstrate(value, times)
 
     def confirm(self, instance: Instance) -> None:
         """Record a confirmed attempt (a membership constraint, not a sample)."""
@@ -163,10 +215,10 @@ class PosteriorFactors:
             factor.confirm(value)
 
     def summary(self) -> PosteriorSummary:
-        """Return the posterior summary; refuse (PosteriorUnavailable) as the general path."""
-        if self._too_large:
+        """Return the posterior summary without negatives; refuse (PosteriorUnavailable)."""
+        if self.too_large:
             raise value_set_too_large(self.primitive.name)
-        # Posterior.total multiplies the parameters in order and stops at the first empty one.
+        # Multiply the parameters in order and stop at the first without weight.
         log_total = mean_log = 0.0
         for factor in self.factors:
             part = factor.measure()
@@ -177,10 +229,7 @@ class PosteriorFactors:
         bits = max(0.0, (log_total - mean_log) / _LN2)
         best = [factor.heaviest() for factor in self.factors]
         if any(b is None for b in best):
-            return PosteriorSummary(log_total, bits, effective_hypotheses(bits), '', math.nan)
+            return PosteriorSummary(log_total, bits, effective_hypotheses(bits), None, math.nan)
         score = sum(b[0] for b in best)
-        members = tuple(b[1] for b in best)
-        if self._phrase[0] != members:
-            self._phrase = (members, cartesian_phrase(self.primitive, members, self.noun))
-        return PosteriorSummary(log_total, bits, effective_hypotheses(bits), self._phrase[1],
-                                math.exp(score - log_total))
+        return PosteriorSummary(log_total, bits, effective_hypotheses(bits),
+                                tuple(b[1] for b in best), math.exp(score - log_total))

@@ -31,7 +31,7 @@ import numpy as np
 
 from .member_weights import (check_grid, log_factorials, Member, NEG_INF, noise_free_row, pool,
                              Scored, size_arrays, SMALL_ROW, subsets_summing)
-from ..feedback.negatives import WeightSum
+from ..feedback.semirings import WeightSum
 
 #: Most (count inside, size) cells a noisy sum runs in plain Python (else the NumPy grid).
 SMALL_CELLS = 512

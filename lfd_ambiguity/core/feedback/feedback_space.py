@@ -25,19 +25,17 @@ account for the negatives exactly.
 from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import product
-from math import prod
+from math import log, prod
 from typing import Iterable, Optional
 
-from .hypothesis_search import best_by_bound, best_first, contains_any, members_by_size
-from .member_counts import count_members, representative_values
-from .negatives import ComplexityError, constrained_total, CountSemiring, normalise, ParameterTerms
+from .hypothesis_search import best_by_bound, best_first, contains_any
+from .negatives import ComplexityError, constrained_total, normalise, ParameterTerms
+from .semirings import CountSemiring
+from ..limits import BEST_INSTANCE_BUDGET, EXACT_HALF_BEYOND
 from ..spaces.ambiguity import Ambiguity
 from ..spaces.cart_sets import Subset
 from ..spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from ..spaces.value_sets import Instance, Primitive
-
-#: Candidate instances best_instance may score before it gives up.
-BEST_INSTANCE_BUDGET = 4096
 
 
 def with_negatives(space: HypothesisSpace, negatives: Iterable[Instance]) -> HypothesisSpace:
@@ -83,7 +81,7 @@ class UnrestrictedFeedbackSpace(HypothesisSpace):
         if self.base.demonstrated:
             return Fraction(1, 2)
         free = self._free
-        if free > 4096:     # as in UnrestrictedSpace: 1/2 to far below float resolution
+        if free > EXACT_HALF_BEYOND:    # as in UnrestrictedSpace
             return Fraction(1, 2)
         return Fraction(1 << (free - 1), (1 << free) - 1)
 
@@ -114,11 +112,8 @@ class CartesianFeedbackSpace(HypothesisSpace):
     def _terms(self, extra: Optional[Instance] = None) -> list[ParameterTerms[int]]:
         terms = []
         for k, cart_set in enumerate(self.base.cart_sets):
-            family = cart_set.family
             hard = cart_set.demonstrated | ({extra[k]} if extra is not None else set())
-
-            def counter(required, forbidden, family=family) -> int:
-                return count_members(family, required, forbidden)
+            counter = cart_set.family.count_members
             terms.append(ParameterTerms(frozenset(hard), counter, counter))
         return terms
 
@@ -144,7 +139,8 @@ class CartesianFeedbackSpace(HypothesisSpace):
             return None
         terms = self._terms(instance)
         norm = normalise(terms, self.negatives)
-        streams = [members_by_size(c.family, t.hard, f)
+        # Smallest first: a hypothesis's score is -log of its size, summed over parameters.
+        streams = [((-log(len(m)), m) for m in c.family.members_by_size(t.hard, f))
                    for c, t, f in zip(self.base.cart_sets, terms, norm.forbidden)]
         found = best_first(streams, lambda h: contains_any(h, norm.joint), 1)
         if not found.hypotheses:
@@ -164,14 +160,13 @@ class CartesianFeedbackSpace(HypothesisSpace):
 
         def upper(x: Instance) -> Fraction:
             # Dropping the joint negatives can only add hypotheses: a bound on the support.
-            return min(Fraction(1), Fraction(prod(count_members(
-                c.family, t.hard | {v}, f) for c, t, v, f in zip(
+            return min(Fraction(1), Fraction(prod(c.family.count_members(
+                t.hard | {v}, f) for c, t, v, f in zip(
                     self.base.cart_sets, terms, x, norm.forbidden)), total))
         return best_by_bound(list(product(*choices)), upper, self.support)[0]
 
     def _representatives(self, k: int) -> list[str]:
         """One value per class of equally supported values: demonstrated first, then in order."""
         cart_set = self.base.cart_sets[k]
-        values = cart_set.family.value_set.values
-        return representative_values(cart_set.family, values, cart_set.demonstrated,
-                                     {n[k] for n in self.negatives})
+        return cart_set.family.representative_values(cart_set.demonstrated,
+                                                     {n[k] for n in self.negatives})

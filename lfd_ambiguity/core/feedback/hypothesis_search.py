@@ -24,13 +24,9 @@ the top-N explanations.
 
 from dataclasses import dataclass
 import heapq
-from itertools import combinations
-import math
 from typing import Callable, Hashable, Iterator, Optional, Sequence
 
 from .negatives import ComplexityError
-from ..spaces.cart_sets import (CartSetFamily, ExplicitFamily, PowerSetFamily, SingletonFamily,
-                                ValueOrWildcardFamily)
 
 Member = frozenset[Hashable]
 Scored = tuple[float, Member]
@@ -94,41 +90,6 @@ def best_first(streams: Sequence[Iterator[Scored]],
             seen.add(step)
             heapq.heappush(heap, (-sum(item[0] for item in items), step))
     return Found(tuple(found), False)
-
-
-def _ordered(values: Sequence[Hashable], excluded: frozenset) -> list[Hashable]:
-    return [v for v in values if v not in excluded]
-
-
-def members_by_size(family: CartSetFamily, required: frozenset,
-                    forbidden: frozenset = frozenset()) -> Iterator[Scored]:
-    """Members containing R and avoiding X, smallest first (score -log size; ties as listed)."""
-    values = family.value_set.values
-    if required & forbidden:
-        return
-    if isinstance(family, PowerSetFamily):
-        free = _ordered(values, required | forbidden)
-        for extra_size in range(len(free) + 1):
-            if not required and extra_size == 0:
-                continue
-            for extra in combinations(free, extra_size):
-                member = required | frozenset(extra)
-                yield -math.log(len(member)), member
-        return
-    if isinstance(family, (SingletonFamily, ValueOrWildcardFamily)):
-        if len(required) <= 1:
-            for v in _ordered(values, forbidden):
-                if required <= {v}:
-                    yield 0.0, frozenset((v,))
-        wildcard = isinstance(family, ValueOrWildcardFamily) and len(values) > 1
-        if wildcard and not forbidden:
-            yield -math.log(len(values)), frozenset(values)
-        return
-    members = family.members if isinstance(family, ExplicitFamily) else tuple(
-        family.members_containing(frozenset()))
-    fitting = [m for m in members if required <= m and not m & forbidden]
-    for member in sorted(fitting, key=len):
-        yield -math.log(len(member)), member
 
 
 def contains_any(members: Sequence[Member], negatives: Sequence[Sequence[Hashable]]) -> bool:

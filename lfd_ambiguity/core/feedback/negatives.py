@@ -26,7 +26,7 @@ the space is no longer a Cartesian product. Its size (or its posterior mass) is 
    contained in the partial hypothesis, and per parameter the members are grouped by which of
    the alive negatives' values they contain, each group measured in closed form. The last
    parameter only needs the group avoiding every alive value. Terms are never signed, so the
-   same programme sums float posterior weights without cancellation.
+   same programme sums float posterior weights without cancellation (:mod:`semirings`).
 
 Exact counting after negatives is #P-hard in general (counting independent sets of a bipartite
 graph reduces to it), so some inputs are exponential; a budget turns those into a clear
@@ -35,14 +35,13 @@ ComplexityError instead of a hung node.
 
 from dataclasses import dataclass
 from itertools import combinations
-import math
-from typing import Callable, Generic, Hashable, Iterable, Protocol, Sequence, TypeVar
+from typing import Callable, Generic, Hashable, Iterable, Sequence
 
+from .semirings import M, Semiring
 from ..errors import LfdError
 
-M = TypeVar('M')
 Values = frozenset[Hashable]
-#: Member groups the programme may visit before it gives up (about a second of work).
+#: Member groups the programme may visit before it gives up.
 DEFAULT_BUDGET = 1 << 16
 
 
@@ -51,76 +50,6 @@ class ComplexityError(LfdError):
 
     def __init__(self, message: str) -> None:
         super().__init__(message, 'too_complex')
-
-
-class Semiring(Protocol[M]):
-    """How measures of member groups multiply across parameters and add within a state."""
-
-    zero: M
-    one: M
-
-    def add(self, a: M, b: M) -> M:
-        """Measure of the union of two disjoint groups."""
-
-    def mul(self, a: M, b: M) -> M:
-        """Measure of the product of two groups on different parameters."""
-
-    def is_zero(self, a: M) -> bool:
-        """Tell whether the group is empty (or has no weight)."""
-
-
-class CountSemiring:
-    """Exact integer counts."""
-
-    zero = 0
-    one = 1
-
-    def add(self, a: int, b: int) -> int:
-        """Add counts."""
-        return a + b
-
-    def mul(self, a: int, b: int) -> int:
-        """Multiply counts."""
-        return a * b
-
-    def is_zero(self, a: int) -> bool:
-        """Tell whether the count is zero."""
-        return a == 0
-
-
-@dataclass(frozen=True)
-class WeightSum:
-    """A posterior mass in log form with the mass-weighted mean of the log weights."""
-
-    log_total: float
-    mean_log: float
-
-
-class WeightSemiring:
-    """Sums of positive weights w(h) and of w(h) log w(h), stable in log form."""
-
-    zero = WeightSum(-math.inf, 0.0)
-    one = WeightSum(0.0, 0.0)
-
-    def add(self, a: WeightSum, b: WeightSum) -> WeightSum:
-        """Pool two masses; the mean of log w is mass-weighted."""
-        if a.log_total == -math.inf:
-            return b
-        if b.log_total == -math.inf:
-            return a
-        top = max(a.log_total, b.log_total)
-        wa, wb = math.exp(a.log_total - top), math.exp(b.log_total - top)
-        return WeightSum(top + math.log(wa + wb), (wa * a.mean_log + wb * b.mean_log) / (wa + wb))
-
-    def mul(self, a: WeightSum, b: WeightSum) -> WeightSum:
-        """Log weights add across parameters, so do their means."""
-        if a.log_total == -math.inf or b.log_total == -math.inf:
-            return self.zero
-        return WeightSum(a.log_total + b.log_total, a.mean_log + b.mean_log)
-
-    def is_zero(self, a: WeightSum) -> bool:
-        """Tell whether no weight is left."""
-        return a.log_total == -math.inf
 
 
 @dataclass(frozen=True)

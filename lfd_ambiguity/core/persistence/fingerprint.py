@@ -20,15 +20,21 @@ and each cart-set family (explicit members included): everything replay depends 
 """
 
 import hashlib
-from typing import Any, Mapping
+from typing import Any, Mapping, Protocol
 
 from .events import canonical_json
-from ..config import PrimitiveConfig
-from ..spaces.cart_sets import ExplicitFamily
-from ..spaces.hypothesis_spaces import CartesianSpace
+from ..spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace
+from ..spaces.value_sets import Primitive
 
 
-def describe(config: PrimitiveConfig) -> dict[str, Any]:
+class Configured(Protocol):
+    """What a description needs of a primitive's configuration (a PrimitiveConfig has it)."""
+
+    primitive: Primitive
+    initial_space: HypothesisSpace
+
+
+def describe(config: Configured) -> dict[str, Any]:
     """Return the plain-JSON description of one primitive's configuration."""
     families = {}
     if isinstance(config.initial_space, CartesianSpace):
@@ -38,9 +44,7 @@ def describe(config: PrimitiveConfig) -> dict[str, Any]:
         entry: dict[str, Any] = {'name': value_set.parameter, 'values': list(value_set.values)}
         family = families.get(value_set.parameter)
         if family is not None:
-            entry['cart_set'] = family.name
-            if isinstance(family, ExplicitFamily):
-                entry['members'] = [list(value_set.ordered(m)) for m in family.members]
+            entry.update(family.description())
         parameters.append(entry)
     return {'space': config.initial_space.kind, 'parameters': parameters}
 
