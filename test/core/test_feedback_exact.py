@@ -18,8 +18,8 @@ from fractions import Fraction
 from itertools import product
 
 from hypothesis import given, settings, strategies as st
-from lfd_ambiguity.core import (CartesianSpace, CartSet, FAMILIES, Primitive, UnrestrictedSpace,
-                                ValueSet)
+from lfd_ambiguity.core import (CartesianSpace, CartSet, ExplicitFamily, FAMILIES, Primitive,
+                                UnrestrictedSpace, ValueSet)
 from lfd_ambiguity.core.feedback.feedback_space import with_negatives
 from lfd_ambiguity.core.feedback.negatives import (ComplexityError, constrained_total,
                                                    ParameterTerms)
@@ -113,8 +113,13 @@ def _initial(space):
 def test_count_members_matches_enumeration(data):
     values = tuple(f'v{j}' for j in range(data.draw(st.integers(1, 5))))
     value_set = ValueSet('p', values)
-    kind = data.draw(st.sampled_from(sorted(FAMILIES)))
-    family = FAMILIES[kind](value_set)
+    kind = data.draw(st.sampled_from(sorted(FAMILIES) + ['explicit']))
+    if kind == 'explicit':     # counted by the base class, from its listed members
+        members = data.draw(st.lists(st.sets(st.sampled_from(values), min_size=1), min_size=1,
+                                     max_size=6, unique_by=frozenset))
+        family = ExplicitFamily(value_set, [sorted(m) for m in members])
+    else:
+        family = FAMILIES[kind](value_set)
     required = frozenset(data.draw(st.sets(st.sampled_from(values), max_size=3)))
     forbidden = frozenset(data.draw(st.sets(st.sampled_from(values), max_size=3)))
     expected = sum(1 for m in family.members_containing(frozenset())
