@@ -14,6 +14,7 @@
 
 """The posterior report (factors, or the exact programme with negatives) against exact sums."""
 
+from collections import Counter
 from itertools import product
 import math
 from pathlib import Path
@@ -22,9 +23,10 @@ from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import (CartesianSpace, CartSet, DemonstrationError, ExplicitFamily,
                                 IntentionLearner, load_params_file, PowerSetFamily, Primitive,
                                 primitives_config, ValueSet)
-from lfd_ambiguity.core.acting.explanations import cartesian_phrase
+from lfd_ambiguity.core.acting.explanations import cartesian_phrase, explain
 from lfd_ambiguity.core.bayes.member_weights import (MAX_GRID_CELLS, no_weight,
                                                      PosteriorUnavailable, value_set_too_large)
+from lfd_ambiguity.core.bayes.posterior import Observations, Posterior
 from lfd_ambiguity.core.bayes.posterior_factors import PosteriorFactors
 from lfd_ambiguity.core.bayes.power_set_sums import noisy_power_set, SMALL_FREE
 from lfd_ambiguity.core.bayes.preference import Preference
@@ -119,6 +121,10 @@ def assert_exact_report(learner: IntentionLearner, taught: Taught) -> None:
         learner.primitive, summary.most_probable, learner.preference.noun_parameter)
     for name in ('entropy_bits', 'effective_hypotheses', 'most_probable_probability'):
         assert getattr(report, name) == getattr(summary, name), name
+    # Among equally probable hypotheses the report names the one an explanation lists first.
+    first = explain(learner.posterior(), 1).hypotheses[0]
+    assert first.phrase == report.most_probable
+    assert _close(first.probability, report.most_probable_probability)
 
 
 @st.composite
@@ -198,7 +204,15 @@ def test_factors_give_the_normaliser_entropy_and_top_hypothesis(data):
             factors.summary()
         assert str(refused.value) == str(no_weight(primitive.name))
         return
-    assert_exact_summary(factors.summary(), taught, truth)
+    summary = factors.summary()
+    assert_exact_summary(summary, taught, truth)
+    # Ties as an explanation of the same observations breaks them.
+    posterior = Posterior(primitive, space, preference, Observations(
+        dict(Counter(taught.demonstrations)), frozenset(taught.confirmed)))
+    first = explain(posterior, 1).hypotheses[0]
+    assert first.phrase == cartesian_phrase(primitive, summary.most_probable,
+                                            preference.noun_parameter)
+    assert _close(first.probability, summary.most_probable_probability)
 
 
 def _steady_cycle(primitive: Primitive) -> list[list[tuple[str, str]]]:
