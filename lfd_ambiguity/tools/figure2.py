@@ -27,6 +27,7 @@ from pathlib import Path
 import sys
 from typing import Optional, Sequence, TextIO
 
+from .launching import shipped
 from ..core.config import load_params_file, SPACE_KINDS
 from ..core.errors import LfdError
 from ..core.recordings.demonstration_sources import from_csv, from_script
@@ -38,15 +39,6 @@ FIGURE2_DEMONSTRATIONS = 'figure2_demonstrations.yaml'
 #: Console cells show the decimal up to this length, else 2^log2 (the CSV has every digit).
 CONSOLE_DIGITS = 48
 _LOG2_10 = log2(10)
-
-
-def shipped(name: str) -> str:
-    """Find a shipped config file: the source tree, else the installed share/ folder."""
-    source = Path(__file__).resolve().parents[2] / 'config' / name
-    if source.exists():
-        return str(source)
-    from ament_index_python.packages import get_package_share_directory   # not rclpy
-    return str(Path(get_package_share_directory('lfd_ambiguity')) / 'config' / name)
 
 
 def load_demonstrations(path: str, topic: str = 'demonstrations') -> list[RecordedDemonstration]:
@@ -203,8 +195,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     """Replay, print the table, write the CSV and PNG; exit 2 with a message on bad input."""
     try:
         options = parser().parse_args(argv)
-        options.params = options.params or shipped(SECTION3)
-        options.demonstrations = options.demonstrations or shipped(FIGURE2_DEMONSTRATIONS)
+        options.params = options.params or str(shipped(f'config/{SECTION3}'))
+        options.demonstrations = options.demonstrations or str(
+            shipped(f'config/{FIGURE2_DEMONSTRATIONS}'))
         result = replay(load_params_file(options.params, options.node_name),
                         load_demonstrations(options.demonstrations, options.topic),
                         options.spaces)

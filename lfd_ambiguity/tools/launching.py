@@ -27,6 +27,28 @@ from typing import Mapping, Optional, Sequence
 PACKAGE_ROOT = Path(__file__).resolve().parents[2]
 
 
+def shipped(source: str, package: str = 'lfd_ambiguity',
+            installed: Optional[str] = None) -> Path:
+    """
+    Find a shipped file or folder: in the source tree, else in an installed share/ folder.
+
+    ``source`` is relative to the source tree (``config/grip.yaml``, ``msg_defs/msg``);
+    ``installed`` relative to ``share/<package>`` (default: the same as ``source``). The
+    share/ folders are those of AMENT_PREFIX_PATH, then this Python's prefix (a venv).
+    """
+    in_tree = PACKAGE_ROOT / source
+    if in_tree.exists():
+        return in_tree
+    prefixes = os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) + [sys.prefix]
+    for prefix in filter(None, prefixes):
+        candidate = Path(prefix) / 'share' / package / (installed or source)
+        if candidate.exists():
+            return candidate
+    raise FileNotFoundError(f'cannot find {installed or source} of {package} (looked in '
+                            f'{in_tree} and share/{package} under AMENT_PREFIX_PATH and '
+                            f'{sys.prefix})')
+
+
 _LOCK_DIR = Path(tempfile.gettempdir()) / 'lfd_ambiguity-domains'
 _held: list = []   # open lock files: a reservation lasts as long as this process
 

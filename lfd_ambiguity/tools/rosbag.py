@@ -21,35 +21,31 @@ recorded off the demonstration topic by ``ros2 bag record`` or ``lfd_record`` re
 """
 
 from functools import lru_cache
-import os
 from pathlib import Path
-import sys
 from typing import Any, Iterator, Optional
 
 from rosbags.rosbag2 import Reader, ReaderError
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from rosbags.typesys.store import Typestore
 
+from .launching import PACKAGE_ROOT, shipped
 from ..core.errors import ConfigError
 from ..core.recordings.replay import RecordedDemonstration
 
 MSG_PACKAGE = 'lfd_ambiguity_msgs'
 DEMONSTRATION_TYPE = f'{MSG_PACKAGE}/msg/Demonstration'
 AMBIGUITY_TYPE = f'{MSG_PACKAGE}/msg/Ambiguity'
-_SOURCE_MSGS = Path(__file__).resolve().parents[2] / 'msg_defs' / 'msg'
+_SOURCE_MSGS = 'msg_defs/msg'
 
 
 def msg_directory() -> Path:
     """Find the .msg files of lfd_ambiguity_msgs: source tree first, then ROS prefixes."""
-    if _SOURCE_MSGS.is_dir():
-        return _SOURCE_MSGS
-    prefixes = os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) + [sys.prefix]
-    for prefix in filter(None, prefixes):
-        candidate = Path(prefix) / 'share' / MSG_PACKAGE / 'msg'
-        if candidate.is_dir():
-            return candidate
-    raise ConfigError(f'cannot find the .msg files of {MSG_PACKAGE} (looked in {_SOURCE_MSGS} '
-                      'and AMENT_PREFIX_PATH)', 'missing_msg_definitions')
+    try:
+        return shipped(_SOURCE_MSGS, MSG_PACKAGE, 'msg')
+    except FileNotFoundError:
+        raise ConfigError(f'cannot find the .msg files of {MSG_PACKAGE} (looked in '
+                          f'{PACKAGE_ROOT / _SOURCE_MSGS} and AMENT_PREFIX_PATH)',
+                          'missing_msg_definitions') from None
 
 
 @lru_cache(maxsize=1)
