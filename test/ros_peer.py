@@ -12,7 +12,7 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""A real rclpy peer for integration tests: publishes demonstrations, reads latched state."""
+"""Test conveniences over DDS: node processes, and a peer built on the shipped client."""
 
 import os
 from pathlib import Path
@@ -22,11 +22,11 @@ import time
 from typing import Callable, Iterable, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray
-from lfd_ambiguity.node.interfaces import AMBIGUITY_QOS, DEMONSTRATION_QOS, DIAGNOSTICS_QOS
+from lfd_ambiguity.client import AmbiguityClient
+from lfd_ambiguity.node.interfaces import CHOOSE_PARAMETERS, DEMONSTRATIONS, DIAGNOSTICS
 from lfd_ambiguity.tools.launching import ros_environment, start_ambiguity_node, stop
-from lfd_ambiguity_msgs.msg import Ambiguity, Demonstration, Instance, ParameterValue
+from lfd_ambiguity_msgs.msg import Ambiguity, ParameterValue
 from lfd_ambiguity_msgs.srv import ChooseParameters, Reset
-import rclpy
 from rclpy.node import Node
 import yaml
 
@@ -90,22 +90,20 @@ class NodeProcess(LoggedProcess):
 
 
 class Peer(Node):
-    """What a recognition node and a robot controller would do, over DDS."""
+    """What a recognition node and a robot controller would do, over DDS: a client and more."""
 
     def __init__(self, primitives: Iterable[str] = ('grip',)) -> None:
         super().__init__(f'test_peer_{os.getpid()}_{time.monotonic_ns()}')
+        self.client = AmbiguityClient(node=self)
         self.latest: dict[str, Ambiguity] = {}
         self.history: dict[str, list[Ambiguity]] = {}
         for name in primitives:
-            self.create_subscription(Ambiguity, f'ambiguity/{name}', self._on_ambiguity,
-                                     AMBIGUITY_QOS)
-        self.publisher = self.create_publisher(Demonstration, 'demonstrations',
-                                               DEMONSTRATION_QOS)
-        self.client = self.create_client(ChooseParameters, 'choose_parameters')
-        self.reset_client = self.create_client(Reset, 'reset')
+            self.client.on_ambiguity(name, self._on_ambiguity)
+        self.publisher = self.client.publisher(DEMONSTRATIONS)
+        self.choose_client = self.client.service(CHOOSE_PARAMETERS)
         self.diagnostics: dict[str, dict[str, str]] = {}
-        self.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
-                                 DIAGNOSTICS_QOS)
+        self.create_subscription(DIAGNOSTICS.type_, DIAGNOSTICS.name, self._on_diagnostics,
+                                 DIAGNOSTICS.qos)
         self._count = 0
 
     def _on_ambiguity(self, msg: Ambiguity) -> None:
@@ -135,25 +133,17 @@ class Peer(Node):
     def reset(self, primitive: str = 'grip', ident: str = '',
               timeout: float = 10.0) -> Reset.Response:
         """Call the reset service and wait for the answer."""
-        assert self.spin_until(self.reset_client.service_is_ready, timeout), 'no reset service'
-        future = self.reset_client.call_async(Reset.Request(primitive=primitive, id=ident))
-        assert self.spin_until(future.done, timeout), 'reset did not answer'
-        return future.result()
+        return self.client.reset(primitive, ident, timeout)
 
     def spin_until(self, condition: Callable[[], bool], timeout: float = 15.0) -> bool:
         """Spin until ``condition()`` holds or the timeout passes."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if condition():
-                return True
-            rclpy.spin_once(self, timeout_sec=0.05)
-        return condition()
+        return self.client.wait_until(condition, timeout)
 
     def wait_ready(self, primitive: str = 'grip', timeout: float = 20.0) -> Ambiguity:
         """Wait for the node: its latched state, the subscription and the service."""
         assert self.spin_until(lambda: primitive in self.latest
                                and self.publisher.get_subscription_count() > 0
-                               and self.client.service_is_ready(), timeout), \
+                               and self.choose_client.service_is_ready(), timeout), \
             'node did not come up'
         return self.latest[primitive]
 
@@ -161,9 +151,7 @@ class Peer(Node):
                     **named: str) -> None:
         """Publish one demonstration."""
         self._count += 1
-        self.publisher.publish(Demonstration(
-            stamp=self.get_clock().now().to_msg(), id=ident or f'test-{self._count}',
-            primitive=primitive, parameters=values(**named)))
+        self.client.demonstrate(primitive, named, ident or f'test-{self._count}')
 
     def wait_demonstrations(self, count: int, primitive: str = 'grip',
                             timeout: float = 15.0) -> Ambiguity:
@@ -176,9 +164,9 @@ class Peer(Node):
     def choose(self, primitive: str = 'grip', candidates: Iterable[dict] = (),
                timeout: float = 10.0) -> ChooseParameters.Response:
         """Call choose_parameters and wait for the answer."""
-        request = ChooseParameters.Request(
-            primitive=primitive,
-            candidates=[Instance(parameters=values(**c)) for c in candidates])
-        future = self.client.call_async(request)
-        assert self.spin_until(future.done, timeout), 'choose_parameters did not answer'
-        return future.result()
+        return self.client.choose(primitive, candidates, timeout=timeout)
+
+    def destroy_node(self) -> None:
+        """Drop the client's entities, then the node."""
+        self.client.destroy()
+        super().destroy_node()

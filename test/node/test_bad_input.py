@@ -195,7 +195,7 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
             (c.parameter, str(c.size)) for c in expected.cart_sets]
 
         for name, candidates in ((c[1], c[2]) for c in CHOOSE_REQUESTS):
-            future = peer.client.call_async(ChooseParameters.Request(
+            future = peer.choose_client.call_async(ChooseParameters.Request(
                 primitive=name, candidates=[Instance(parameters=_pairs_msg(c))
                                             for c in candidates]))
             assert peer.spin_until(future.done), 'choose_parameters did not answer'
@@ -203,8 +203,8 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
                                               and c[2] == candidates][0]
             assert not answer.success and entry[4] in answer.message, answer.message
         for _, strategy, _, fragment in STRATEGY_REQUESTS:
-            future = peer.client.call_async(ChooseParameters.Request(primitive='grip',
-                                                                     strategy=strategy))
+            future = peer.choose_client.call_async(
+                ChooseParameters.Request(primitive='grip', strategy=strategy))
             assert peer.spin_until(future.done), 'choose_parameters did not answer'
             assert not future.result().success and fragment in future.result().message
         for _, primitive, ident, _, fragment in RESET_REQUESTS:

@@ -41,7 +41,7 @@ def taught(ros, tmp_path: Path, grip_config: dict):
 
 
 def ask(peer: Peer, request: ChooseParameters.Request) -> ChooseParameters.Response:
-    future = peer.client.call_async(request)
+    future = peer.choose_client.call_async(request)
     assert peer.spin_until(future.done, 10.0), 'choose_parameters did not answer'
     return future.result()
 

@@ -207,7 +207,7 @@ def test_service_answers_during_a_stream_follow_a_prefix(ros, tmp_path):
         published, prefixes = 0, []
         while True:
             seen = peer.latest['slot'].demonstrations
-            future = peer.client.call_async(ChooseParameters.Request(primitive='slot'))
+            future = peer.choose_client.call_async(ChooseParameters.Request(primitive='slot'))
             burst = rng.randrange(1, 12)
             for index in range(published, min(published + burst, len(values))):
                 peer.publisher.publish(demonstration(index, values[index]))
