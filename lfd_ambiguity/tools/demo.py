@@ -25,26 +25,14 @@ from typing import Optional
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import rclpy
-from rclpy.node import Node
 
-from .launching import PACKAGE_ROOT, ros_environment, start_ambiguity_node, start_teacher, stop
+from .launching import ros_environment, shipped, start_ambiguity_node, start_teacher, stop
+from ..client import AmbiguityClient, NodeNotAvailable
 from ..core import load_params_file, primitives_config
 from ..core.recordings.demonstration_script import load_script
-from ..node.conversion import instance_msg
-from ..node.interfaces import AMBIGUITY_QOS
 
-
-def _shipped(name: str) -> Path:
-    """Find a shipped config file in the source tree, else in the installed share/ folder."""
-    source = PACKAGE_ROOT / 'config' / name
-    if source.exists():
-        return source
-    from ament_index_python.packages import get_package_share_directory
-    return Path(get_package_share_directory('lfd_ambiguity')) / 'config' / name
-
-
-DEFAULT_CONFIG = _shipped('grip.yaml')
-DEFAULT_SCRIPT = _shipped('grip_demonstrations.yaml')
+DEFAULT_CONFIG = shipped('config/grip.yaml')
+DEFAULT_SCRIPT = shipped('config/grip_demonstrations.yaml')
 
 
 def describe(msg: AmbiguityMsg) -> str:
@@ -70,31 +58,6 @@ def describe_choice(response: ChooseParameters.Response) -> str:
     return '\n'.join(lines)
 
 
-class Observer(Node):
-    """Subscribes to every primitive's latched ambiguity and prints each update."""
-
-    def __init__(self, primitives: list[str]) -> None:
-        super().__init__('demo_observer')
-        self.latest: dict[str, AmbiguityMsg] = {}
-        for name in primitives:
-            self.create_subscription(AmbiguityMsg, f'ambiguity/{name}', self._on_ambiguity,
-                                     AMBIGUITY_QOS)
-        self.client = self.create_client(ChooseParameters, 'choose_parameters')
-
-    def _on_ambiguity(self, msg: AmbiguityMsg) -> None:
-        self.latest[msg.primitive] = msg
-        print(describe(msg), flush=True)
-
-    def call(self, request: ChooseParameters.Request,
-             timeout: float = 10.0) -> Optional[ChooseParameters.Response]:
-        """Call choose_parameters and wait for the answer."""
-        if not self.client.wait_for_service(timeout_sec=timeout):
-            return None
-        future = self.client.call_async(request)
-        rclpy.spin_until_future_complete(self, future, timeout_sec=timeout)
-        return future.result()
-
-
 def run(config: Path, script_path: Path, timeout: float,
         domain_id: Optional[int] = None) -> int:
     """Run the whole demo; 0 when every demonstration was counted and the query answered."""
@@ -106,21 +69,28 @@ def run(config: Path, script_path: Path, timeout: float,
     journal_dir = tempfile.mkdtemp(prefix='lfd_demo-')
     node = start_ambiguity_node(str(config), env,
                                 ['-p', f'journal_path:={journal_dir}/journal.sqlite3'])
-    teacher = None
+    teacher, client = None, None
     rclpy.init(domain_id=int(env['ROS_DOMAIN_ID']))
     try:
-        observer = Observer(primitives)
+        client = AmbiguityClient('demo_observer')
+        latest: dict[str, AmbiguityMsg] = {}
+
+        def show(msg: AmbiguityMsg) -> None:
+            latest[msg.primitive] = msg
+            print(describe(msg), flush=True)
+
+        for primitive in primitives:
+            client.on_ambiguity(primitive, show)
         deadline = time.monotonic() + timeout
-        while len(observer.latest) < len(primitives) and time.monotonic() < deadline:
-            rclpy.spin_once(observer, timeout_sec=0.1)
+        client.wait_until(lambda: len(latest) >= len(primitives),
+                          deadline - time.monotonic())
         teacher = start_teacher(str(script_path), env)
         expected = dict.fromkeys(primitives, 0)
         for demo in script.demonstrations:
             expected[demo.primitive] = expected.get(demo.primitive, 0) + 1
-        while time.monotonic() < deadline and not (teacher.poll() is not None and all(
-                p in observer.latest and observer.latest[p].demonstrations >= n
-                for p, n in expected.items() if p in primitives)):
-            rclpy.spin_once(observer, timeout_sec=0.1)
+        client.wait_until(lambda: teacher.poll() is not None and all(
+            p in latest and latest[p].demonstrations >= n
+            for p, n in expected.items() if p in primitives), deadline - time.monotonic())
         if teacher.wait(timeout=max(1.0, deadline - time.monotonic())) != 0:
             print('demo: the teacher failed', file=sys.stderr)
             return 1
@@ -131,11 +101,9 @@ def run(config: Path, script_path: Path, timeout: float,
                                        script.candidates.get(primitive, ()))):
                 if label != 'no candidates' and not candidates:
                     continue
-                request = ChooseParameters.Request(
-                    primitive=primitive,
-                    candidates=[instance_msg(dict(c)) for c in candidates])
-                response = observer.call(request)
-                if response is None:
+                try:
+                    response = client.choose(primitive, candidates)
+                except NodeNotAvailable:
                     print(f'demo: choose_parameters did not answer for {primitive}',
                           file=sys.stderr)
                     return 1
@@ -149,6 +117,8 @@ def run(config: Path, script_path: Path, timeout: float,
             stop(teacher)
         stop(node)
         shutil.rmtree(journal_dir, ignore_errors=True)
+        if client is not None:
+            client.destroy()
         rclpy.try_shutdown()
 
 

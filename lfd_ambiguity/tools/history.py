@@ -96,17 +96,19 @@ def journal_points(journal_path: str, params_file: str) -> Iterator[Point]:
         raise SourceError(str(error)) from None
 
 
-def discover_primitives(node, timeout: float) -> list[str]:
+def discover_primitives(client, timeout: float) -> list[str]:
     """Return the primitives whose ``ambiguity/<primitive>`` topics are seen within timeout."""
-    import rclpy
-    prefix = node.resolve_topic_name('ambiguity') + '/'
-    deadline = time.monotonic() + timeout
+    prefix = client.node.resolve_topic_name('ambiguity') + '/'
     found: list[str] = []
-    while not found and time.monotonic() < deadline:
-        rclpy.spin_once(node, timeout_sec=0.1)
-        found = sorted(name[len(prefix):] for name, types in node.get_topic_names_and_types()
-                       if name.startswith(prefix)
-                       and 'lfd_ambiguity_msgs/msg/Ambiguity' in types)
+
+    def look() -> bool:
+        found[:] = sorted(name[len(prefix):]
+                          for name, types in client.node.get_topic_names_and_types()
+                          if name.startswith(prefix)
+                          and 'lfd_ambiguity_msgs/msg/Ambiguity' in types)
+        return bool(found)
+
+    client.wait_until(look, timeout)
     return found
 
 
@@ -120,36 +122,31 @@ def live_points(primitives: Optional[Iterable[str]], duration: float,
     The topic keeps only the latest state, so states skipped during a burst are not seen.
     """
     import rclpy
-    from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg
-    from rclpy.node import Node
 
-    from ..node.interfaces import AMBIGUITY_QOS
+    from ..client import AmbiguityClient
     owns_context = not rclpy.ok()
     if owns_context:
         rclpy.init(args=['lfd_plot', *(ros_args or [])])   # remappings, e.g. a namespace
-    node = Node(f'lfd_plot_{time.monotonic_ns()}')
+    client = AmbiguityClient(f'lfd_plot_{time.monotonic_ns()}')
     points: list[Point] = []
     latest: dict[str, int] = {}
     try:
-        names = list(primitives or discover_primitives(node, discover_timeout))
+        names = list(primitives or discover_primitives(client, discover_timeout))
         if not names:
             raise SourceError('no ambiguity/<primitive> topic found; is the node running '
                               '(same ROS_DOMAIN_ID)?')
         report(f'watching {", ".join("ambiguity/" + n for n in names)}')
 
-        def receive(msg: AmbiguityMsg) -> None:
+        def receive(msg) -> None:
             points.append((msg.primitive, msg.demonstrations, msg.log2_ambiguity))
             latest[msg.primitive] = msg.demonstrations
 
         for name in names:
-            node.create_subscription(AmbiguityMsg, f'ambiguity/{name}', receive, AMBIGUITY_QOS)
-        deadline = time.monotonic() + duration
-        while time.monotonic() < deadline:
-            rclpy.spin_once(node, timeout_sec=0.1)
-            if until is not None and all(latest.get(n, -1) >= until for n in names):
-                break
+            client.on_ambiguity(name, receive)
+        client.wait_until(lambda: until is not None
+                          and all(latest.get(n, -1) >= until for n in names), duration)
         return points
     finally:
-        node.destroy_node()
+        client.destroy()
         if owns_context:
             rclpy.try_shutdown()

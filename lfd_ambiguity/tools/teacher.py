@@ -18,13 +18,13 @@ import sys
 from typing import Optional
 import uuid
 
-from lfd_ambiguity_msgs.msg import Demonstration, ParameterValue
 import rclpy
 from rclpy.node import Node
 
+from ..client import AmbiguityClient
 from ..core import ConfigError
 from ..core.recordings.demonstration_script import load_script
-from ..node.interfaces import DEMONSTRATION_QOS
+from ..node.interfaces import DEMONSTRATIONS
 
 
 class TeacherNode(Node):
@@ -39,8 +39,8 @@ class TeacherNode(Node):
         self.min_subscribers = int(self.declare_parameter('min_subscribers', 1).value)
         self.script = load_script(self.script_path)
         self.session = self.declare_parameter('session', uuid.uuid4().hex[:8]).value
-        self.publisher = self.create_publisher(Demonstration, 'demonstrations',
-                                               DEMONSTRATION_QOS)
+        self.client = AmbiguityClient(node=self)
+        self.publisher = self.client.publisher(DEMONSTRATIONS)
 
     def run(self) -> bool:
         """Wait for a subscriber, publish the script, wait until it is acknowledged."""
@@ -53,13 +53,10 @@ class TeacherNode(Node):
                 return False
             rclpy.spin_once(self, timeout_sec=0.05)
         for index, demo in enumerate(self.script.demonstrations):
-            msg = Demonstration(
-                stamp=self.get_clock().now().to_msg(), id=f'{self.session}-{index}',
-                primitive=demo.primitive,
-                parameters=[ParameterValue(name=n, value=v) for n, v in demo.parameters])
-            self.publisher.publish(msg)
+            ident = self.client.demonstrate(demo.primitive, demo.parameters,
+                                            f'{self.session}-{index}')
             self.get_logger().info(
-                f'demonstrated {msg.id}: {demo.primitive}('
+                f'demonstrated {ident}: {demo.primitive}('
                 + ', '.join(f'{n}={v}' for n, v in demo.parameters) + ')')
             rclpy.spin_once(self, timeout_sec=self.period)
         return self.publisher.wait_for_all_acked(
@@ -80,6 +77,7 @@ def main(args: Optional[list[str]] = None) -> int:
     except KeyboardInterrupt:
         return 130
     finally:
+        node.client.destroy()
         node.destroy_node()
         rclpy.try_shutdown()
 
