@@ -24,10 +24,10 @@ from dataclasses import dataclass
 import time
 from typing import Any, Callable, Optional
 
-from lfd_ambiguity.node.interfaces import AMBIGUITY_QOS, DEMONSTRATION_QOS
+from lfd_ambiguity.client import AmbiguityClient, choose_request, parameter_values
+from lfd_ambiguity.node.interfaces import CHOOSE_PARAMETERS, DEMONSTRATIONS
 from lfd_ambiguity.node.spinning import make_executor
-from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Instance
-from lfd_ambiguity_msgs.msg import ParameterValue
+from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
 from lfd_ambiguity_msgs.srv import ChooseParameters
 from rclpy.node import Node
 from std_srvs.srv import Trigger
@@ -49,46 +49,44 @@ class TargetLink:
 
 def demonstration(primitive: str, ident: str, pairs: Pairs) -> Demonstration:
     """Build one demonstration message."""
-    return Demonstration(id=ident, primitive=primitive,
-                         parameters=[ParameterValue(name=n, value=v) for n, v in pairs])
+    return Demonstration(id=ident, primitive=primitive, parameters=parameter_values(pairs))
 
 
 def candidates_request(primitive: str, cycle: list[Pairs], count: int,
-                       compact: bool = False) -> Any:
+                       compact: bool = False) -> ChooseParameters.Request:
     """Return a ChooseParameters request with ``count`` candidates, cycling through ``cycle``."""
-    rows = [cycle[k % len(cycle)] for k in range(count)]
-    if compact:
-        return ChooseParameters.Request(
-            primitive=primitive, candidate_parameters=[n for n, _ in cycle[0]],
-            candidate_values=[v for row in rows for _, v in row])
-    return ChooseParameters.Request(primitive=primitive, candidates=[
-        Instance(parameters=[ParameterValue(name=n, value=v) for n, v in row]) for row in rows])
+    return choose_request(primitive, [cycle[k % len(cycle)] for k in range(count)],
+                          compact=compact)
 
 
-class BenchClient(Node):
-    """Publishes to and times both targets; spins its own executor only while it waits."""
+class BenchClient:
+    """
+    Publishes to and times both targets; spins its own executor only while it waits.
+
+    One node, one AmbiguityClient per target namespace on it; the timed path publishes
+    prebuilt messages through the clients' publishers and sends prebuilt requests.
+    """
 
     def __init__(self, primitive: str, executor_kind: str, candidates: int,
                  cycle: list[Pairs], ours_is_relay: bool = False) -> None:
-        super().__init__('bench_client')
+        self.node = Node('bench_client')
         self.primitive = primitive
-        self.links: dict[str, TargetLink] = {}
-        relay = (Trigger, 'trigger', {'trigger': Trigger.Request()})
-        node = (ChooseParameters, 'choose_parameters', {
-            'nested': candidates_request(primitive, cycle, candidates),
-            'compact': candidates_request(primitive, cycle, candidates, True)})
-        for name, (service_type, service, requests) in (
-                ('bare', relay), ('ours', relay if ours_is_relay else node)):
-            link = TargetLink(
-                name, self.create_publisher(Demonstration, f'/{name}/demonstrations',
-                                            DEMONSTRATION_QOS),
-                self.create_client(service_type, f'/{name}/{service}'), requests)
-            self.create_subscription(AmbiguityMsg, f'/{name}/ambiguity/{primitive}',
-                                     self._receiver(link), AMBIGUITY_QOS)
-            self.links[name] = link
         self.executor_kind = executor_kind
-        self.spinner = make_executor(executor_kind, self.context)
-        self.spinner.add_node(self)
+        self.spinner = make_executor(executor_kind, self.node.context)
+        self.spinner.add_node(self.node)   # our executor spins it: the clients only publish
+        self.links: dict[str, TargetLink] = {}
+        self.clients: dict[str, AmbiguityClient] = {}
+        relay = {'trigger': Trigger.Request()}
+        node = {'nested': candidates_request(primitive, cycle, candidates),
+                'compact': candidates_request(primitive, cycle, candidates, True)}
+        for name, is_relay in (('bare', True), ('ours', ours_is_relay)):
+            client = AmbiguityClient(node=self.node, namespace=f'/{name}')
+            service = (self.node.create_client(Trigger, f'/{name}/trigger') if is_relay
+                       else client.service(CHOOSE_PARAMETERS))
+            link = TargetLink(name, client.publisher(DEMONSTRATIONS), service,
+                              relay if is_relay else node)
+            client.on_ambiguity(primitive, self._receiver(link))
+            self.links[name], self.clients[name] = link, client
 
     def _receiver(self, link: TargetLink) -> Callable[[AmbiguityMsg], None]:
         def receive(msg: AmbiguityMsg) -> None:
@@ -154,7 +152,9 @@ class BenchClient(Node):
         return elapsed
 
     def close(self) -> None:
-        """Drop the executor and the node."""
-        self.spinner.remove_node(self)
+        """Drop the executor, the clients and the node."""
+        self.spinner.remove_node(self.node)
         self.spinner.shutdown(timeout_sec=1.0)
-        self.destroy_node()
+        for client in self.clients.values():
+            client.destroy()
+        self.node.destroy_node()
