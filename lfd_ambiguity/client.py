@@ -55,7 +55,7 @@ from rclpy.node import Node
 
 from .node.interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS,
                               EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, Interface, RESET,
-                              SERVICES, SUGGEST_DEMONSTRATION)
+                              SUGGEST_DEMONSTRATION)
 
 #: Parameter values of one instance: a mapping, or (name, value) pairs in order.
 Values = Union[Mapping[str, str], Sequence[tuple[str, str]]]
@@ -63,6 +63,9 @@ Values = Union[Mapping[str, str], Sequence[tuple[str, str]]]
 FIRST_STATE_WAIT = 1.0
 #: How long it spins on later uses, to take in updates already on their way.
 BRIEF_SPIN = 0.02
+#: What :meth:`AmbiguityClient.wait_for_node` waits for, besides the two topics' subscribers.
+NODE_SERVICES = (CHOOSE_PARAMETERS, RESET, GIVE_FEEDBACK, EXPLAIN_HYPOTHESES,
+                 SUGGEST_DEMONSTRATION)
 _WAY_OUT = 'is it running, on the same ROS_DOMAIN_ID and namespace?'
 
 
@@ -127,7 +130,7 @@ class AmbiguityClient:
 
     def wait_for_node(self, timeout: float = 10.0) -> None:
         """Wait until the node's services and topic subscriptions are there."""
-        clients = [self.service(s) for s in SERVICES]
+        clients = [self.service(s) for s in NODE_SERVICES]
         publishers = [self.publisher(DEMONSTRATIONS), self.publisher(FEEDBACK)]
 
         def missing() -> list[str]:

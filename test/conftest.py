@@ -64,6 +64,14 @@ def node(ros, tmp_path: Path, grip_config: dict):
 
 
 @pytest.fixture
+def client(ros):
+    """Give the shipped client on its own node, in this test process's rclpy context."""
+    from lfd_ambiguity.client import AmbiguityClient
+    with AmbiguityClient(f'test_client_{os.getpid()}') as made:
+        yield made
+
+
+@pytest.fixture
 def peer(ros):
     """Create a test peer, a recognition node and robot controller in one, on the domain."""
     from ros_peer import Peer

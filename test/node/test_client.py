@@ -20,10 +20,10 @@ import subprocess
 import sys
 import textwrap
 import threading
-from typing import Iterator
 
 from lfd_ambiguity import client as client_module
 from lfd_ambiguity.client import AmbiguityClient, choose_request, NodeNotAvailable
+from lfd_ambiguity.node.interfaces import DEMONSTRATIONS
 from lfd_ambiguity.tools.launching import ros_environment
 import pytest
 from rclpy.executors import MultiThreadedExecutor
@@ -32,13 +32,6 @@ from rclpy.node import Node
 GREEN_BALL = {'type': 'ball', 'colour': 'green'}
 CANDIDATES = [{'type': 'cube', 'colour': 'red'}, {'type': 'ball', 'colour': 'green'}]
 WAY_OUT = re.escape('is it running, on the same ROS_DOMAIN_ID and namespace?')
-
-
-@pytest.fixture
-def client(ros) -> Iterator[AmbiguityClient]:
-    """Give a client on its own node, in the test process's rclpy context."""
-    with AmbiguityClient('test_client') as made:
-        yield made
 
 
 @pytest.fixture
@@ -64,7 +57,7 @@ def test_the_docstring_example_runs_and_prints_the_papers_numbers(node, capsys):
 
 def test_wait_for_node_returns_once_every_service_and_subscription_is_there(node, client):
     client.wait_for_node(20.0)
-    assert client.publisher(client_module.DEMONSTRATIONS).get_subscription_count() == 1
+    assert client.publisher(DEMONSTRATIONS).get_subscription_count() == 1
 
 
 def test_demonstrate_returns_the_id_given_or_a_fresh_one(taught):
