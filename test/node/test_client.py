@@ -168,6 +168,14 @@ def test_without_a_node_every_wait_says_what_is_missing_and_the_way_out(client):
     assert client.latest_ambiguity('grip') is None
 
 
+def test_a_client_in_a_namespace_talks_to_the_node_of_that_namespace(node, client):
+    client.wait_for_node(20.0)   # the node is up, in the root namespace
+    with AmbiguityClient('test_client_robot1', namespace='/robot1') as elsewhere:
+        assert elsewhere.node.get_namespace() == '/robot1'
+        with pytest.raises(NodeNotAvailable, match='/robot1/choose_parameters within 0.2 s'):
+            elsewhere.choose('grip', timeout=0.2)
+
+
 def test_a_given_node_spun_by_an_executor_in_another_thread(node, ros):
     own = Node('test_client_threaded')
     executor = MultiThreadedExecutor()
