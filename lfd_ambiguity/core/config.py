@@ -32,6 +32,10 @@ A parameter's ``cart_set`` overrides the primitive's ``space`` for that paramete
 spaces only); ``cart_set: explicit`` takes ``members``, each a comma-separated value subset
 (``members: ['red', 'red, green', 'red, green, blue']``): non-empty, inside the value set, no
 value twice in a member and no member twice.
+
+A parameter's ``bins`` (numeric edges, strictly ascending, one fewer than ``values``) lets a
+demonstration, a verdict or a candidate give a number as text for it: ``size: {values: [s, m,
+l, xl], bins: [0.03, 0.06, 0.10]}`` reads ``'0.047'`` as ``m`` (see config/sizes.yaml).
 """
 
 from dataclasses import dataclass, field
@@ -84,6 +88,27 @@ def _section(mapping: Mapping[str, Any], key: str, what: str) -> Mapping[str, An
     if not isinstance(section, Mapping):
         raise ConfigError(f'{what}: missing section {key!r}', 'missing_section')
     return section
+
+
+def bin_edges(raw: Any, where: str) -> tuple[float, ...]:
+    """Parse ``bins``: a list of numbers (integers allowed), or nothing for no bins."""
+    if raw is None:
+        return ()
+    if not isinstance(raw, (list, tuple)) or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in raw):
+        raise ConfigError(f'{where}.bins must be a list of numbers, got {raw!r}', 'bad_type')
+    if not raw:
+        raise ConfigError(f'{where}.bins is empty; leave it out for no bins', 'bad_bins')
+    return tuple(float(v) for v in raw)
+
+
+def _unlisted_bins(name: str, section: Mapping[str, Any], parameters: list[str]) -> None:
+    for key, value in section.items():
+        if isinstance(value, Mapping) and value.get('bins') is not None \
+                and key not in parameters:
+            raise ConfigError(
+                f'{name}.{key}.bins: {key!r} is not in {name}.parameters '
+                f'({", ".join(parameters)}); add it there or drop its bins', 'unlisted_bins')
 
 
 def explicit_members(value_set: ValueSet, raw: Any, where: str) -> ExplicitFamily:
@@ -143,7 +168,14 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
                 raise ConfigError(f'{where}.values: a value is {len(value)} characters long '
                                   f'(limit {MAX_TEXT}: it could never be demonstrated)',
                                   'oversized_string')
-        value_set = ValueSet(parameter, tuple(values))
+        edges = bin_edges(psection.get('bins'), where)
+        try:
+            value_set = ValueSet(parameter, tuple(values), edges)
+        except ConfigError as error:   # name the setting: grip.size.bins
+            if error.reason != 'bad_bins':
+                raise
+            detail = str(error).split(': ', 1)[1]
+            raise ConfigError(f'{where}.bins: {detail}', 'bad_bins') from None
         value_sets.append(value_set)
         override = psection.get('cart_set') or ''
         if not isinstance(override, str):
@@ -154,6 +186,7 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
                                   'cart_set_in_unrestricted')
             continue
         families.append(_family(value_set, override or space, psection, where))
+    _unlisted_bins(name, section, parameters)
     primitive = Primitive(name, tuple(value_sets))
     preference = preference_config(name, section, parameters)
     if space == 'unrestricted':

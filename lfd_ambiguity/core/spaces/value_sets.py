@@ -12,12 +12,20 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Value sets, primitives and instances (paper, Definitions 1 and 2)."""
+"""
+Value sets, primitives and instances (paper, Definitions 1 and 2).
 
+A value set may carry numeric bin ``edges``, one fewer than its values: a number given as text
+(``'0.047'``) then names the value of the bin it falls in, before anything else sees it, so
+learning, the journal and replay only ever hold value names.
+"""
+
+from bisect import bisect_right
 from collections import abc
 from dataclasses import dataclass, field
-from math import prod
-from typing import Iterable, Mapping, Sequence
+from math import isfinite, prod
+import re
+from typing import Iterable, Mapping, Optional, Sequence
 
 from ..errors import ConfigError, DemonstrationError
 
@@ -25,6 +33,10 @@ from ..errors import ConfigError, DemonstrationError
 Instance = tuple[str, ...]
 #: Most validated (named values, instance) pairs one primitive remembers.
 VALIDATED_MEMO_SIZE = 4096
+#: A number as text, decimal or scientific, with optional sign and surrounding whitespace; no
+#: digit separators, no hexadecimal ("nan", "inf" are recognised separately, to refuse them).
+_NUMBER = re.compile(r'\s*[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\s*')
+_NOT_FINITE = re.compile(r'\s*[+-]?(?:nan|inf|infinity)\s*', re.IGNORECASE)
 
 
 @dataclass(frozen=True)
@@ -33,6 +45,10 @@ class ValueSet:
 
     parameter: str
     values: tuple[str, ...]
+    #: Numeric bin edges, strictly ascending, one fewer than ``values`` (empty: not binned).
+    #: Value k names the numbers in [edges[k-1], edges[k]); below the first edge is the first
+    #: value, at or above the last edge the last value.
+    bins: tuple[float, ...] = ()
     _index: dict[str, int] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -53,6 +69,25 @@ class ValueSet:
                     'duplicate_value')
             index[value] = position
         object.__setattr__(self, '_index', index)
+        if self.bins:
+            self._check_bins()
+
+    def _check_bins(self) -> None:
+        where = f'bins of parameter {self.parameter!r}'
+        if len(self.bins) != len(self.values) - 1:
+            raise ConfigError(
+                f'{where}: {len(self.bins)} edges for {len(self.values)} values (need one '
+                f'fewer edge than values: {len(self.values) - 1})', 'bad_bins')
+        for position, edge in enumerate(self.bins):
+            if isinstance(edge, bool) or not isinstance(edge, (int, float)) \
+                    or not isfinite(edge):
+                raise ConfigError(f'{where}: edge {position} ({edge!r}) is not a finite number',
+                                  'bad_bins')
+        for position, (low, high) in enumerate(zip(self.bins, self.bins[1:])):
+            if not low < high:
+                raise ConfigError(
+                    f'{where}: edges must be strictly ascending, but edge {position + 1} '
+                    f'({high!r}) is not above edge {position} ({low!r})', 'bad_bins')
 
     def __len__(self) -> int:
         return len(self.values)
@@ -67,6 +102,60 @@ class ValueSet:
     def ordered(self, values: Iterable[str]) -> tuple[str, ...]:
         """Return ``values`` sorted in value-set order, for stable, readable output."""
         return tuple(sorted(values, key=self._index.__getitem__))
+
+    def binned(self, text: str) -> str:
+        """
+        Return the value whose bin a number as text falls in (check it with ``refusal``).
+
+        >>> size = ValueSet('size', ('s', 'm', 'l', 'xl'), (0.03, 0.06, 0.10))
+        >>> [size.binned(t) for t in ('0.0299', '0.03', ' 4.7e-2 ', '0.1', '7')]
+        ['s', 'm', 'm', 'xl', 'xl']
+        """
+        return self.values[bisect_right(self.bins, float(text))]
+
+    def refusal(self, text: object) -> Optional[tuple[str, str]]:
+        """
+        Say why ``text`` names no value of this set, as (message, reason), or return None.
+
+        A value name always wins; with bins, a finite number as text names its bin.
+        """
+        if isinstance(text, str) and text in self._index:
+            return None
+        if not self.bins:
+            return (f'value {text!r} is not in the value set of {self.parameter!r} '
+                    f'({", ".join(self.values)})', 'unknown_value')
+        if isinstance(text, str) and _NUMBER.fullmatch(text):
+            if isfinite(float(text)):
+                return None
+            return (f'value {text!r} of {self.parameter!r} is too large to be a finite '
+                    f'number (bins {self.bins_text()})', 'not_a_finite_number')
+        if isinstance(text, str) and _NOT_FINITE.fullmatch(text):
+            return (f'value {text!r} of {self.parameter!r} is not a finite number; give a '
+                    f'number or a bin name (bins {self.bins_text()})', 'not_a_finite_number')
+        return (f'value {text!r} of {self.parameter!r} is neither a bin name nor a number '
+                f'(bins {self.bins_text()})', 'not_in_bins')
+
+    def bins_text(self) -> str:
+        """Describe the bins, e.g. ``s < 0.03 <= m < 0.06 <= l < 0.1 <= xl``."""
+        parts = [self.values[0]]
+        for edge, value in zip(self.bins, self.values[1:]):
+            parts.append(f'< {edge!r} <= {value}')
+        return ' '.join(parts)
+
+    def numeric_range(self, value: str) -> str:
+        """
+        Return the numbers a binned value stands for, e.g. ``'[0.03, 0.06)'``; '' unbinned.
+
+        >>> size = ValueSet('size', ('s', 'm', 'l', 'xl'), (0.03, 0.06, 0.10))
+        >>> [size.numeric_range(v) for v in ('s', 'm', 'xl')]
+        ['(-inf, 0.03)', '[0.03, 0.06)', '[0.1, inf)']
+        """
+        if not self.bins:
+            return ''
+        position = self._index[value]
+        low = f'[{self.bins[position - 1]!r}' if position else '(-inf'
+        high = f'{self.bins[position]!r})' if position < len(self.bins) else 'inf)'
+        return f'{low}, {high}'
 
 
 @dataclass(frozen=True)
@@ -136,10 +225,12 @@ class Primitive:
             if name in by_name:
                 raise DemonstrationError(
                     f'{self.name}: parameter {name!r} is given twice', 'duplicate_parameter')
-            if value not in known[name]:
-                raise DemonstrationError(
-                    f'{self.name}: value {value!r} is not in the value set of {name!r} '
-                    f'({", ".join(known[name].values)})', 'unknown_value')
+            value_set = known[name]
+            if value not in value_set:   # a number of a binned parameter, or refused
+                refusal = value_set.refusal(value)
+                if refusal is not None:
+                    raise DemonstrationError(f'{self.name}: {refusal[0]}', refusal[1])
+                value = value_set.binned(value)
             by_name[name] = value
         missing = [p for p in self.parameters if p not in by_name]
         if missing:
