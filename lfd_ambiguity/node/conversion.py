@@ -115,14 +115,19 @@ def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
     """
     Copy the core's choice into a ChooseParameters response.
 
+    A binned parameter's numeric range is also said in the message ('; size m is [0.03, 0.06)').
+
     The ranking goes into primitive arrays (array.array: taken as is by rclpy, copied as one
     block on the wire), never one message per candidate.
     """
     response.success = choice.success
-    response.message = choice.message
+    response.message = choice.message + ''.join(
+        f'; {p.name} {p.value} is {p.numeric_range}' for p in choice.assignment
+        if p.numeric_range)
     response.assignment = [
         ParameterChoiceMsg(name=p.name, acceptable_values=list(p.acceptable_values),
-                           value=p.value) for p in choice.assignment]
+                           value=p.value, numeric_range=p.numeric_range)
+        for p in choice.assignment]
     response.chosen_candidate = choice.chosen_candidate
     response.confidence = choice.confidence
     response.strategy = choice.strategy

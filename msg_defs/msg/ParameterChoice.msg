@@ -2,3 +2,6 @@
 string name
 string[] acceptable_values
 string value
+# The numbers the chosen value stands for, for a parameter with bins: '[0.03, 0.06)' (lower
+# edge included, upper excluded; '(-inf, ...' and '..., inf)' for the outer bins); empty otherwise.
+string numeric_range

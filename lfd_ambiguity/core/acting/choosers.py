@@ -22,11 +22,11 @@ the global best); the chosen hypothesis is the most specific remaining hypothesi
 """
 
 from dataclasses import dataclass
-from typing import Sequence, Union
+from typing import Iterable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from ..spaces.hypothesis_spaces import HypothesisSpace
-from ..spaces.value_sets import Instance
+from ..spaces.value_sets import Instance, ValueSet
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,14 @@ class ParameterChoice:
     name: str
     acceptable_values: tuple[str, ...]
     value: str
+    #: For a parameter with bins, the numbers ``value`` stands for ('[0.03, 0.06)'); else ''.
+    numeric_range: str = ''
+
+    @classmethod
+    def of(cls, value_set: ValueSet, accepted: Iterable[str], value: str) -> 'ParameterChoice':
+        """Return the choice of ``value`` among ``accepted``, with its bin's numeric range."""
+        return cls(value_set.parameter, value_set.ordered(accepted), value,
+                   value_set.numeric_range(value))
 
 
 @dataclass(frozen=True)
@@ -55,9 +63,8 @@ class Choice:
 def _assignment(space: HypothesisSpace, instance: Instance) -> tuple[ParameterChoice, ...]:
     hypothesis = space.most_specific(instance)
     assert hypothesis is not None, 'an instance with positive support has a hypothesis'
-    return tuple(
-        ParameterChoice(v.parameter, v.ordered(member), value)
-        for v, member, value in zip(space.primitive.value_sets, hypothesis, instance))
+    return tuple(ParameterChoice.of(v, member, value)
+                 for v, member, value in zip(space.primitive.value_sets, hypothesis, instance))
 
 
 def choose(space: HypothesisSpace,

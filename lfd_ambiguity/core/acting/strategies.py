@@ -41,7 +41,7 @@ DEFAULT_STRATEGY = 'support'
 
 def _assignment(primitive: Primitive, accepted: Sequence[frozenset],
                 instance: Instance) -> tuple[ParameterChoice, ...]:
-    return tuple(ParameterChoice(v.parameter, v.ordered(m), value)
+    return tuple(ParameterChoice.of(v, m, value)
                  for v, m, value in zip(primitive.value_sets, accepted, instance))
 
 
