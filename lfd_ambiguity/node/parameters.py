@@ -211,7 +211,26 @@ def parameter_specs(primitive: str, parameter: str) -> tuple[ParameterSpec, ...]
     specs.append(ParameterSpec(f'{prefix}.prior_relevant', Parameter.Type.DOUBLE,
                                f'Prior probability that {parameter} matters (its member is '
                                'not the wildcard), in (0, 1).', 0.5, dynamic_typing=True))
+    specs.append(bins_spec(prefix))
     return tuple(specs)
+
+
+def bins_spec(prefix: str) -> ParameterSpec:
+    """Spec of ``<primitive>.<parameter>.bins``, declared only when the params file sets it."""
+    return ParameterSpec(f'{prefix}.bins', Parameter.Type.DOUBLE_ARRAY,
+                         f'Numeric bin edges of {prefix.split(".", 1)[1]}, strictly '
+                         'ascending, one fewer than its values: a number given as text '
+                         'then names the value of its bin.',
+                         constraints='declared only when set', dynamic_typing=True)
+
+
+def _given_bins(node: Node, guard: ParameterGuard, prefix: str) -> Any:
+    """Declare and return ``<prefix>.bins`` if the params file sets it; else None, undeclared."""
+    spec = bins_spec(prefix)
+    # rclpy has no public accessor for the overrides (params file, -p) of a node.
+    if spec.name not in node._parameter_overrides:
+        return None
+    return guard.declare(spec)
 
 
 def _strings(value: Any) -> Optional[list[str]]:
@@ -235,8 +254,14 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
                                    'noise': noise, 'noun_parameter': noun}
         mapping[primitive] = section
         for parameter in section['parameters'] or []:
-            values, cart_set, members, prior = (
-                guard.declare(s) for s in parameter_specs(primitive, parameter))
+            *declared, _ = parameter_specs(primitive, parameter)
+            values, cart_set, members, prior = (guard.declare(s) for s in declared)
             section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
                                   'members': _strings(members), 'prior_relevant': prior}
+            section[parameter]['bins'] = _given_bins(node, guard, f'{primitive}.{parameter}')
+        for name in node._parameter_overrides:   # bins of a parameter that is not listed
+            unlisted = name[len(primitive) + 1:-len('.bins')]
+            if name.startswith(f'{primitive}.') and name.endswith('.bins') \
+                    and unlisted not in (section['parameters'] or []):
+                section[unlisted] = {'bins': _given_bins(node, guard, f'{primitive}.{unlisted}')}
     return mapping

@@ -40,7 +40,7 @@ PRIMITIVES_SPEC = ParameterSpec('primitives', Parameter.Type.STRING_ARRAY,
                                 'Names of the behaviour primitives to learn, e.g. [grip].')
 TYPE_NAMES = {Parameter.Type.STRING: 'string', Parameter.Type.STRING_ARRAY: 'string[]',
               Parameter.Type.INTEGER: 'integer', Parameter.Type.DOUBLE: 'double',
-              Parameter.Type.BOOL: 'bool'}
+              Parameter.Type.BOOL: 'bool', Parameter.Type.DOUBLE_ARRAY: 'double[]'}
 HEADER = ('| parameter | type | default | at run time | meaning |\n'
           '| --- | --- | --- | --- | --- |\n')
 COMMAND = 'python -m lfd_ambiguity.tools.docs --write'
