@@ -106,6 +106,33 @@ RESET_REQUESTS = [
      'reset id is 400 characters long'),
 ]
 
+#: The grip example with a numeric size (config/sizes.yaml's bins, size as a power set); its
+#: seed demonstrates a green ball of width 0.047, read as size m.
+SIZED = {
+    'primitives': ['grip'],
+    'grip': {'space': 'power_set', 'parameters': ['type', 'colour', 'size'],
+             'type': {'values': ['cube', 'ball']},
+             'colour': {'values': ['red', 'green', 'blue']},
+             'size': {'values': ['s', 'm', 'l', 'xl'], 'bins': [0.03, 0.06, 0.10]}},
+}
+SIZED_SEED = ('seed', 'grip', [('type', 'ball'), ('colour', 'green'), ('size', '0.047')])
+SIZE_BINS = '(bins s < 0.03 <= m < 0.06 <= l < 0.1 <= xl)'
+
+#: Text of a binned parameter that names no bin, refused alike in a demonstration, a verdict
+#: (topic and give_feedback) and a candidate: (name, size text, reason, message fragment).
+NUMERIC = [
+    ('size neither a bin name nor a number', 'wide', 'not_in_bins',
+     f"grip: value 'wide' of 'size' is neither a bin name nor a number {SIZE_BINS}"),
+    ('size NaN', 'nan', 'not_a_finite_number',
+     f"grip: value 'nan' of 'size' is not a finite number; give a number or a bin name "
+     f'{SIZE_BINS}'),
+    ('size infinite', '-inf', 'not_a_finite_number',
+     f"grip: value '-inf' of 'size' is not a finite number; give a number or a bin name "
+     f'{SIZE_BINS}'),
+    ('size too large to be finite', '1e999', 'not_a_finite_number',
+     f"grip: value '1e999' of 'size' is too large to be a finite number {SIZE_BINS}"),
+]
+
 GRIP = {
     'primitives': ['grip'],
     'grip': {'space': 'power_set', 'parameters': ['type', 'colour'],
@@ -169,4 +196,13 @@ CONFIGURATIONS = [
      'oversized_string', 'grip.type.values: a value is 300 characters long'),
     ('cart_set not a string', _with('grip.type.cart_set', ['power_set']), 'bad_type',
      "grip.type.cart_set must be a string, got ['power_set']"),
+    ('bins not one fewer than the values', _with('grip.colour.bins', [0.5]), 'bad_bins',
+     'grip.colour.bins: 1 edge for 3 values (need one fewer edge than values: 2)'),
+    ('bins not strictly ascending', _with('grip.colour.bins', [2.0, 1.0]), 'bad_bins',
+     'grip.colour.bins: edges must be strictly ascending, but edge 1 (1.0) is not above '
+     'edge 0 (2.0)'),
+    ('bins not numbers', _with('grip.colour.bins', ['low', 'high']), 'bad_type',
+     "grip.colour.bins must be a list of numbers, got ['low', 'high']"),
+    ('bins on a parameter that is not listed', _with('grip.size', {'bins': [0.5]}),
+     'unlisted_bins', "grip.size.bins: 'size' is not in grip.parameters (type, colour)"),
 ]

@@ -23,7 +23,7 @@ descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it
 ``guard.value(name)`` or follow it with ``guard.on_change(name, listener)``.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Iterable, Optional
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -228,9 +228,11 @@ def _given_bins(node: Node, guard: ParameterGuard, prefix: str) -> Any:
     """Declare and return ``<prefix>.bins`` if the params file sets it; else None, undeclared."""
     spec = bins_spec(prefix)
     # rclpy has no public accessor for the overrides (params file, -p) of a node.
-    if spec.name not in node._parameter_overrides:
+    given = node._parameter_overrides.get(spec.name)
+    if given is None:
         return None
-    return guard.declare(spec)
+    # Dynamically typed (integer edges are numbers too): rclpy wants a value, not a type.
+    return guard.declare(replace(spec, default=given.value))
 
 
 def _strings(value: Any) -> Optional[list[str]]:

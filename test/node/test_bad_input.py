@@ -25,7 +25,8 @@ from pathlib import Path
 import time
 
 from bad_input_catalogue import (CHOOSE_REQUESTS, CONFIGURATIONS, DEMONSTRATIONS, FEEDBACK,
-                                 GRIP, RESET_REQUESTS, SEED, STRATEGY_REQUESTS)
+                                 GRIP, NUMERIC, RESET_REQUESTS, SEED, SIZED, SIZED_SEED,
+                                 STRATEGY_REQUESTS)
 from lfd_ambiguity.core import (ConfigError, Event, FEEDBACK as FEEDBACK_KIND, Journal, LfdError,
                                 load_params_file, primitives_config, TeachingSession)
 from lfd_ambiguity.core.limits import check_known, check_text
@@ -47,6 +48,7 @@ def test_the_catalogue_has_at_least_twelve_kinds_of_bad_input():
     kinds = (len(DEMONSTRATIONS) + len(CHOOSE_REQUESTS) + len(RESET_REQUESTS)
              + len(STRATEGY_REQUESTS) + len(FEEDBACK))
     assert kinds >= 12 and len(CONFIGURATIONS) >= 12
+    assert {n[2] for n in NUMERIC} == {'not_in_bins', 'not_a_finite_number'}
 
 
 # -- in the core ---------------------------------------------------------------------------
@@ -73,6 +75,36 @@ def test_core_refuses_bad_choose_request(name, primitive, candidates, reason, fr
         session.choose(primitive, candidates)
     assert refused.value.reason == reason and fragment in str(refused.value)
     assert session.report('grip') == before
+
+
+def sized() -> TeachingSession:
+    session = TeachingSession(primitives_config(SIZED))
+    session.demonstrate(SIZED_SEED[1], SIZED_SEED[2], SIZED_SEED[0])
+    return session
+
+
+def _sized_ball(size: str) -> list[tuple[str, str]]:
+    return [('type', 'ball'), ('colour', 'green'), ('size', size)]
+
+
+@pytest.mark.parametrize('name, text, reason, fragment', NUMERIC, ids=[n[0] for n in NUMERIC])
+def test_core_refuses_text_that_names_no_bin_wherever_it_comes(name, text, reason, fragment):
+    session = sized()
+    before = session.report('grip')
+    attempts = {
+        'demonstration': lambda: session.demonstrate('grip', _sized_ball(text), 'n1'),
+        'verdict': lambda: session.give_feedback('grip', _sized_ball(text), False, 'n2'),
+        'candidate': lambda: session.choose('grip', [_sized_ball('m'), _sized_ball(text)]),
+        'compact candidate': lambda: session.choose_rows(
+            'grip', ['type', 'colour', 'size'], ['ball', 'green', text]),
+    }
+    for where, attempt in attempts.items():
+        with pytest.raises(LfdError) as refused:
+            attempt()
+        assert refused.value.reason == reason, where
+        assert fragment in str(refused.value), (where, str(refused.value))
+        assert session.report('grip') == before, where
+    assert session.refused[reason] == len(attempts)
 
 
 @pytest.mark.parametrize('name, strategy, reason, fragment', STRATEGY_REQUESTS,
@@ -265,6 +297,17 @@ START_FAILURES = [
         values=['red', '?'], cart_set='value_or_wildcard'), 'clashes with the wildcard token'),
     ('wrong parameter type', lambda c: c['grip']['type'].update(values=3),
      "grip.type.values: Trying to set parameter 'grip.type.values' to '3' of type 'INTEGER'"),
+    ('bins not one fewer than the values', lambda c: c['grip']['colour'].update(
+        bins=[0.5]), 'configuration error: grip.colour.bins: 1 edge for 3 values'),
+    ('bins not strictly ascending', lambda c: c['grip']['colour'].update(bins=[2.0, 1.0]),
+     'configuration error: grip.colour.bins: edges must be strictly ascending'),
+    ('bins not numbers', lambda c: c['grip']['colour'].update(bins=['low', 'high']),
+     "configuration error: grip.colour.bins must be a list of numbers, got ['low', 'high']"),
+    ('integer bins not one fewer than the values', lambda c: c['grip']['colour'].update(
+        bins=[1, 2, 3]), 'configuration error: grip.colour.bins: 3 edges for 3 values'),
+    ('bins on a parameter that is not listed', lambda c: c['grip'].update(
+        size={'bins': [0.5]}), "configuration error: grip.size.bins: 'size' is not in "
+     'grip.parameters (type, colour); add it there or drop its bins'),
 ]
 
 

@@ -75,9 +75,10 @@ class ValueSet:
     def _check_bins(self) -> None:
         where = f'bins of parameter {self.parameter!r}'
         if len(self.bins) != len(self.values) - 1:
+            edges = f'{len(self.bins)} edge' + ('' if len(self.bins) == 1 else 's')
             raise ConfigError(
-                f'{where}: {len(self.bins)} edges for {len(self.values)} values (need one '
-                f'fewer edge than values: {len(self.values) - 1})', 'bad_bins')
+                f'{where}: {edges} for {len(self.values)} values (need one fewer edge than '
+                f'values: {len(self.values) - 1})', 'bad_bins')
         for position, edge in enumerate(self.bins):
             if isinstance(edge, bool) or not isinstance(edge, (int, float)) \
                     or not isfinite(edge):
