@@ -116,21 +116,21 @@ SIZED = {
              'size': {'values': ['s', 'm', 'l', 'xl'], 'bins': [0.03, 0.06, 0.10]}},
 }
 SIZED_SEED = ('seed', 'grip', [('type', 'ball'), ('colour', 'green'), ('size', '0.047')])
-SIZE_BINS = '(bins s < 0.03 <= m < 0.06 <= l < 0.1 <= xl)'
+SIZE_BINS = 's < 0.03 <= m < 0.06 <= l < 0.1 <= xl'
 
 #: Text of a binned parameter that names no bin, refused alike in a demonstration, a verdict
 #: (topic and give_feedback) and a candidate: (name, size text, reason, message fragment).
 NUMERIC = [
     ('size neither a bin name nor a number', 'wide', 'not_in_bins',
-     f"grip: value 'wide' of 'size' is neither a bin name nor a number {SIZE_BINS}"),
+     f"grip: value 'wide' of 'size' is neither a bin name nor a number (bins {SIZE_BINS})"),
     ('size NaN', 'nan', 'not_a_finite_number',
      f"grip: value 'nan' of 'size' is not a finite number; give a number or a bin name "
-     f'{SIZE_BINS}'),
+     f'(bins {SIZE_BINS})'),
     ('size infinite', '-inf', 'not_a_finite_number',
      f"grip: value '-inf' of 'size' is not a finite number; give a number or a bin name "
-     f'{SIZE_BINS}'),
+     f'(bins {SIZE_BINS})'),
     ('size too large to be finite', '1e999', 'not_a_finite_number',
-     f"grip: value '1e999' of 'size' is too large to be a finite number {SIZE_BINS}"),
+     f"grip: value '1e999' of 'size' is too large to be a finite number (bins {SIZE_BINS})"),
 ]
 
 GRIP = {

@@ -17,20 +17,14 @@
 import copy
 from math import nextafter
 
+from bad_input_catalogue import SIZE_BINS, SIZED
 from lfd_ambiguity.core import (ConfigError, DEMONSTRATION, DemonstrationError, Event, Journal,
                                 LfdError, primitives_config, TeachingSession)
 from lfd_ambiguity.core.spaces.value_sets import ValueSet
 import pytest
 
 SIZE = ValueSet('size', ('s', 'm', 'l', 'xl'), (0.03, 0.06, 0.10))
-BINS = 's < 0.03 <= m < 0.06 <= l < 0.1 <= xl'
-SIZED = {
-    'primitives': ['grip'],
-    'grip': {'space': 'power_set', 'parameters': ['type', 'colour', 'size'],
-             'type': {'values': ['cube', 'ball']},
-             'colour': {'values': ['red', 'green', 'blue']},
-             'size': {'values': ['s', 'm', 'l', 'xl'], 'bins': [0.03, 0.06, 0.10]}},
-}
+BINS = SIZE_BINS
 
 
 def unbinned() -> dict:
