@@ -102,13 +102,18 @@ def bin_edges(raw: Any, where: str) -> tuple[float, ...]:
     return tuple(float(v) for v in raw)
 
 
-def _unlisted_bins(name: str, section: Mapping[str, Any], parameters: list[str]) -> None:
+def unlisted_bins(name: str, key: str, parameters: list[str]) -> ConfigError:
+    """Return the refusal of ``<name>.<key>.bins`` where ``key`` is not a listed parameter."""
+    return ConfigError(f'{name}.{key}.bins: {key!r} is not in {name}.parameters '
+                       f'({", ".join(parameters)}); add it there or drop its bins',
+                       'unlisted_bins')
+
+
+def _check_unlisted_bins(name: str, section: Mapping[str, Any], parameters: list[str]) -> None:
     for key, value in section.items():
         if isinstance(value, Mapping) and value.get('bins') is not None \
                 and key not in parameters:
-            raise ConfigError(
-                f'{name}.{key}.bins: {key!r} is not in {name}.parameters '
-                f'({", ".join(parameters)}); add it there or drop its bins', 'unlisted_bins')
+            raise unlisted_bins(name, key, parameters)
 
 
 def explicit_members(value_set: ValueSet, raw: Any, where: str) -> ExplicitFamily:
@@ -186,7 +191,7 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
                                   'cart_set_in_unrestricted')
             continue
         families.append(_family(value_set, override or space, psection, where))
-    _unlisted_bins(name, section, parameters)
+    _check_unlisted_bins(name, section, parameters)
     primitive = Primitive(name, tuple(value_sets))
     preference = preference_config(name, section, parameters)
     if space == 'unrestricted':

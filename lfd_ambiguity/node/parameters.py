@@ -35,7 +35,7 @@ from rclpy.parameter import Parameter
 
 from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
-from ..core.config import SPACE_KINDS
+from ..core.config import SPACE_KINDS, unlisted_bins
 from ..core.errors import ConfigError
 from ..core.persistence.journal import default_journal_path
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
@@ -261,9 +261,12 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
             section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
                                   'members': _strings(members), 'prior_relevant': prior}
             section[parameter]['bins'] = _given_bins(node, guard, f'{primitive}.{parameter}')
+        listed = section['parameters'] or []
         for name in node._parameter_overrides:   # bins of a parameter that is not listed
             unlisted = name[len(primitive) + 1:-len('.bins')]
             if name.startswith(f'{primitive}.') and name.endswith('.bins') \
-                    and unlisted not in (section['parameters'] or []):
+                    and unlisted not in listed:
+                if unlisted in section:   # e.g. grip.space.bins: never a parameter section
+                    raise unlisted_bins(primitive, unlisted, listed)
                 section[unlisted] = {'bins': _given_bins(node, guard, f'{primitive}.{unlisted}')}
     return mapping

@@ -308,6 +308,8 @@ START_FAILURES = [
     ('bins on a parameter that is not listed', lambda c: c['grip'].update(
         size={'bins': [0.5]}), "configuration error: grip.size.bins: 'size' is not in "
      'grip.parameters (type, colour); add it there or drop its bins'),
+    ('bins under a primitive setting', lambda c: c['grip'].update(space={'bins': [0.5]}),
+     "configuration error: grip.space.bins: 'space' is not in grip.parameters (type, colour)"),
 ]
 
 
