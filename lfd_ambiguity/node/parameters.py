@@ -23,7 +23,7 @@ descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it
 ``guard.value(name)`` or follow it with ``guard.on_change(name, listener)``.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Iterable, Optional
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -35,7 +35,7 @@ from rclpy.parameter import Parameter
 
 from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
-from ..core.config import SPACE_KINDS
+from ..core.config import SPACE_KINDS, unlisted_bins
 from ..core.errors import ConfigError
 from ..core.persistence.journal import default_journal_path
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
@@ -211,7 +211,28 @@ def parameter_specs(primitive: str, parameter: str) -> tuple[ParameterSpec, ...]
     specs.append(ParameterSpec(f'{prefix}.prior_relevant', Parameter.Type.DOUBLE,
                                f'Prior probability that {parameter} matters (its member is '
                                'not the wildcard), in (0, 1).', 0.5, dynamic_typing=True))
+    specs.append(bins_spec(prefix))
     return tuple(specs)
+
+
+def bins_spec(prefix: str) -> ParameterSpec:
+    """Spec of ``<primitive>.<parameter>.bins``, declared only when the params file sets it."""
+    return ParameterSpec(f'{prefix}.bins', Parameter.Type.DOUBLE_ARRAY,
+                         f'Numeric bin edges of {prefix.split(".", 1)[1]}, strictly '
+                         'ascending, one fewer than its values: a number given as text '
+                         'then names the value of its bin.',
+                         constraints='declared only when set', dynamic_typing=True)
+
+
+def _given_bins(node: Node, guard: ParameterGuard, prefix: str) -> Any:
+    """Declare and return ``<prefix>.bins`` if the params file sets it; else None, undeclared."""
+    spec = bins_spec(prefix)
+    # rclpy has no public accessor for the overrides (params file, -p) of a node.
+    given = node._parameter_overrides.get(spec.name)
+    if given is None:
+        return None
+    # Dynamically typed (integer edges are numbers too): rclpy wants a value, not a type.
+    return guard.declare(replace(spec, default=given.value))
 
 
 def _strings(value: Any) -> Optional[list[str]]:
@@ -235,8 +256,17 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
                                    'noise': noise, 'noun_parameter': noun}
         mapping[primitive] = section
         for parameter in section['parameters'] or []:
-            values, cart_set, members, prior = (
-                guard.declare(s) for s in parameter_specs(primitive, parameter))
+            *declared, _ = parameter_specs(primitive, parameter)
+            values, cart_set, members, prior = (guard.declare(s) for s in declared)
             section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
                                   'members': _strings(members), 'prior_relevant': prior}
+            section[parameter]['bins'] = _given_bins(node, guard, f'{primitive}.{parameter}')
+        listed = section['parameters'] or []
+        for name in node._parameter_overrides:   # bins of a parameter that is not listed
+            unlisted = name[len(primitive) + 1:-len('.bins')]
+            if name.startswith(f'{primitive}.') and name.endswith('.bins') \
+                    and unlisted not in listed:
+                if unlisted in section:   # e.g. grip.space.bins: never a parameter section
+                    raise unlisted_bins(primitive, unlisted, listed)
+                section[unlisted] = {'bins': _given_bins(node, guard, f'{primitive}.{unlisted}')}
     return mapping
