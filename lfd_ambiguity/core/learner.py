@@ -244,9 +244,10 @@ class IntentionLearner:
         if members is None:
             return ''
         if self._phrase[0] != members:
+            cartesian = isinstance(self.initial_space, CartesianSpace)
             self._phrase = (members, hypothesis_phrase(
-                self.primitive, members, isinstance(self.initial_space, CartesianSpace),
-                self.preference.noun_parameter))
+                self.primitive, members, cartesian, self.preference.noun_parameter,
+                [c.family for c in self.initial_space.cart_sets] if cartesian else ()))
         return self._phrase[1]
 
     def _cart_set_report(self, k: int, cart_set: CartSet) -> CartSetReport:

@@ -118,7 +118,8 @@ def assert_exact_report(learner: IntentionLearner, taught: Taught) -> None:
     summary = learner.posterior().summary()    # the members behind the reported phrase
     assert_exact_summary(summary, taught, truth)
     assert report.most_probable == cartesian_phrase(
-        learner.primitive, summary.most_probable, learner.preference.noun_parameter)
+        learner.primitive, summary.most_probable, learner.preference.noun_parameter,
+        [c.family for c in learner.initial_space.cart_sets])
     for name in ('entropy_bits', 'effective_hypotheses', 'most_probable_probability'):
         assert getattr(report, name) == getattr(summary, name), name
     # Among equally probable hypotheses the report names the one an explanation lists first.
@@ -211,7 +212,8 @@ def test_factors_give_the_normaliser_entropy_and_top_hypothesis(data):
         dict(Counter(taught.demonstrations)), frozenset(taught.confirmed)))
     first = explain(posterior, 1).hypotheses[0]
     assert first.phrase == cartesian_phrase(primitive, summary.most_probable,
-                                            preference.noun_parameter)
+                                            preference.noun_parameter,
+                                            [c.family for c in space.cart_sets])
     assert _close(first.probability, summary.most_probable_probability)
 
 

@@ -18,7 +18,9 @@ Explain what the robot believes: the N most probable intentions, each as a reada
 Hypotheses come best first from the posterior (:meth:`Posterior.top`, a lazy best-first search
 over per-parameter members), so a space of 2^100 hypotheses is never listed. A phrase reads
 like the paper's: "grip a ball of any colour", "grip a green or blue cube", "grip a green
-object"; the noun is the primitive's ``noun_parameter`` (``type`` by default).
+object"; the noun is the primitive's ``noun_parameter`` (``type`` by default). A parameter of an
+interval family reads as a range: "grip a ball of size m to l", "of size at most l", "of size
+at least m", "of size m".
 """
 
 from dataclasses import dataclass
@@ -39,6 +41,8 @@ class ParameterSet:
     name: str
     values: tuple[str, ...]
     wildcard: bool
+    #: The values are a range of the listed order (an interval family): read "m to l".
+    ordered: bool = False
 
 
 @dataclass(frozen=True)
@@ -75,19 +79,38 @@ def _article(word: str) -> str:
     return 'an' if word[:1].lower() in 'aeiou' else 'a'
 
 
+def _range(primitive: Primitive, s: ParameterSet) -> str:
+    """Read a range of an ordered value set: "m to l", "at most l", "at least m" or "m"."""
+    values = next(v.values for v in primitive.value_sets if v.parameter == s.name)
+    if len(s.values) == 1:
+        return s.values[0]
+    if s.values[0] == values[0]:
+        return f'at most {s.values[-1]}'
+    if s.values[-1] == values[-1]:
+        return f'at least {s.values[0]}'
+    return f'{s.values[0]} to {s.values[-1]}'
+
+
+def _words(primitive: Primitive, s: ParameterSet) -> str:
+    """Read the values of one parameter set: a range when ordered, else "green or blue"."""
+    return _range(primitive, s) if s.ordered else _join(s.values)
+
+
 def phrase(primitive: Primitive, sets: Sequence[ParameterSet], noun: str = '') -> str:
     """Read a Cartesian hypothesis aloud, e.g. "grip a green or blue cube"."""
     noun_set = next((s for s in sets if s.name == noun), None)
     others = [s for s in sets if s is not noun_set]
-    specific = [s for s in others if not s.wildcard]
+    specific = [s for s in others if not s.wildcard and not s.ordered]
+    ranges = [s for s in others if not s.wildcard and s.ordered]
     wildcards = [s.name for s in others if s.wildcard]
     if noun_set is None:
-        if not specific:
+        named = [s for s in others if not s.wildcard]
+        if not named:
             return f'{primitive.name} with any {_and(wildcards)}'
-        text = ' and '.join(f'{s.name} {_join(s.values)}' for s in specific)
+        text = ' and '.join(f'{s.name} {_words(primitive, s)}' for s in named)
         return f'{primitive.name} with {text}' + (
             f', any {_and(wildcards)}' if wildcards else '')
-    if noun_set.wildcard and not specific:
+    if noun_set.wildcard and not specific and not ranges:
         wildcards = [noun_set.name] + wildcards
     head = 'object' if noun_set.wildcard else _join(noun_set.values)
     words = ([_join(specific[0].values)] if specific else []) + [head]
@@ -97,17 +120,23 @@ def phrase(primitive: Primitive, sets: Sequence[ParameterSet], noun: str = '') -
         text += ' with ' + ' and '.join(f'{s.name} {_join(s.values)}' for s in specific[1:])
     if wildcards:
         text += f' of any {_and(wildcards)}'
+    if ranges:
+        text += (' and' if wildcards else '') + ' of ' + ' and '.join(
+            f'{s.name} {_range(primitive, s)}' for s in ranges)
     return f'{primitive.name} {text}'
 
 
-def _sets(primitive: Primitive, members: Sequence[frozenset]) -> tuple[ParameterSet, ...]:
-    return tuple(ParameterSet(v.parameter, v.ordered(m), len(v) > 1 and len(m) == len(v))
-                 for v, m in zip(primitive.value_sets, members))
+def _sets(primitive: Primitive, members: Sequence[frozenset], families: Sequence = ()
+          ) -> tuple[ParameterSet, ...]:
+    ordered = [f.ordered for f in families] or [False] * len(members)
+    return tuple(ParameterSet(v.parameter, v.ordered(m), len(v) > 1 and len(m) == len(v), o)
+                 for v, m, o in zip(primitive.value_sets, members, ordered))
 
 
-def cartesian_phrase(primitive: Primitive, members: Sequence[frozenset], noun: str) -> str:
-    """Read the Cartesian hypothesis with these members (one per parameter) aloud."""
-    return phrase(primitive, _sets(primitive, members), noun)
+def cartesian_phrase(primitive: Primitive, members: Sequence[frozenset], noun: str,
+                     families: Sequence = ()) -> str:
+    """Read the Cartesian hypothesis with these members (one per parameter, their families)."""
+    return phrase(primitive, _sets(primitive, members, families), noun)
 
 
 def _unrestricted_phrase(primitive: Primitive, instances: Sequence[Instance],
@@ -122,10 +151,10 @@ def _unrestricted_phrase(primitive: Primitive, instances: Sequence[Instance],
 
 
 def hypothesis_phrase(primitive: Primitive, members: Sequence[frozenset], cartesian: bool,
-                      noun: str) -> str:
+                      noun: str, families: Sequence = ()) -> str:
     """Read a hypothesis aloud: one member per parameter, or (unrestricted) a set of instances."""
     if cartesian:
-        return cartesian_phrase(primitive, members, noun)
+        return cartesian_phrase(primitive, members, noun, families)
     return _unrestricted_phrase(primitive, sorted(members[0], key=primitive.order_key), noun)
 
 
@@ -135,11 +164,12 @@ def explain(posterior: Posterior, limit: int,
     primitive = posterior.primitive
     noun = posterior.preference.noun_parameter
     found = posterior.top(limit, containing)
+    families = [p.family for p in posterior.parameters] if posterior.cartesian else []
     result = []
     for score, members in found.hypotheses:
         probability = posterior.probability(score)
         if posterior.cartesian:
-            sets = _sets(primitive, members)
+            sets = _sets(primitive, members, families)
             result.append(Explanation(phrase(primitive, sets, noun), probability,
                                       prod(len(m) for m in members), sets))
         else:

@@ -23,9 +23,10 @@ for any family small enough to list; a new family with a closed form registers i
 
 from functools import singledispatch
 
+from .interval_sums import IntervalWeights
 from .member_lists import ListedWeights, SingleOrWildcardWeights
 from .member_weights import Evidence, MemberWeights, PowerSetWeights
-from ..spaces.cart_sets import (CartSetFamily, PowerSetFamily, SingletonFamily,
+from ..spaces.cart_sets import (CartSetFamily, IntervalFamily, PowerSetFamily, SingletonFamily,
                                 ValueOrWildcardFamily)
 
 
@@ -50,3 +51,8 @@ def _(family: ValueOrWildcardFamily, relevant: float, evidence: Evidence) -> Mem
 @family_weights.register
 def _(family: SingletonFamily, relevant: float, evidence: Evidence) -> MemberWeights:
     return SingleOrWildcardWeights(family.value_set.values, False, relevant, evidence)
+
+
+@family_weights.register
+def _(family: IntervalFamily, relevant: float, evidence: Evidence) -> MemberWeights:
+    return IntervalWeights(family, relevant, evidence)

@@ -60,6 +60,8 @@ class CartSetFamily(ABC):
     name: str = ''
     #: Whether members treat values not yet told apart alike (so one stands for all of them).
     symmetric: bool = False
+    #: Whether members are ranges of the listed order (explanations read them as ranges).
+    ordered: bool = False
 
     def __init__(self, value_set: ValueSet) -> None:
         self.value_set = value_set
@@ -394,9 +396,155 @@ class ExplicitFamily(CartSetFamily):
                 'members': [list(self.value_set.ordered(m)) for m in self.members]}
 
 
+def _gaps(forbidden: Iterable[int], universe: int) -> Iterator[tuple[int, int]]:
+    """Yield the maximal runs (first, last) of positions 0..universe-1 outside ``forbidden``."""
+    start = 0
+    for position in sorted(set(forbidden)) + [universe]:
+        if position > start:
+            yield start, position - 1
+        start = position + 1
+
+
+class IntervalFamily(CartSetFamily):
+    """
+    The non-empty contiguous ranges of an ordered value set: n(n + 1)/2 members.
+
+    The values are listed in their order (sizes s, m, l, xl). A teacher who shows m and l means
+    "m to l", never "s or l": after demonstrations spanning positions lo..hi the members left
+    are the ranges containing lo..hi, (lo + 1)(n - hi) of them, counted in O(1). A negative
+    value bounds the ranges on its side of the span: everything is closed form, never listed.
+
+    >>> sizes = IntervalFamily(ValueSet('size', ('s', 'm', 'l', 'xl')))
+    >>> sizes.count_containing(set()), sizes.count_containing({'m'}), sizes.count_members(
+    ...     {'m'}, {'xl'})
+    (10, 6, 4)
+    """
+
+    name = 'interval'
+    #: Members read as ranges of the listed order ("of size m to l").
+    ordered = True
+
+    def _span(self, required: Values) -> Optional[tuple[int, int]]:
+        """Return the first and last position of ``required`` (None when it is empty)."""
+        if not required:
+            return None
+        positions = [self.value_set.position(v) for v in required]
+        return min(positions), max(positions)
+
+    def _window(self, span: tuple[int, int], forbidden: Iterable[str]
+                ) -> Optional[tuple[int, int]]:
+        """Positions a range holding ``span`` may cover: up to the nearest forbidden ones."""
+        lo, hi = span
+        first, last = 0, len(self.value_set) - 1
+        for value in forbidden:
+            position = self.value_set.position(value)
+            if lo <= position <= hi:
+                return None
+            if position < lo:
+                first = max(first, position + 1)
+            else:
+                last = min(last, position - 1)
+        return first, last
+
+    def windows(self, required: Values, forbidden: Values = frozenset()
+                ) -> list[tuple[int, int, Optional[tuple[int, int]]]]:
+        """Return (first, last, span) of each run of positions the members may cover."""
+        span = self._span(required)
+        if span is None:
+            positions = [self.value_set.position(v) for v in forbidden]
+            return [(a, b, None) for a, b in _gaps(positions, len(self.value_set))]
+        window = self._window(span, forbidden)
+        return [] if window is None else [(window[0], window[1], span)]
+
+    @staticmethod
+    def starts(first: int, last: int, span: Optional[tuple[int, int]], size: int
+               ) -> tuple[int, int]:
+        """First and last start of a range of ``size`` within first..last holding ``span``."""
+        if span is None:
+            return first, last - size + 1
+        return max(first, span[1] - size + 1), min(span[0], last - size + 1)
+
+    def member(self, start: int, size: int) -> Subset:
+        """Return the range of ``size`` values from position ``start``."""
+        return frozenset(self.value_set.values[start:start + size])
+
+    def count_members(self, required: Iterable[str], forbidden: Iterable[str] = ()) -> int:
+        required = frozenset(required)
+        total = 0
+        for first, last, span in self.windows(required, frozenset(forbidden)):
+            if span is None:
+                width = last - first + 1
+                total += width * (width + 1) // 2
+            else:
+                total += (span[0] - first + 1) * (last - span[1] + 1)
+        return total
+
+    def count_containing(self, required: Values) -> int:
+        return self.count_members(required)
+
+    def members_by_size(self, required: frozenset, forbidden: frozenset = frozenset()
+                        ) -> Iterator[Subset]:
+        windows = self.windows(required, forbidden)
+        if not windows:
+            return
+        smallest = 1 if windows[0][2] is None else windows[0][2][1] - windows[0][2][0] + 1
+        for size in range(smallest, max(b - a + 1 for a, b, _ in windows) + 1):
+            for first, last, span in windows:
+                low, high = self.starts(first, last, span, size)
+                for start in range(low, high + 1):
+                    yield self.member(start, size)
+
+    def members_containing(self, required: Values) -> Iterator[Subset]:
+        """List the ranges holding ``required``, smallest first (ties: by start)."""
+        return self.members_by_size(frozenset(required))
+
+    def smallest_containing(self, required: Values) -> Optional[Subset]:
+        span = self._span(required)
+        if span is None:
+            return frozenset(self.value_set.values[:1])
+        return self.member(span[0], span[1] - span[0] + 1)
+
+    def representative_values(self, hard: Values, marked: Values) -> list[str]:
+        """
+        Pick one certain value, then every value outside the certain span, in order.
+
+        In an order no two values outside the span of ``hard`` count alike in general (how
+        many ranges hold a value depends on its distance to the span and to every marked
+        value); inside the span every value is in every member, so one stands for them all.
+        """
+        values = self.value_set.values
+        span = self._span(hard)
+        if span is None:
+            return list(values)
+        lo, hi = span
+        return [values[lo]] + list(values[:lo]) + list(values[hi + 1:])
+
+    # Survivors: () before any demonstration, else the demonstrated span (lo, hi).
+    def start(self) -> tuple:
+        return ()
+
+    def keep_containing(self, survivors: tuple, value: str) -> tuple:
+        position = self.value_set.position(value)
+        if not survivors:
+            return position, position
+        return min(survivors[0], position), max(survivors[1], position)
+
+    def count(self, survivors: tuple, demonstrated: Values) -> int:
+        n = len(self.value_set)
+        if not survivors:
+            return n * (n + 1) // 2
+        return (survivors[0] + 1) * (n - survivors[1])
+
+    def best_value(self, survivors: tuple, demonstrated: Values) -> str:
+        # A value of the span is in every range left; before that, (p + 1)(n - p) peaks mid-way.
+        values = self.value_set.values
+        return values[survivors[0] if survivors else (len(values) - 1) // 2]
+
+
 #: Families selectable by name in configuration.
 FAMILIES: dict[str, type[CartSetFamily]] = {
-    f.name: f for f in (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily)
+    f.name: f for f in (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily,
+                         IntervalFamily)
 }
 
 
