@@ -18,7 +18,8 @@ Benchmark of the core (not a test): prints two ratios, each against a baseline r
 1. Algorithm 1 (per-demonstration update + exact ambiguity) against Definition 8 explicit
    elimination over the enumerated H' of Section 3 (19 845 hypotheses). Target >= 1000x.
 2. Algorithm 1 update + exact ambiguity with the power-set family at |V| = 10 against
-   |V| = 10^4 (same primitive shape, same demonstrations). Target <= 2x.
+   |V| = 10^4 (same primitive shape, same demonstrations). Target <= 2x. 2b: the same for the
+   interval family over 10 and 10^4 ordered values.
 
 For information it also prints 50 parameters of 10^4 values (3.), and (4.) the report published
 after each demonstration (exact count, cart sets and the posterior from its per-parameter
@@ -42,10 +43,11 @@ from typing import Callable, Optional
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from lfd_ambiguity.core import (Ambiguity, CartesianSpace, CartSet,  # noqa: E402
-                                IntentionLearner, load_params_file, PowerSetFamily, Primitive,
-                                primitives_config, ValueSet)
+                                CartSetFamily, IntentionLearner, load_params_file,
+                                PowerSetFamily, Primitive, primitives_config, ValueSet)
 from lfd_ambiguity.core.bayes.preference import Preference  # noqa: E402
 from lfd_ambiguity.core.recordings.demonstration_sources import from_script  # noqa: E402
+from lfd_ambiguity.core.spaces.cart_sets import IntervalFamily  # noqa: E402
 
 from benchmarks.machine import cpu_model  # noqa: E402, I100
 
@@ -158,27 +160,46 @@ def algorithm_1_vs_definition_8() -> None:
           f'   ratio {times["d8_seq"] / times["a1_seq"]:7.0f}x')
 
 
-def power_set_space(size: int, parameters: int) -> CartesianSpace:
-    """Return a power-set Cartesian space over ``parameters`` value sets of ``size`` values."""
+def power_set_space(size: int, parameters: int,
+                    family: type[CartSetFamily] = PowerSetFamily) -> CartesianSpace:
+    """Return a Cartesian space of ``family`` over ``parameters`` value sets of ``size`` values."""
     values = tuple(f'v{k}' for k in range(size))
     primitive = Primitive('grip', tuple(ValueSet(f'p{i}', values) for i in range(parameters)))
-    return CartesianSpace(primitive, tuple(CartSet(PowerSetFamily(v))
-                                           for v in primitive.value_sets))
+    return CartesianSpace(primitive, tuple(CartSet(family(v)) for v in primitive.value_sets))
+
+
+def _demonstrations(parameters: int) -> list[tuple[str, ...]]:
+    """Return the 12 demonstrations of section 2 (values v0..v9)."""
+    return [tuple(f'v{(3 * j + 7 * i) % 10}' for i in range(parameters)) for j in range(12)]
+
+
+def _updates(space: CartesianSpace, demos: list) -> Callable[[], int]:
+    """Return a run of Algorithm 1 update + exact ambiguity over ``demos`` from ``space``."""
+    def run() -> int:
+        current = space
+        for d in demos:
+            current = current.successor(d)
+            current.ambiguity().value
+        return len(demos)
+    return run
+
+
+def interval_value_sets(parameters: int = 4) -> None:
+    """Print 2b: the interval family flat in |V|, 10 against 10^4 ordered values."""
+    demos = _demonstrations(parameters)
+    spaces = {size: power_set_space(size, parameters, IntervalFamily) for size in (10, 10_000)}
+    times = interleaved({size: _updates(space, demos) for size, space in spaces.items()})
+    print(f'2b. Update + exact ambiguity, interval family, {parameters} parameters, '
+          '12 demonstrations, per demonstration, median')
+    print(f'   |V| = 10: {times[10] * 1e6:8.2f} us   |V| = 10^4: {times[10_000] * 1e6:8.2f} us'
+          f'   interval family |V|=10^4 / |V|=10: {times[10_000] / times[10]:5.2f}x'
+          '   (target <= 2x)')
 
 
 def small_vs_large_value_sets(parameters: int = 4) -> None:
     """Print ratio 2: the same 12 demonstrations (values v0..v9) at |V| = 10 and 10^4."""
-    demos = [tuple(f'v{(3 * j + 7 * i) % 10}' for i in range(parameters)) for j in range(12)]
+    demos = _demonstrations(parameters)
     spaces = {size: power_set_space(size, parameters) for size in (10, 10_000)}
-
-    def updates(size: int) -> Callable[[], int]:
-        def run() -> int:
-            current = spaces[size]
-            for d in demos:
-                current = current.successor(d)
-                current.ambiguity().value
-            return len(demos)
-        return run
 
     def decimals(size: int) -> Callable[[], int]:
         values = []
@@ -193,7 +214,7 @@ def small_vs_large_value_sets(parameters: int = 4) -> None:
             return len(values)
         return run
 
-    times = interleaved({10: updates(10), 10_000: updates(10_000)})
+    times = interleaved({size: _updates(space, demos) for size, space in spaces.items()})
     print(f'2. Update + exact ambiguity, power-set family, {parameters} parameters, '
           '12 demonstrations, per demonstration, median')
     print(f'   |V| = 10: {times[10] * 1e6:8.2f} us   |V| = 10^4: {times[10_000] * 1e6:8.2f} us'
@@ -233,12 +254,16 @@ def posterior_cases() -> dict[str, tuple]:
             preference = replace(preference, noise=noise)
         return config.primitive, config.initial_space, preference
     wide = power_set_space(100, 4)
+    ordered = power_set_space(100, 4, IntervalFamily)
     return {"grip (H', eps 0)": configured('grip'),
             "section3 (H', eps 0)": configured('section3'),
             "grip (H', eps 0.05)": configured('grip', noise=0.05),
             "place (H'', eps 0.05)": configured('two_primitives', 'place'),
             'pick (mixed cart sets)': configured('mixed_cart_sets', 'pick'),
-            "4 x 100 values (H', eps 0)": (wide.primitive, wide, Preference())}
+            "4 x 100 values (H', eps 0)": (wide.primitive, wide, Preference()),
+            '4 x 100 values (interval, eps 0)': (ordered.primitive, ordered, Preference()),
+            '4 x 100 values (interval, eps 0.05)': (
+                ordered.primitive, ordered, Preference(0.05))}
 
 
 def steady_cycle(primitive: Primitive) -> list[list[tuple[str, str]]]:
@@ -283,6 +308,7 @@ def main() -> int:
     print(f'bench-core on {machine()}; {REPEATS} repeats, medians')
     algorithm_1_vs_definition_8()
     small_vs_large_value_sets()
+    interval_value_sets()
     wide_primitive()
     posterior_report()
     return 0

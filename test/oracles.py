@@ -51,6 +51,18 @@ def subsets(values: Sequence) -> Iterable[frozenset]:
         combinations(values, r) for r in range(1, len(values) + 1)))
 
 
+def ranges(values: Sequence) -> list[frozenset]:
+    """List every non-empty contiguous range of an order, smallest first, then by start."""
+    n = len(values)
+    return [frozenset(values[a:a + k]) for k in range(1, n + 1) for a in range(n - k + 1)]
+
+
+def ranges_as_explicit(value_set) -> ExplicitFamily:
+    """Return an explicit family listing every range of ``value_set``'s order, as ranges()."""
+    return ExplicitFamily(value_set, [sorted(m, key=value_set.position)
+                                      for m in ranges(value_set.values)])
+
+
 def initial_members(space) -> list[list[frozenset]]:
     """List each initial cart set (Cartesian), or the subsets of I (unrestricted)."""
     if isinstance(space, UnrestrictedSpace):
@@ -317,5 +329,5 @@ def hypothesis_weight(space, relevant: Sequence[float], noise: float,
 
 __all__ = ['CartesianSpace', 'Primitive', 'contains', 'entropy_bits', 'hypotheses',
            'exact_posterior', 'hypothesis_weight', 'initial_members', 'member_weight',
-           'parameter_classes', 'predictive', 'size_of', 'smallest', 'subsets', 'Truth',
-           'weights']
+           'parameter_classes', 'predictive', 'ranges', 'ranges_as_explicit', 'size_of',
+           'smallest', 'subsets', 'Truth', 'weights']

@@ -24,17 +24,15 @@ demonstrated position, so the starts fall into a few runs of equal weight: O(n |
 span (always so without noise).
 """
 
-from bisect import bisect_left, bisect_right
-from itertools import accumulate
 import math
 from typing import Iterator
 
-from .member_weights import Evidence, Member, MemberWeights, NEG_INF, pool, Scored
+import numpy as np
+
+from .member_weights import (Evidence, MAX_GRID_CELLS, Member, MemberWeights, NEG_INF,
+                             PosteriorUnavailable, Scored)
 from ..feedback.semirings import WeightSum
 from ..spaces.cart_sets import IntervalFamily
-
-#: One run of ranges of equal weight: (log weight, size, first start, last start).
-Run = tuple[float, int, int, int]
 
 
 class IntervalWeights(MemberWeights):
@@ -44,65 +42,94 @@ class IntervalWeights(MemberWeights):
         self.family = family
         self.evidence = evidence
         n = len(family.value_set)
-        #: Log prior of one range, by size 1..n (index 0 unused).
-        self._log_prior = [NEG_INF] + [
+        # Log prior of one range by size 1..n (index 0 unused), in the explicit family's terms.
+        self._log_prior = np.array([NEG_INF] + [
             (math.log(1 - relevant) if k == n else
              math.log(relevant) - math.log(n - 1) - math.log(n - k + 1)) if n > 1 else 0.0
-            for k in range(1, n + 1)]
+            for k in range(1, n + 1)])
+        noise = evidence.noise
+        self._log_a = np.array([0.0] + [math.log((1 - noise) / k + noise / n)
+                                        for k in range(1, n + 1)])
         self._forget()
 
     def _forget(self) -> None:
-        self._last: tuple = (None, [])
+        self._last: tuple = (None, None)
         position = self.family.value_set.position
         shown = sorted((position(v), c) for v, c in self.evidence.counts.items())
-        self._positions = [p for p, _ in shown]
-        self._prefix = [0] + list(accumulate(c for _, c in shown))
+        self._positions = np.array([p for p, _ in shown], dtype=np.int64)
+        #: Demonstrations at positions before i, for i = 0..n.
+        by_position = np.zeros(len(self.family.value_set) + 1, dtype=np.int64)
+        for p, c in shown:
+            by_position[p + 1] += c
+        self._before = np.cumsum(by_position)
 
     def log_prior(self, member: Member) -> float:
-        return self._log_prior[len(member)]
+        return float(self._log_prior[len(member)])
 
-    def _inside(self, start: int, size: int) -> int:
-        """How many demonstrations fall in the range of ``size`` from ``start``."""
-        return self._prefix[bisect_right(self._positions, start + size - 1)] - self._prefix[
-            bisect_left(self._positions, start)]
-
-    def _runs(self, required: Member, forbidden: Member) -> list[Run]:
-        """Return the runs of the ranges holding R and avoiding X, kept for the last (R, X)."""
+    def _runs(self, required: Member, forbidden: Member):
+        """Return the runs (log weight, size, first start, last start) for (R, X), kept."""
         if self._last[0] != (required, forbidden):
-            self._last = ((required, forbidden), list(self._compute(required, forbidden)))
+            parts = [self._window_runs(*w) for w in self.family.windows(required, forbidden)]
+            runs = tuple(np.concatenate([p[i] for p in parts]) if parts else np.empty(0)
+                         for i in range(4))
+            live = runs[0] > NEG_INF
+            self._last = ((required, forbidden), tuple(r[live] for r in runs))
         return self._last[1]
 
-    def _compute(self, required: Member, forbidden: Member) -> Iterator[Run]:
-        likelihood = self.evidence.log_likelihood
+    def _window_runs(self, first: int, last: int, span):
+        """Return the runs of the ranges within first..last holding ``span`` (None: any)."""
+        smallest = 1 if span is None else span[1] - span[0] + 1
+        sizes = np.arange(smallest, last - first + 2)
+        if span is None:
+            low, high = np.full_like(sizes, first), last - sizes + 1
+        else:
+            low = np.maximum(first, span[1] - sizes + 1)
+            high = np.minimum(span[0], last - sizes + 1)
+        keep = low <= high
+        sizes, low, high = sizes[keep], low[keep], high[keep]
         positions = self._positions
-        for first, last, span in self.family.windows(required, forbidden):
-            # Every demonstration inside the span: inside = n for every range of the window.
-            settled = span is not None and (not positions or (
-                span[0] <= positions[0] and positions[-1] <= span[1]))
-            smallest = 1 if span is None else span[1] - span[0] + 1
-            for size in range(smallest, last - first + 2):
-                low, high = self.family.starts(first, last, span, size)
-                if low > high:
-                    continue
-                breaks = [low, high + 1]
-                if not settled:
-                    breaks += [b for p in positions for b in (p + 1, p - size + 1)
-                               if low < b <= high]
-                breaks = sorted(set(breaks))
-                prior = self._log_prior[size]
-                for begin, end in zip(breaks, breaks[1:]):
-                    inside = self.evidence.n if settled else self._inside(begin, size)
-                    yield prior + likelihood(size, inside), size, begin, end - 1
+        n = self.evidence.n
+        if span is not None and (not len(positions) or (
+                span[0] <= positions[0] and positions[-1] <= span[1])):
+            # Every demonstration lies in the span, so in every range: one run per size.
+            inside = np.full_like(sizes, n)
+            begins, ends, run_sizes = low, high, sizes
+        else:
+            # The demonstrations inside change only where an end crosses a demonstrated value.
+            if len(sizes) * (2 * len(positions) + 2) > MAX_GRID_CELLS:
+                raise PosteriorUnavailable(
+                    f'{len(positions)} demonstrated values over {len(self.family.value_set)} '
+                    f'ordered values exceed the posterior grid limit ({MAX_GRID_CELLS} cells)')
+            cuts = np.concatenate([low[:, None], high[:, None] + 1,
+                                   np.broadcast_to(positions + 1, (len(sizes), len(positions))),
+                                   positions[None, :] - sizes[:, None] + 1], axis=1)
+            cuts = np.sort(np.clip(cuts, low[:, None], high[:, None] + 1), axis=1)
+            begins, nexts = cuts[:, :-1], cuts[:, 1:]
+            run_sizes = np.broadcast_to(sizes[:, None], begins.shape)
+            used = nexts > begins
+            begins, ends, run_sizes = begins[used], nexts[used] - 1, run_sizes[used]
+            inside = self._before[begins + run_sizes] - self._before[begins]
+        # As Evidence.log_likelihood and MemberWeights.log_weight, term by term.
+        outside = n - inside
+        with np.errstate(invalid='ignore'):
+            missed = np.where(outside == 0, 0.0, outside * self.evidence._log_b)
+        weights = self._log_prior[run_sizes] + (inside * self._log_a[run_sizes] + missed)
+        return weights, run_sizes, begins, ends
 
     def measure(self, required: Member, forbidden: Member) -> WeightSum:
-        return pool([(math.log(end - begin + 1) + w, w) for w, _, begin, end in self._runs(
-            required, forbidden) if w > NEG_INF])
+        weights, _, begins, ends = self._runs(required, forbidden)
+        if not len(weights):
+            return WeightSum(NEG_INF, 0.0)
+        terms = np.log(ends - begins + 1) + weights
+        top = terms.max()
+        scaled = np.exp(terms - top)
+        total = scaled.sum()
+        return WeightSum(float(top + math.log(total)), float((scaled * weights).sum() / total))
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        weights, sizes, begins, ends = self._runs(required, forbidden)
         # Ties: smaller ranges, then earlier starts (the order an explicit list of them has).
-        runs = sorted((r for r in self._runs(required, forbidden) if r[0] > NEG_INF),
-                      key=lambda r: (-r[0], r[1], r[2]))
-        for log_w, size, begin, end in runs:
-            for start in range(begin, end + 1):
+        for k in np.lexsort((begins, sizes, -weights)).tolist():
+            log_w, size = float(weights[k]), int(sizes[k])
+            for start in range(int(begins[k]), int(ends[k]) + 1):
                 yield log_w, self.family.member(start, size)
-

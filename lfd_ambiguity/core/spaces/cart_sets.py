@@ -544,7 +544,7 @@ class IntervalFamily(CartSetFamily):
 #: Families selectable by name in configuration.
 FAMILIES: dict[str, type[CartSetFamily]] = {
     f.name: f for f in (PowerSetFamily, ValueOrWildcardFamily, SingletonFamily,
-                         IntervalFamily)
+                        IntervalFamily)
 }
 
 
