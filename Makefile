@@ -26,7 +26,7 @@ test: interfaces xmllint
 # config/figure2_demonstrations.yaml): docs/figure2.csv and docs/figure2.png. Pure core, no ROS.
 figure2: venv
 	$(PY) -m lfd_ambiguity.tools.figure2 --csv docs/figure2.csv --png docs/figure2.png \
-	  --unrestricted-offset 100 \
+	  --unrestricted-offset 100 --interval size \
 	  --title 'Figure 2 reproduced (Section 3: 144 instances, 12 demonstrations)'
 
 # A benchmark, not a test: prints Algorithm 1 against Definition 8, and |V|=10 against 10^4.

@@ -22,6 +22,8 @@ the core does. ``lfd_figure2 --help`` lists the options; README.md shows example
 """
 
 import argparse
+from copy import deepcopy
+from dataclasses import replace
 from math import ceil, floor, log2
 from pathlib import Path
 import sys
@@ -32,13 +34,53 @@ from ..core.config import load_params_file, SPACE_KINDS
 from ..core.errors import LfdError
 from ..core.recordings.demonstration_sources import from_csv, from_script
 from ..core.recordings.replay import (CONFIGURED, PAPER_NAMES, PAPER_SPACES, RecordedDemonstration,
-                                      Replay, replay, write_csv)
+                                      Replay, replay, with_space, write_csv)
 
 SECTION3 = 'section3.yaml'
 FIGURE2_DEMONSTRATIONS = 'figure2_demonstrations.yaml'
 #: Console cells show the decimal up to this length, else 2^log2 (the CSV has every digit).
 CONSOLE_DIGITS = 48
 _LOG2_10 = log2(10)
+#: How a curve is labelled: the paper's names, and ours for the interval curves.
+NAMES = dict(PAPER_NAMES)
+INTERVAL_SUFFIX = '_interval'
+
+
+def interval_space(parameter: str) -> str:
+    """Name the curve of H' with ``parameter`` as an interval family (ours, not the paper's)."""
+    name = f'{parameter}{INTERVAL_SUFFIX}'
+    NAMES[name] = f"H' with {parameter} as intervals (ours, not the paper's)"
+    return name
+
+
+def with_interval(mapping, parameter: str) -> dict:
+    """Return the configuration in H' with ``parameter`` an interval family wherever it occurs."""
+    from ..core.errors import ConfigError
+    changed = with_space(mapping, 'power_set')
+    found = False
+    for name in changed.get('primitives') or []:
+        section = changed.get(name)
+        if isinstance(section, dict) and parameter in (section.get('parameters') or []):
+            section[parameter] = dict(deepcopy(section.get(parameter) or {}),
+                                      cart_set='interval')
+            found = True
+    if not found:
+        raise ConfigError(f'--interval {parameter}: no primitive has a parameter {parameter!r}; '
+                          'name one of the parameters in the params file', 'unknown_parameter')
+    return changed
+
+
+def replay_with_intervals(mapping, demonstrations: Sequence[RecordedDemonstration],
+                          spaces: Sequence[str], ordered: Sequence[str]) -> Replay:
+    """Replay in ``spaces``, plus one curve per ``ordered`` parameter as an interval family."""
+    result = replay(mapping, demonstrations, spaces)
+    rows = list(result.rows)
+    for parameter in ordered:
+        extra = replay(with_interval(mapping, parameter), demonstrations, (CONFIGURED,))
+        name = interval_space(parameter)
+        rows += [replace(r, space=name) for r in extra.rows]
+    rows.sort(key=lambda r: r.step)    # stable: each step keeps its spaces in order
+    return Replay(tuple(rows), result.refusals)
 
 
 def load_demonstrations(path: str, topic: str = 'demonstrations') -> list[RecordedDemonstration]:
@@ -77,8 +119,8 @@ def _short(ambiguity) -> str:
 def print_table(result: Replay, stream: TextIO) -> None:
     """Print one line per step: the ambiguity of each primitive in each space."""
     columns = list(dict.fromkeys((r.report.primitive, r.space) for r in result.rows))
-    label = {c: (PAPER_NAMES.get(c[1], c[1]) if len({p for p, _ in columns}) == 1
-                 else f'{c[0]} {PAPER_NAMES.get(c[1], c[1])}') for c in columns}
+    label = {c: (NAMES.get(c[1], c[1]) if len({p for p, _ in columns}) == 1
+                 else f'{c[0]} {NAMES.get(c[1], c[1])}') for c in columns}
     steps: dict[int, dict] = {}
     for row in result.rows:
         steps.setdefault(row.step, {'id': row.demonstration_id})[
@@ -113,7 +155,7 @@ def plot(result: Replay, path: str, unrestricted_offset: float = 0.0,
     for primitive, space in columns:
         rows = result.series(primitive, space)
         offset = unrestricted_offset if space == 'unrestricted' else 0.0
-        name = PAPER_NAMES.get(space, space) + (
+        name = NAMES.get(space, space) + (
             f'  (plotted ÷ 2^{offset:g}: the paper\'s "{offset:g} subtracted")' if offset else '')
         points = [(r.step, r.report.ambiguity.log2 - offset) for r in rows
                   if not r.report.collapsed]
@@ -181,6 +223,9 @@ def parser() -> argparse.ArgumentParser:
                      help='comma-separated spaces to compare: unrestricted, power_set, '
                           'value_or_wildcard, singletons, or "configured" for the params file '
                           "as written, like the node (default: the paper's four)")
+    cli.add_argument('--interval', action='append', default=[], metavar='PARAMETER',
+                     help="add a curve: H' with PARAMETER (its values listed in their order) "
+                          'as an interval family; ours, not in the paper (repeatable)')
     cli.add_argument('--csv', default='figure2.csv', help='CSV to write (default figure2.csv)')
     cli.add_argument('--png', default='figure2.png',
                      help='PNG to write (default figure2.png); "" for none')
@@ -198,9 +243,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         options.params = options.params or str(shipped(f'config/{SECTION3}'))
         options.demonstrations = options.demonstrations or str(
             shipped(f'config/{FIGURE2_DEMONSTRATIONS}'))
-        result = replay(load_params_file(options.params, options.node_name),
-                        load_demonstrations(options.demonstrations, options.topic),
-                        options.spaces)
+        result = replay_with_intervals(
+            load_params_file(options.params, options.node_name),
+            load_demonstrations(options.demonstrations, options.topic), options.spaces,
+            options.interval)
     except (LfdError, OSError) as error:
         print(f'lfd_figure2: {error}', file=sys.stderr)
         return 2

@@ -59,10 +59,33 @@ def test_defaults_reproduce_figure2_as_csv_and_png(tmp_path):
 
 
 def test_committed_figure_is_what_make_figure2_produces(tmp_path):
-    done = figure2('--csv', 'f.csv', '--png', '', cwd=tmp_path)
+    done = figure2('--csv', 'f.csv', '--png', '', '--interval', 'size', cwd=tmp_path)
     assert done.returncode == 0, done.stderr
     assert (tmp_path / 'f.csv').read_text() == (REPO / 'docs' / 'figure2.csv').read_text()
     assert (REPO / 'docs' / 'figure2.png').read_bytes().startswith(PNG_MAGIC)
+
+
+def test_the_interval_curve_is_h_prime_with_size_as_ranges_labelled_as_ours(tmp_path):
+    done = figure2('--csv', 'f.csv', '--png', 'f.png', '--interval', 'size', cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    rows = read_rows(tmp_path / 'f.csv')
+    assert len(rows) == 13 * 5
+    assert [r['space'] for r in rows[:5]] == list(PAPER_SPACES) + ['size_interval']
+    curve = [int(r['ambiguity']) for r in rows if r['space'] == 'size_interval']
+    # 3 * 7 * 10 * 63 ranges of {s, m, l, xl} at first; sizes s..m leave (0 + 1)(4 - 1) = 3.
+    assert curve == [13230, 1024, 256, 96, 48, 24, 12, 6, 6, 6, 6, 6, 6]
+    power_set = [int(r['ambiguity']) for r in rows if r['space'] == 'power_set']
+    assert all(i <= p for i, p in zip(curve, power_set))
+    config = load_params_file(str(CONFIG / 'section3.yaml'))
+    config['grip']['size']['cart_set'] = 'interval'
+    expected = replay(config, from_script(str(CONFIG / 'figure2_demonstrations.yaml'))).rows
+    assert curve == [e.report.ambiguity.value for e in expected]
+    assert "H' with size as intervals (ours, not the paper's)" in done.stdout.splitlines()[0]
+    assert (tmp_path / 'f.png').read_bytes().startswith(PNG_MAGIC)
+    unknown = figure2('--csv', 'g.csv', '--png', '', '--interval', 'weight', cwd=tmp_path)
+    assert unknown.returncode == 2 and not (tmp_path / 'g.csv').exists()
+    assert unknown.stderr == ('lfd_figure2: --interval weight: no primitive has a parameter '
+                              "'weight'; name one of the parameters in the params file\n")
 
 
 def test_csv_replay_equals_the_script_replay(tmp_path):
