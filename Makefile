@@ -22,7 +22,7 @@ demo: interfaces
 test: interfaces xmllint
 	$(PY) -m pytest $(PYTEST_ARGS) test
 
-# Figure 2 of the paper (Section 3 value sets, four spaces, the 12 demonstrations of
+# Figure 2 of the paper (Section 3 value sets, four spaces, and ours: size as intervals; the 12 demonstrations of
 # config/figure2_demonstrations.yaml): docs/figure2.csv and docs/figure2.png. Pure core, no ROS.
 figure2: venv
 	$(PY) -m lfd_ambiguity.tools.figure2 --csv docs/figure2.csv --png docs/figure2.png \

@@ -364,3 +364,22 @@ def test_explanations_and_the_report_read_ranges():
     assert all('size' in h.phrase and ' or l' not in h.phrase for h in found.hypotheses)
     assert [s.ordered for s in found.hypotheses[0].parameter_sets] == [False, False, True]
     assert sum(h.probability for h in found.hypotheses) < 1
+
+
+def test_the_journal_fingerprint_records_the_family_and_the_order():
+    from lfd_ambiguity.core.persistence.fingerprint import describe, differences, fingerprint
+    config = {'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['type', 'size'], 'type': {'values': ['cube', 'ball']},
+        'size': {'values': ['s', 'm', 'l', 'xl'], 'cart_set': 'interval'}}}
+    ordered = describe(primitives_config(config)['grip'])
+    assert ordered['parameters'][1] == {'name': 'size', 'values': ['s', 'm', 'l', 'xl'],
+                                        'cart_set': 'interval'}
+    config['grip']['size']['values'] = ['m', 's', 'l', 'xl']
+    reordered = describe(primitives_config(config)['grip'])
+    assert fingerprint(reordered) != fingerprint(ordered)
+    assert [d.split(':')[0] for d in differences('grip', ordered, reordered)] == [
+        'grip.size.values']
+    del config['grip']['size']['cart_set']
+    config['grip']['size']['values'] = ['s', 'm', 'l', 'xl']
+    assert [d.split(':')[0] for d in differences('grip', ordered, describe(
+        primitives_config(config)['grip']))] == ['grip.size.cart_set']
