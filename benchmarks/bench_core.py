@@ -129,13 +129,6 @@ def algorithm_1_vs_definition_8() -> None:
             assert len(definition_8(explicit, d)) >= 0
         return len(demos)
 
-    def algorithm_1_sequence() -> int:
-        current = space
-        for d in demos:
-            current = current.successor(d)
-            current.ambiguity().value
-        return len(demos)
-
     def definition_8_sequence() -> int:
         current = explicit
         for d in demos:
@@ -149,7 +142,7 @@ def algorithm_1_vs_definition_8() -> None:
         current, hypotheses = current.successor(d), definition_8(hypotheses, d)
         assert current.ambiguity().value == len(hypotheses)
     times = interleaved({'a1_first': algorithm_1_first, 'd8_first': definition_8_first,
-                         'a1_seq': algorithm_1_sequence, 'd8_seq': definition_8_sequence})
+                         'a1_seq': _updates(space, demos), 'd8_seq': definition_8_sequence})
     print("1. Algorithm 1 vs Definition 8 on H' of Section 3 (19 845 hypotheses), "
           'per demonstration, median')
     print("   one demonstration on H'_0 (each of the 12 in turn): Algorithm 1 "
@@ -246,9 +239,12 @@ def wide_primitive() -> None:
 
 def posterior_cases() -> dict[str, tuple]:
     """Return the primitives of the posterior benchmark: configured ones and a wide power set."""
-    def configured(name: str, primitive: str = 'grip', noise: Optional[float] = None):
-        config = primitives_config(load_params_file(str(REPO / 'config' / f'{name}.yaml')))[
-            primitive]
+    def configured(name: str, primitive: str = 'grip', noise: Optional[float] = None,
+                   interval: str = ''):
+        mapping = load_params_file(str(REPO / 'config' / f'{name}.yaml'))
+        if interval:
+            mapping[primitive][interval]['cart_set'] = 'interval'
+        config = primitives_config(mapping)[primitive]
         preference = config.preference
         if noise is not None:
             preference = replace(preference, noise=noise)
@@ -257,6 +253,9 @@ def posterior_cases() -> dict[str, tuple]:
     ordered = power_set_space(100, 4, IntervalFamily)
     return {"grip (H', eps 0)": configured('grip'),
             "section3 (H', eps 0)": configured('section3'),
+            'section3, size interval (eps 0)': configured('section3', interval='size'),
+            'section3, size interval (eps 0.05)': configured('section3', noise=0.05,
+                                                             interval='size'),
             "grip (H', eps 0.05)": configured('grip', noise=0.05),
             "place (H'', eps 0.05)": configured('two_primitives', 'place'),
             'pick (mixed cart sets)': configured('mixed_cart_sets', 'pick'),
@@ -300,7 +299,7 @@ def posterior_report(demonstrations: int = 60) -> None:
     finally:
         gc.enable()
     for name, times in samples.items():
-        print(f'   {name:28s} {statistics.median(times) * 1e6:8.1f} us')
+        print(f'   {name:36s} {statistics.median(times) * 1e6:8.1f} us')
 
 
 def main() -> int:

@@ -221,8 +221,8 @@ def parser() -> argparse.ArgumentParser:
                      help='demonstration topic in a rosbag2 (default demonstrations)')
     cli.add_argument('--spaces', type=_spaces, default=list(PAPER_SPACES),
                      help='comma-separated spaces to compare: unrestricted, power_set, '
-                          'value_or_wildcard, singletons, or "configured" for the params file '
-                          "as written, like the node (default: the paper's four)")
+                          'value_or_wildcard, singletons, interval, or "configured" for the '
+                          "params file as written, like the node (default: the paper's four)")
     cli.add_argument('--interval', action='append', default=[], metavar='PARAMETER',
                      help="add a curve: H' with PARAMETER (its values listed in their order) "
                           'as an interval family; ours, not in the paper (repeatable)')

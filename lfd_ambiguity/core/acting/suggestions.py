@@ -27,7 +27,8 @@ wrong (those without x stay). Two criteria, both exact:
   answer, so the size principle does not count it as a demonstration).
 
 Without candidates, one instance per class of interchangeable instances is tried (values no
-demonstration or feedback mentions are symmetric), which is exact for the named families.
+demonstration or feedback mentions are symmetric), which is exact for the named families; an
+interval family offers every value of its order (no two are interchangeable there).
 """
 
 from dataclasses import dataclass
