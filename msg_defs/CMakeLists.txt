@@ -18,6 +18,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ParameterSet.msg"
   "msg/HypothesisExplanation.msg"
   "msg/SuggestedDemonstration.msg"
+  "msg/Intent.msg"
   "srv/GiveFeedback.srv"
   "srv/ExplainHypotheses.srv"
   "srv/SuggestDemonstration.srv"
