@@ -46,16 +46,19 @@ import time
 from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
 import uuid
 
-from lfd_ambiguity_msgs.msg import Ambiguity, Demonstration, Feedback, Instance, ParameterValue
+from lfd_ambiguity_msgs.msg import (Ambiguity, Demonstration, Feedback, Instance, Intent,
+                                    ParameterValue)
 from lfd_ambiguity_msgs.srv import (ChooseParameters, ExplainHypotheses, GiveFeedback, Reset,
                                     SuggestDemonstration)
+from lifecycle_msgs.msg import Transition
+from lifecycle_msgs.srv import ChangeState, GetState
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 
-from .node.interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS,
-                              EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, Interface, RESET,
-                              SUGGEST_DEMONSTRATION)
+from .node.interfaces import (ambiguity_topic, CHANGE_STATE, CHOOSE_PARAMETERS, DEMONSTRATIONS,
+                              EXPLAIN_HYPOTHESES, FEEDBACK, GET_STATE, GIVE_FEEDBACK,
+                              intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
 
 #: Parameter values of one instance: a mapping, or (name, value) pairs in order.
 Values = Union[Mapping[str, str], Sequence[tuple[str, str]]]
@@ -115,6 +118,7 @@ class AmbiguityClient:
             self._spinner().add_node(self.node)
         self._entities: dict[str, Any] = {}
         self._latest: dict[str, Ambiguity] = {}
+        self._intents: dict[str, Intent] = {}
         # Tuples, replaced on change: the subscription callback iterates without copying.
         self._listeners: dict[str, tuple[Callable[[Ambiguity], None], ...]] = {}
 
@@ -236,6 +240,41 @@ class AmbiguityClient:
         raise TimeoutError(f'no state of {primitive!r} with {wish} on {topic} within '
                            f'{timeout:g} s; last seen: demonstrations={last.demonstrations} '
                            f'ambiguity={last.ambiguity}')
+
+    def wait_for_intent(self, primitive: str,
+                        condition: Optional[Callable[[Intent], bool]] = None,
+                        timeout: float = 10.0) -> Intent:
+        """Wait for the latched intent/<primitive> message that meets ``condition``."""
+        topic = intent_topic(primitive)
+        seen: list[Intent] = []
+        key = f'sub:{topic.name}'
+        if key not in self._entities:
+            def receive(msg: Intent) -> None:
+                self._intents[primitive] = msg
+
+            self._entities[key] = self.node.create_subscription(
+                topic.type_, self._name(topic), receive, topic.qos)
+
+        def matched() -> bool:
+            msg = self._intents.get(primitive)
+            if msg is not None and (condition is None or condition(msg)):
+                seen.append(msg)
+            return bool(seen)
+
+        if self.wait_until(matched, timeout):
+            return seen[0]
+        name = self.node.resolve_topic_name(self._name(topic))
+        raise NodeNotAvailable(f'no matching intent on {name} within {timeout:g} s; last '
+                               f'seen: {self._intents.get(primitive)}')
+
+    def lifecycle_state(self, timeout: float = 10.0) -> str:
+        """Return the managed node's state label (e.g. 'inactive'), as ros2 lifecycle get."""
+        return self.call(GET_STATE, GetState.Request(), timeout).current_state.label
+
+    def set_lifecycle(self, transition: str, timeout: float = 10.0) -> bool:
+        """Ask for a transition by label (configure, activate, ...), as ros2 lifecycle set."""
+        request = ChangeState.Request(transition=Transition(label=transition))
+        return self.call(CHANGE_STATE, request, timeout).success
 
     def on_ambiguity(self, primitive: str, callback: Callable[[Ambiguity], None]) -> None:
         """Call ``callback(msg)`` on every ambiguity update of ``primitive`` (while spinning)."""

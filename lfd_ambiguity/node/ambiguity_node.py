@@ -13,12 +13,14 @@
 # limitations under the License.
 
 """
-The ROS 2 node: demonstrations in, latched ambiguity out, choose_parameters on request.
+The ROS 2 node: demonstrations in, latched ambiguity and intent out, choose_parameters on request.
 
 A thin adapter: it validates nothing itself, it translates messages and delegates to
 :mod:`lfd_ambiguity.core`. Every entity it has (publishers, subscriptions, services, the
-diagnostics timer) is created from one table, :meth:`AmbiguityNode.entities`, on the names,
+diagnostics timer) is created from one table, :meth:`AmbiguityParts.entities`, on the names,
 types and QoS of :mod:`.interfaces`; every callback is a pure handler of :mod:`.message_handlers`.
+:class:`AmbiguityParts` is the one implementation of both executables: the plain node runs its
+configure and activate at start, the managed one (:mod:`.lifecycle_node`) on each transition.
 """
 
 from dataclasses import dataclass
@@ -28,15 +30,18 @@ from typing import Any, Callable, Optional
 
 from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.exceptions import InvalidTopicNameException
 from rclpy.node import Node
 from rclpy.publisher import Publisher
+from rclpy.validate_topic_name import validate_topic_name
 
 from . import message_handlers
-from .conversion import AmbiguityMessages
+from .conversion import AmbiguityMessages, intent_msg
 from .diagnostics import diagnostic_array
-from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS, DIAGNOSTICS,
-                         EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, Interface, RESET,
-                         SUGGEST_DEMONSTRATION)
+from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic, DIAGNOSTICS,
+                         EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, intent_message_type,
+                         intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
 from .message_handlers import Outcome
 from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
@@ -45,6 +50,8 @@ from ..core import (ConfigError, Journal, JournalError, primitives_config, Space
 
 #: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
 MAX_BURST = 256
+#: Outcomes of a demonstration counted per topic on /diagnostics.
+TOPIC_OUTCOMES = ('received', 'accepted', 'duplicate', 'refused')
 
 PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
 #: A service's pure handler: fills the response, returns what to log and publish.
@@ -66,16 +73,71 @@ class Entity:
         return self.interface.name if self.interface is not None else self.role
 
 
-class AmbiguityNode(Node):
-    """Learns the teacher's intention per primitive and publishes the ambiguity left."""
+class IntakeGate(MutuallyExclusiveCallbackGroup):
+    """
+    The callback group of the demonstration and feedback subscriptions, open while active.
 
-    def __init__(self, **kwargs) -> None:
-        super().__init__('ambiguity_node', **kwargs)
+    Closed, the executor takes nothing from them, so their KEEP_ALL queues keep every message
+    that arrives until the node is activated again.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.open = False
+
+    def can_execute(self, entity: Any) -> bool:
+        """Let the executor take from a subscription only while the gate is open."""
+        return self.open and super().can_execute(entity)
+
+
+def checked_topics(topics: Optional[list[str]]) -> tuple[str, ...]:
+    """Return the demonstration topics, or refuse none, a repeated or an invalid name."""
+    names = tuple(topics or ())
+    if not names:
+        raise ConfigError('demonstration_topics is empty: name at least one topic, e.g. '
+                          '[demonstrations]', 'invalid_parameter')
+    for name in names:
+        if names.count(name) > 1:
+            raise ConfigError(f'demonstration_topics names {name!r} twice: list each '
+                              'topic once', 'invalid_parameter')
+        try:
+            validate_topic_name(name)
+        except InvalidTopicNameException as error:
+            raise ConfigError(f'demonstration_topics: {name!r} is not a valid topic name '
+                              f'({str(error).splitlines()[0]})', 'invalid_parameter') from None
+    return names
+
+
+class AmbiguityParts:
+    """
+    What both executables do, in lifecycle steps; mixed into a Node or a LifecycleNode.
+
+    configure reads the configuration, opens and replays the journal and creates every
+    entity; activate takes demonstrations and answers; deactivate stops both, keeping what
+    the subscriptions hold; cleanup destroys the entities and closes the journal.
+    """
+
+    session: Optional[TeachingSession] = None
+
+    def _prepare(self) -> None:
+        """Set up what lives as long as the node: the parameter guard and the intake gate."""
         self.parameters = ParameterGuard(self)
+        self.executor_kind: str = self.parameters.declare(NODE_PARAMETERS[0])
+        self._active = False
+        self._gate = IntakeGate()
+        self._created: dict[str, tuple[str, Any]] = {}
+        self._held: list[tuple[Optional[str], Any]] = []
+        self.parameters.on_change('demonstration_log', self._set_demonstration_log)
+        self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
+        self.parameters.on_change('choose_strategy', self._set_choose_strategy)
+
+    def configure(self) -> None:
+        """Read the configuration, open and replay the journal, create every entity."""
         settings = self.parameters.declare_all(NODE_PARAMETERS)
-        self.executor_kind: str = settings['executor']
         self._log_accepted = settings['demonstration_log'] == 'all'
         self._max_decimal_digits: int = settings['max_decimal_digits']
+        self._intent_type = intent_message_type(settings['intent_type'])
+        self._topics = checked_topics(settings['demonstration_topics'])
         configs = primitives_config(declare_primitives(self, self.parameters))
         journal_path = os.path.expanduser(settings['journal_path'])
         journal = Journal(journal_path) if journal_path else None
@@ -88,26 +150,50 @@ class AmbiguityNode(Node):
                 journal.close()
             raise
         self._messages = AmbiguityMessages()
-        created = {entity.key: self._create(entity)
-                   for entity in self.entities(settings['diagnostics_period'])}
-        self._ambiguity_publishers: dict[str, Publisher] = {
-            name: created[ambiguity_topic(name).name] for name in self.session.primitives}
-        self._demonstrations = created[DEMONSTRATIONS.name]
-        self._diagnostics = created[DIAGNOSTICS.name]
+        self.topic_counts = {topic: dict.fromkeys(TOPIC_OUTCOMES, 0) for topic in self._topics}
+        try:
+            for entity in self.entities(settings['diagnostics_period']):
+                self._created[entity.key] = (entity.role, self._create(entity))
+        except BaseException:
+            self.cleanup()
+            raise
         if journal is None:
             self.get_logger().warning('journal disabled (journal_path is empty): what is '
                                       'learned is lost when the node stops')
         else:
             self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
                                    'events')
-        self._publish_all()
-        self.parameters.on_change('demonstration_log', self._set_demonstration_log)
-        self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
-        self.parameters.on_change('choose_strategy', self._set_choose_strategy)
         self.get_logger().info('learning ' + ', '.join(
             f'{r.primitive} ({r.space_kind}, demonstrations {r.demonstrations}, '
             f'ambiguity {r.ambiguity})'
             for r in map(self.session.report, self.session.primitives)))
+
+    def activate(self) -> None:
+        """Publish the latched states, take what the subscriptions hold, answer requests."""
+        self._active = True
+        self._gate.open = True
+        self._publish_all()
+        held, self._held = self._held, []
+        for topic, msg in held:   # taken while inactive (an executor blind to the gate)
+            if topic is None:
+                self._on_feedback(msg)
+            else:
+                self._intake(topic, [msg])
+
+    def deactivate(self) -> None:
+        """Stop taking demonstrations and answering; the subscriptions keep their queues."""
+        self._active = False
+        self._gate.open = False
+
+    def cleanup(self) -> None:
+        """Destroy every entity of the table and close the journal (releasing its lock)."""
+        self.deactivate()
+        for role, created in reversed(list(self._created.values())):
+            self._destroy(role, created)
+        self._created = {}
+        if self.session is not None:
+            self.session.close()
+            self.session = None
 
     def entities(self, diagnostics_period: float) -> tuple[Entity, ...]:
         """Return the table of every entity the node has, in creation order."""
@@ -115,8 +201,11 @@ class AmbiguityNode(Node):
         timer = Entity(TIMER, callback=self.publish_diagnostics, period=diagnostics_period)
         return (
             *(Entity(PUBLISHER, ambiguity_topic(name)) for name in self.session.primitives),
+            *(Entity(PUBLISHER, intent_topic(name, self._intent_type))
+              for name in self.session.primitives),
             Entity(PUBLISHER, DIAGNOSTICS),
-            Entity(SUBSCRIPTION, DEMONSTRATIONS, self._on_demonstration),
+            *(Entity(SUBSCRIPTION, demonstration_topic(topic), self._demonstrated_on(topic))
+              for topic in self._topics),
             Entity(SUBSCRIPTION, FEEDBACK, self._on_feedback),
             Entity(SERVICE, CHOOSE_PARAMETERS, self._served(handlers.on_choose)),
             Entity(SERVICE, RESET, self._served(handlers.on_reset)),
@@ -132,24 +221,66 @@ class AmbiguityNode(Node):
         """Create one entity of the table on this node."""
         interface = entity.interface
         if entity.role == PUBLISHER:
-            return self.create_publisher(interface.type_, interface.name, interface.qos)
+            return self._create_publisher(interface)
         if entity.role == SUBSCRIPTION:
             return self.create_subscription(interface.type_, interface.name, entity.callback,
-                                            interface.qos)
+                                            interface.qos, callback_group=self._gate)
         if entity.role == SERVICE:
             return self.create_service(interface.type_, interface.name, entity.callback)
         return self.create_timer(entity.period, entity.callback)
 
+    def _create_publisher(self, interface: Interface) -> Publisher:
+        return self.create_publisher(interface.type_, interface.name, interface.qos)
+
+    def _destroy(self, role: str, created: Any) -> None:
+        """Destroy one entity :meth:`_create` made."""
+        if role == PUBLISHER:
+            self._destroy_publisher(created)
+        elif role == SUBSCRIPTION:
+            self.destroy_subscription(created)
+        elif role == SERVICE:
+            self.destroy_service(created)
+        else:
+            self.destroy_timer(created)
+
+    def _destroy_publisher(self, publisher: Publisher) -> None:
+        self.destroy_publisher(publisher)
+
+    def _entity(self, key: str) -> Any:
+        return self._created[key][1]
+
+    @property
+    def _diagnostics(self) -> Publisher:
+        return self._entity(DIAGNOSTICS.name)
+
+    def inactive_reason(self) -> str:
+        """Say why a request is refused while inactive, and the way out."""
+        return (f'the node is inactive: activate it with ros2 lifecycle set '
+                f'{self.get_fully_qualified_name()} activate')
+
     def _served(self, handler: ServiceHandler) -> Callable[[Any, Any], Any]:
         """Make a service callback of a pure handler: it fills, the node logs and publishes."""
         def serve(request: Any, response: Any) -> Any:
+            if not self._active:
+                response.success = False
+                response.message = self.inactive_reason()
+                for index in ('chosen_candidate', 'best'):
+                    if hasattr(response, index):
+                        setattr(response, index, -1)
+                self._handled(Outcome('warning', f'refused request: {response.message}'))
+                return response
             self._handled(handler(self.session, request, response))
             return response
         return serve
 
     def _publish(self, report: SpaceReport) -> None:
-        self._send(self._ambiguity_publishers[report.primitive], self._messages.message(
+        if not self._active:
+            return   # activate publishes every latched state
+        name = report.primitive
+        self._send(self._entity(ambiguity_topic(name).name), self._messages.message(
             report, self.get_clock().now().to_msg(), self._max_decimal_digits))
+        self._send(self._entity(intent_topic(name).name),
+                   intent_msg(self.session.learner(name), self._intent_type))
 
     def _send(self, publisher: Publisher, msg: Any) -> None:
         """
@@ -165,8 +296,9 @@ class AmbiguityNode(Node):
                 raise
 
     def _publish_all(self) -> None:
-        for name in self.session.primitives:
-            self._publish(self.session.report(name))
+        if self.session is not None:
+            for name in self.session.primitives:
+                self._publish(self.session.report(name))
 
     def _set_demonstration_log(self, value: str) -> None:
         self._log_accepted = value == 'all'
@@ -176,7 +308,8 @@ class AmbiguityNode(Node):
         self._publish_all()
 
     def _set_choose_strategy(self, value: str) -> None:
-        self.session.choose_strategy = value
+        if self.session is not None:
+            self.session.choose_strategy = value
 
     def _handled(self, outcome: Outcome) -> None:
         # One call site per severity: rclpy refuses a call site whose severity changes.
@@ -190,52 +323,87 @@ class AmbiguityNode(Node):
         if outcome.report is not None:
             self._publish(outcome.report)   # only after the journal committed the event
 
-    def _on_demonstration(self, msg: Demonstration) -> None:
-        # Group commit: take what the subscription already holds, journal it in one commit.
-        burst = [msg]
-        subscription = self._demonstrations
-        while len(burst) < MAX_BURST:
-            with subscription.handle:
-                taken = subscription.handle.take_message(subscription.msg_type, False)
-            if taken is None:
-                break
-            burst.append(taken[0])
+    def _demonstrated_on(self, topic: str) -> Callable[[Demonstration], None]:
+        """Return the subscription callback of one demonstration topic."""
+        def on_demonstration(msg: Demonstration) -> None:
+            if not self._active:   # only an executor that ignores the gate gets here
+                self._held.append((topic, msg))
+                return
+            # Group commit: take what the subscription already holds, journal it in one commit.
+            burst = [msg]
+            subscription = self._entity(topic)
+            while len(burst) < MAX_BURST:
+                with subscription.handle:
+                    taken = subscription.handle.take_message(subscription.msg_type, False)
+                if taken is None:
+                    break
+                burst.append(taken[0])
+            self._intake(topic, burst)
+        return on_demonstration
+
+    def _intake(self, topic: str, burst: list[Demonstration]) -> None:
+        """Apply a burst of one topic with one journal commit; count it for that topic."""
+        before = dict(self.session.counts())
         for outcome in message_handlers.on_demonstrations(self.session, burst,
                                                           self._log_accepted):
             self._handled(outcome)
+        after = dict(self.session.counts())
+        counts = self.topic_counts[topic]
+        for outcome in TOPIC_OUTCOMES:
+            key = f'demonstration.{outcome}'
+            counts[outcome] += after.get(key, 0) - before.get(key, 0)
 
     def _on_feedback(self, msg: Feedback) -> None:
+        if not self._active:
+            self._held.append((None, msg))
+            return
         self._handled(message_handlers.on_feedback(self.session, msg))
 
     def publish_diagnostics(self) -> None:
         """Publish counters and journal health on /diagnostics."""
         self._send(self._diagnostics, diagnostic_array(
-            self.session, self.get_name(), self.get_clock().now().to_msg()))
+            self.session, self.get_name(), self.get_clock().now().to_msg(), self.topic_counts))
 
     def destroy_node(self) -> None:
         """Close the journal (releasing its lock) with the node."""
-        self.session.close()
+        if self.session is not None:
+            self.session.close()
         super().destroy_node()
 
 
-def main(args: Optional[list[str]] = None) -> int:
-    """Run the node until shut down; a configuration or journal error exits 2, clearly."""
+class AmbiguityNode(AmbiguityParts, Node):
+    """Learns the teacher's intention per primitive and publishes the ambiguity left."""
+
+    def __init__(self, **kwargs) -> None:
+        Node.__init__(self, 'ambiguity_node', **kwargs)
+        self._prepare()
+        self.configure()
+        self.activate()
+
+
+def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] = None) -> int:
+    """Run a node until shut down; a configuration or journal error exits 2, clearly."""
     try:
         rclpy.init(args=args)
     except RuntimeError as error:   # rcl's RCLError, e.g. a params file that is not YAML
-        print(f'ambiguity_node: cannot start: {error}', file=sys.stderr)
+        print(f'{program}: cannot start: {error}', file=sys.stderr)
         return 2
     try:
-        node = AmbiguityNode()
+        node = make_node()
     except (ConfigError, JournalError) as error:
         what = 'journal error' if isinstance(error, JournalError) else 'configuration error'
-        print(f'ambiguity_node: {what}: {error}', file=sys.stderr)
+        print(f'{program}: {what}: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
     except KeyboardInterrupt:      # Ctrl-C while starting (e.g. during a long replay)
         rclpy.try_shutdown()
         return 0
     return spin_until_shutdown(node, node.executor_kind)
+
+
+def main(args: Optional[list[str]] = None) -> int:
+    """Run the node until shut down; a configuration or journal error exits 2, clearly."""
+    return run(AmbiguityNode, 'ambiguity_node', args)
 
 
 if __name__ == '__main__':

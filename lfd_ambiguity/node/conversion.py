@@ -16,7 +16,8 @@
 
 from array import array
 from fractions import Fraction
-from typing import Optional, Sequence
+import json
+from typing import Any, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Demonstration,
@@ -25,9 +26,10 @@ from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Dem
                                     ParameterValue, SuggestedDemonstration)
 from lfd_ambiguity_msgs.srv import ChooseParameters, ExplainHypotheses, SuggestDemonstration
 
-from ..core import Choice, DEMONSTRATION, Event, FEEDBACK, SpaceReport
-from ..core.acting.explanations import Explanations
+from ..core import Choice, DEMONSTRATION, Event, FEEDBACK, LfdError, SpaceReport
+from ..core.acting.explanations import explain, Explanations
 from ..core.acting.suggestions import Suggestions
+from ..core.learner import IntentionLearner
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
 
 
@@ -170,3 +172,48 @@ def fill_suggestions(response: SuggestDemonstration.Response, result: Suggestion
         expected_log2_ambiguity=s.expected_log2_ambiguity, probability=s.probability,
         expected_entropy_bits=s.expected_entropy_bits,
         information_gain_bits=s.information_gain_bits) for s in result.ranked]
+
+
+#: hri_actions_msgs/Intent's constants our intents use: a teacher not uniquely identified,
+#: who showed the behaviour (motion), at the default priority.
+INTENT_SOURCE = '__unknown_agent__'
+INTENT_MODALITY = 'motion'
+INTENT_PRIORITY = 128
+
+
+def intent_data(learner: IntentionLearner) -> tuple[dict[str, Any], float]:
+    """
+    Return the most probable intention as Intent data, and its posterior probability.
+
+    ``acceptable`` holds the values each parameter of that hypothesis accepts, ``chosen``
+    the one to use (the instance most probably intended where the hypothesis accepts it).
+    Without a posterior the data says why and the confidence is 0.
+    """
+    try:
+        posterior = learner.posterior()
+        found = explain(posterior, 1).hypotheses
+        best, _ = posterior.best_instance()
+    except LfdError as error:
+        return {'hypothesis': '', 'chosen': {}, 'acceptable': {}, 'note': str(error)}, 0.0
+    if not found:
+        return {'hypothesis': '', 'chosen': {}, 'acceptable': {},
+                'note': 'no hypothesis is left (the space collapsed)'}, 0.0
+    top = found[0]
+    value_sets = learner.primitive.value_sets
+    if top.parameter_sets:   # a Cartesian hypothesis: a set of values per parameter
+        acceptable = {s.name: list(s.values) for s in top.parameter_sets}
+    else:                    # a set of instances: the values its instances take
+        acceptable = {v.parameter: [x for x in v.values if x in {i[k] for i in top.instances}]
+                      for k, v in enumerate(value_sets)}
+    chosen = {v.parameter: value if value in acceptable[v.parameter]
+              else acceptable[v.parameter][0] for v, value in zip(value_sets, best)}
+    return {'hypothesis': top.phrase, 'chosen': chosen, 'acceptable': acceptable,
+            'note': ''}, top.probability
+
+
+def intent_msg(learner: IntentionLearner, msg_type: Any) -> Any:
+    """Build the latched intent/<primitive> message (our Intent or hri_actions_msgs')."""
+    data, confidence = intent_data(learner)
+    return msg_type(action=learner.primitive.name, data=json.dumps(data, sort_keys=True),
+                    source=INTENT_SOURCE, modality=INTENT_MODALITY, priority=INTENT_PRIORITY,
+                    confidence=confidence)

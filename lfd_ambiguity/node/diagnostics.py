@@ -16,12 +16,13 @@
 The node's health on /diagnostics (diagnostic_msgs/DiagnosticArray, as ros/diagnostics does).
 
 Two statuses: ``<node>: learning`` counts every input of this run by outcome (received,
-accepted, duplicate, refused, and refusals by reason), so a burst can be accounted for;
+accepted, duplicate, refused, and refusals by reason), so a burst can be accounted for, and
+the demonstrations of each recognised-behaviour topic (``demonstrations.<topic>.<outcome>``);
 ``<node>: journal`` tells where learning is kept and whether it is being kept.
 """
 
 from datetime import datetime, timezone
-from typing import Iterable
+from typing import Iterable, Mapping, Optional
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -37,10 +38,17 @@ def _values(pairs: Iterable[tuple[str, object]]) -> list[KeyValue]:
     return [KeyValue(key=key, value=str(value)) for key, value in pairs]
 
 
-def learning_status(session: TeachingSession, node_name: str) -> DiagnosticStatus:
-    """Count inputs by kind and outcome, refusals by reason, and each primitive's state."""
+#: Per-topic counters of demonstrations, by topic then outcome.
+TopicCounts = Mapping[str, Mapping[str, int]]
+
+
+def learning_status(session: TeachingSession, node_name: str,
+                    topics: Optional[TopicCounts] = None) -> DiagnosticStatus:
+    """Count inputs by kind and outcome, refusals by reason, per topic, and each state."""
     counts = session.counts()
     pairs: list[tuple[str, object]] = list(counts)
+    pairs += [(f'demonstrations.{topic}.{outcome}', n)
+              for topic, outcomes in (topics or {}).items() for outcome, n in outcomes.items()]
     for name in session.primitives:
         report = session.report(name)
         digits = report.ambiguity.decimal(_SHOWN_DIGITS)
@@ -86,7 +94,8 @@ def journal_status(session: TeachingSession, node_name: str) -> DiagnosticStatus
                                 ('configuration_fingerprint', health.fingerprint)]))
 
 
-def diagnostic_array(session: TeachingSession, node_name: str, stamp: Time) -> DiagnosticArray:
+def diagnostic_array(session: TeachingSession, node_name: str, stamp: Time,
+                     topics: Optional[TopicCounts] = None) -> DiagnosticArray:
     """Build the array the node publishes periodically."""
     return DiagnosticArray(header=Header(stamp=stamp), status=[
-        learning_status(session, node_name), journal_status(session, node_name)])
+        learning_status(session, node_name, topics), journal_status(session, node_name)])

@@ -25,10 +25,13 @@ from dataclasses import dataclass
 from typing import Any, Optional
 
 from diagnostic_msgs.msg import DiagnosticArray
-from lfd_ambiguity_msgs.msg import Ambiguity, Demonstration, Feedback
+from lfd_ambiguity_msgs.msg import Ambiguity, Demonstration, Feedback, Intent
 from lfd_ambiguity_msgs.srv import (ChooseParameters, ExplainHypotheses, GiveFeedback, Reset,
                                     SuggestDemonstration)
+from lifecycle_msgs.srv import ChangeState, GetAvailableTransitions, GetState
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from ..core.errors import ConfigError
 
 #: Demonstrations must not be dropped: RELIABLE and KEEP_ALL (docs/benchmarks.md says why).
 DEMONSTRATION_QOS = QoSProfile(history=HistoryPolicy.KEEP_ALL,
@@ -40,6 +43,8 @@ FEEDBACK_QOS = DEMONSTRATION_QOS
 AMBIGUITY_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                            reliability=ReliabilityPolicy.RELIABLE,
                            durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: Latched like the ambiguity: a late intent consumer still gets each primitive's intention.
+INTENT_QOS = AMBIGUITY_QOS
 #: As diagnostic_updater publishes /diagnostics: reliable, volatile, depth 1.
 DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                              reliability=ReliabilityPolicy.RELIABLE,
@@ -64,8 +69,36 @@ GIVE_FEEDBACK = Interface('give_feedback', GiveFeedback)
 EXPLAIN_HYPOTHESES = Interface('explain_hypotheses', ExplainHypotheses)
 SUGGEST_DEMONSTRATION = Interface('suggest_demonstration', SuggestDemonstration)
 SERVICES = (CHOOSE_PARAMETERS, RESET, GIVE_FEEDBACK, EXPLAIN_HYPOTHESES, SUGGEST_DEMONSTRATION)
+#: rclpy's standard lifecycle services of the managed node (what ros2 lifecycle calls).
+CHANGE_STATE = Interface('ambiguity_node/change_state', ChangeState)
+GET_STATE = Interface('ambiguity_node/get_state', GetState)
+GET_AVAILABLE_TRANSITIONS = Interface('ambiguity_node/get_available_transitions',
+                                      GetAvailableTransitions)
 
 
 def ambiguity_topic(primitive: str) -> Interface:
     """Return the latched ambiguity/<primitive> topic of one primitive."""
     return Interface(f'ambiguity/{primitive}', Ambiguity, AMBIGUITY_QOS)
+
+
+def demonstration_topic(name: str) -> Interface:
+    """Return one recognised-behaviour topic (demonstration_topics): the demonstrations QoS."""
+    return Interface(name, Demonstration, DEMONSTRATION_QOS)
+
+
+def intent_topic(primitive: str, type_: Any = Intent) -> Interface:
+    """Return the latched intent/<primitive> topic (lfd_ambiguity_msgs or hri_actions_msgs)."""
+    return Interface(f'intent/{primitive}', type_, INTENT_QOS)
+
+
+def intent_message_type(package: str) -> Any:
+    """Return the Intent type of ``package`` (intent_type); refuse hri_actions_msgs if absent."""
+    if package != 'hri_actions_msgs':
+        return Intent
+    try:
+        from hri_actions_msgs.msg import Intent as HriIntent
+    except ImportError:
+        raise ConfigError('intent_type hri_actions_msgs: that package is not installed (a full '
+                          'ROS 2 install has ros-jazzy-hri-actions-msgs); use intent_type '
+                          'lfd_ambiguity_msgs', 'invalid_parameter') from None
+    return HriIntent

@@ -83,6 +83,9 @@ class ParameterSpec:
         return None
 
 
+#: Packages whose Intent message intent/<primitive> can carry (the intent_type parameter).
+INTENT_TYPES = ('lfd_ambiguity_msgs', 'hri_actions_msgs')
+
 #: Node-wide parameters (the per-primitive ones come from :func:`primitive_specs`).
 NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('executor', Parameter.Type.STRING,
@@ -107,6 +110,14 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
                   float_range=(0.0, 3600.0)),
+    ParameterSpec('demonstration_topics', Parameter.Type.STRING_ARRAY,
+                  'Topics of the behaviour recognisers (vision, speech, a pendant): each is '
+                  'subscribed like demonstrations; ids are unique across all of them.',
+                  ['demonstrations']),
+    ParameterSpec('intent_type', Parameter.Type.STRING,
+                  'Message type of intent/<primitive>: lfd_ambiguity_msgs/Intent, or '
+                  "ROS4HRI's hri_actions_msgs/Intent where that package is installed.",
+                  'lfd_ambiguity_msgs', choices=INTENT_TYPES),
 )
 
 
@@ -123,6 +134,8 @@ class ParameterGuard:
     def declare(self, spec: ParameterSpec) -> Any:
         """Declare ``spec`` on the node; return its value (None when unset and no default)."""
         self.specs[spec.name] = spec
+        if self.node.has_parameter(spec.name):   # a lifecycle node configured again
+            return self.value(spec.name)
         initial = spec.kind if spec.default is None else spec.default
         try:
             self.node.declare_parameter(spec.name, initial, spec.descriptor())
