@@ -17,7 +17,8 @@ The baseline of the benchmark: a bare rclpy relay with our node's names, types, 
 
 It subscribes to ``demonstrations`` and, for each one, publishes a message exactly as large as
 our node's steady-state Ambiguity on the latched ``ambiguity/<primitive>``, counting in
-``demonstrations``; ``trigger`` is a bare std_srvs Trigger service. It learns nothing: the
+``demonstrations``, and our node's steady-state Intent on the latched ``intent/<primitive>``;
+``trigger`` is a bare std_srvs Trigger service. It learns nothing: the
 difference to our node is what learning, validation and conversion cost.
 With ``entities_like_ours`` it also holds idle twins of our node's other interfaces (what
 rclpy's single-threaded executor scans on every wake-up), to tell that cost apart.
@@ -27,24 +28,25 @@ import sys
 from typing import Optional
 
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
-from lfd_ambiguity.node.conversion import ambiguity_msg
+from lfd_ambiguity.node.conversion import ambiguity_msg, intent_msg
 from lfd_ambiguity.node.interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS,
-                                           FEEDBACK, SERVICES)
+                                           DIAGNOSTICS, FEEDBACK, intent_topic, SERVICES)
 from lfd_ambiguity.node.spinning import EXECUTOR_KINDS, spin_until_shutdown
-from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration
+from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Intent
 import rclpy
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 
-def saturated_message(params_file: str) -> AmbiguityMsg:
-    """Return our node's message for the first primitive after every instance was shown."""
+def saturated_messages(params_file: str) -> tuple[AmbiguityMsg, Intent]:
+    """Return our node's messages for the first primitive after every instance was shown."""
     configs = primitives_config(load_params_file(params_file))
     name, config = next(iter(configs.items()))
     session = TeachingSession(configs)
     for instance in steady_cycle(config.primitive.value_sets):
         session.demonstrate(name, instance)
-    return ambiguity_msg(session.report(name), rclpy.clock.Clock().now().to_msg())
+    return (ambiguity_msg(session.report(name), rclpy.clock.Clock().now().to_msg()),
+            intent_msg(session.learner(name), Intent))
 
 
 def steady_cycle(value_sets) -> list[list[tuple[str, str]]]:
@@ -60,19 +62,23 @@ class BareRelay(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__('bare_relay', **kwargs)
         self.executor_kind = self.declare_parameter('executor', 'single_threaded').value
-        self.message = saturated_message(self.declare_parameter('config', '').value)
+        self.message, self.intent = saturated_messages(self.declare_parameter('config', '').value)
         self.message.demonstrations = 0
         latched = ambiguity_topic(self.message.primitive)
         self.publisher = self.create_publisher(latched.type_, latched.name, latched.qos)
+        intent = intent_topic(self.message.primitive)
+        self.intent_publisher = self.create_publisher(intent.type_, intent.name, intent.qos)
         self.create_subscription(DEMONSTRATIONS.type_, DEMONSTRATIONS.name,
                                  self._on_demonstration, DEMONSTRATIONS.qos)
         self.create_service(Trigger, 'trigger', self._on_trigger)
         self.publisher.publish(self.message)
+        self.intent_publisher.publish(self.intent)
         if self.declare_parameter('entities_like_ours', False).value:
             self._idle_twins()
 
     def _idle_twins(self) -> None:
         """Add what our node has beyond this relay, doing nothing: entities, not work."""
+        self.create_publisher(DIAGNOSTICS.type_, DIAGNOSTICS.name, DIAGNOSTICS.qos)
         self.create_subscription(FEEDBACK.type_, FEEDBACK.name, lambda msg: None, FEEDBACK.qos)
         for service in SERVICES:
             if service is not CHOOSE_PARAMETERS:   # the Trigger service stands for it
@@ -83,6 +89,7 @@ class BareRelay(Node):
     def _on_demonstration(self, msg: Demonstration) -> None:
         self.message.demonstrations += 1
         self.publisher.publish(self.message)
+        self.intent_publisher.publish(self.intent)
 
     def _on_trigger(self, request: Trigger.Request,
                     response: Trigger.Response) -> Trigger.Response:

@@ -24,6 +24,7 @@ configure and activate at start, the managed one (:mod:`.lifecycle_node`) on eac
 """
 
 from dataclasses import dataclass
+from itertools import groupby
 import os
 import sys
 from typing import Any, Callable, Optional
@@ -174,11 +175,16 @@ class AmbiguityParts:
         self._gate.open = True
         self._publish_all()
         held, self._held = self._held, []
-        for topic, msg in held:   # taken while inactive (an executor blind to the gate)
+        # Taken while inactive by an executor blind to the gate (EventsExecutor): in order,
+        # each run of one topic as bursts, as the subscription would have given them.
+        for topic, run in groupby(held, key=lambda item: item[0]):
+            msgs = [msg for _, msg in run]
             if topic is None:
-                self._on_feedback(msg)
-            else:
-                self._intake(topic, [msg])
+                for msg in msgs:
+                    self._on_feedback(msg)
+                continue
+            for start in range(0, len(msgs), MAX_BURST):
+                self._intake(topic, msgs[start:start + MAX_BURST])
 
     def deactivate(self) -> None:
         """Stop taking demonstrations and answering; the subscriptions keep their queues."""

@@ -33,19 +33,22 @@ INACTIVE = 'the node is inactive: activate it with ros2 lifecycle set /ambiguity
 class LifecycleProcess(LoggedProcess):
     """The managed node (ambiguity_lifecycle_node) in its own process on this run's domain."""
 
-    def __init__(self, params_file: Path, log: Path, journal: Path) -> None:
+    def __init__(self, params_file: Path, log: Path, journal: Path,
+                 executor: str = 'single_threaded') -> None:
         self.journal = journal
         self.process = start_module(
             'lfd_ambiguity.node.lifecycle_node',
-            ['--params-file', str(params_file), '-p', f'journal_path:={journal}'],
+            ['--params-file', str(params_file), '-p', f'journal_path:={journal}',
+             '-p', f'executor:={executor}'],
             ros_environment(int(os.environ['ROS_DOMAIN_ID'])), **self._open_log(log))
 
 
-@pytest.fixture
-def managed(ros, tmp_path: Path, grip_config: dict):
+@pytest.fixture(params=['single_threaded'])
+def managed(request, ros, tmp_path: Path, grip_config: dict):
     """Start the managed node on the paper's grip example; it starts unconfigured."""
     process = LifecycleProcess(write_params(tmp_path / 'params.yaml', grip_config),
-                               tmp_path / 'managed.log', tmp_path / 'managed.sqlite3')
+                               tmp_path / 'managed.log', tmp_path / 'managed.sqlite3',
+                               request.param)
     yield process
     assert process.stop() == 0, process.log()
 
@@ -87,6 +90,7 @@ def test_the_managed_node_walks_every_standard_transition_and_exits_0(managed, c
     assert 'Traceback' not in managed.log()
 
 
+@pytest.mark.parametrize('managed', ['single_threaded', 'events'], indirect=True)
 def test_demonstrations_sent_while_inactive_are_all_applied_after_activate(managed, client):
     client.lifecycle_state(timeout=20.0)
     assert client.set_lifecycle('configure') and client.set_lifecycle('activate')

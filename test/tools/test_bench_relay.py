@@ -25,7 +25,8 @@ CONFIG = str(PACKAGE_ROOT / 'config' / 'grip.yaml')
 
 def entities(node) -> dict:
     return {'subscriptions': len(list(node.subscriptions)), 'services': len(list(node.services)),
-            'timers': len(list(node.timers)), 'clients': len(list(node.clients))}
+            'timers': len(list(node.timers)), 'clients': len(list(node.clients)),
+            'publishers': len(list(node.publishers))}
 
 
 def test_twins_match_our_node_entity_for_entity(ros, tmp_path):
@@ -42,6 +43,8 @@ def test_twins_match_our_node_entity_for_entity(ros, tmp_path):
         # The same services but choose_parameters, which the Trigger stands for.
         assert ours_names - twin_names == {'choose_parameters'}
         assert twin_names - ours_names == {'trigger'}
+        # Publishers topic for topic: the ambiguity and intent of each primitive, diagnostics.
+        assert {p.topic_name for p in twins.publishers} == {p.topic_name for p in ours.publishers}
     finally:
         for node in (ours, plain, twins):
             node.destroy_node()
