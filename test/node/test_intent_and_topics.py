@@ -111,9 +111,7 @@ def test_a_bad_topic_list_or_intent_type_exits_2_naming_it(
         ros, tmp_path, grip_config, name, value, fragment):
     grip_config[name] = value
     process = NodeProcess(write_params(tmp_path / 'bad.yaml', grip_config), tmp_path / 'n.log')
-    code = process.process.wait(timeout=30)
-    process.stop()
-    log = process.log()
-    assert code == 2, log
-    assert 'configuration error: ' + fragment in log and 'Traceback' not in log
-    assert len([line for line in log.splitlines() if line.strip()]) == 1, log
+    assert process.process.wait(timeout=30) == 2 == process.stop(), process.log()
+    lines = [line for line in process.log().splitlines() if line.strip()]
+    assert len(lines) == 1 and lines[0].startswith(
+        f'ambiguity_node: configuration error: {fragment}'), lines

@@ -139,3 +139,22 @@ def test_a_journal_in_use_fails_configure_until_it_is_released(managed, client):
     assert client.set_lifecycle('configure') and client.set_lifecycle('activate')
     client.demonstrate('grip', {'type': 'ball', 'colour': 'green'}, 'after-release')
     assert client.wait_for_ambiguity('grip', demonstrations=1, timeout=15.0).ambiguity == '8'
+
+
+def test_configure_after_cleanup_replays_the_journal_and_shutdown_when_active_exits_0(
+        managed, client):
+    client.lifecycle_state(timeout=20.0)
+    assert client.set_lifecycle('configure') and client.set_lifecycle('activate')
+    client.wait_for_node(timeout=20.0)
+    client.demonstrate('grip', {'type': 'ball', 'colour': 'green'}, 'before-cleanup')
+    assert client.wait_for_ambiguity('grip', demonstrations=1, timeout=15.0).ambiguity == '8'
+    for transition in ('deactivate', 'cleanup', 'configure', 'activate'):
+        assert client.set_lifecycle(transition), (transition, managed.log())
+    assert client.lifecycle_state() == 'active'
+    assert explain_answer(client).ambiguity == '8'   # replayed from the journal
+    assert 'replayed 1 events' in managed.log()
+    client.demonstrate('grip', {'type': 'ball', 'colour': 'green'}, 'before-cleanup')
+    client.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'after-configure')
+    assert client.wait_for_ambiguity('grip', demonstrations=2, timeout=15.0).ambiguity == '4'
+    assert client.set_lifecycle('shutdown')
+    assert managed.process.wait(timeout=20) == 0, managed.log()
