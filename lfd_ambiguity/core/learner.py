@@ -20,10 +20,11 @@ import math
 from typing import Mapping, Optional, Sequence
 
 from .acting.explanations import hypothesis_phrase
+from .acting.intents import factorised_best_instance, Intent, most_probable_intent, no_intent
 from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
 from .bayes.preference import Preference
-from .errors import DemonstrationError
+from .errors import DemonstrationError, LfdError
 from .feedback.feedback_space import with_negatives
 from .spaces.ambiguity import Ambiguity
 from .spaces.cart_sets import CartSet
@@ -51,6 +52,8 @@ class PosteriorReport:
     most_probable: str = ''
     most_probable_probability: float = math.nan
     note: str = ''
+    #: The most probable hypothesis's members (one per parameter, or the set of instances).
+    most_probable_members: Optional[tuple[frozenset, ...]] = None
 
 
 @dataclass(frozen=True)
@@ -224,6 +227,7 @@ class IntentionLearner:
         self._hypotheses: Optional[HypothesisSpace] = None
         self._posterior: Optional[Posterior] = None
         self._report: Optional[SpaceReport] = None
+        self._intent: Optional[Intent] = None
 
     def _show(self, instance: Instance) -> str:
         return '(' + ', '.join(f'{k}={v}' for k, v in self.primitive.named(instance).items()) + ')'
@@ -236,7 +240,8 @@ class IntentionLearner:
             return PosteriorReport(False, note=str(error))
         return PosteriorReport(True, summary.entropy_bits, summary.effective_hypotheses,
                                self._most_probable_phrase(summary),
-                               summary.most_probable_probability)
+                               summary.most_probable_probability,
+                               most_probable_members=summary.most_probable)
 
     def _most_probable_phrase(self, summary: PosteriorSummary) -> str:
         """Read the most probable hypothesis aloud ('' if none); an unchanged one is reused."""
@@ -273,3 +278,28 @@ class IntentionLearner:
             self.hypotheses.ambiguity(), cart_sets, self.positive_feedback,
             self.negative_feedback, len(self.negatives), self._posterior_report())
         return self._report
+
+    def intent(self) -> Intent:
+        """Return the most probable intention and the values to use (kept until a change)."""
+        if self._intent is None:
+            self._intent = self._most_probable_intent()
+        return self._intent
+
+    def _most_probable_intent(self) -> Intent:
+        name = self.primitive.name
+        posterior = self.report().posterior
+        if not posterior.available:
+            return no_intent(name, posterior.note)
+        members = posterior.most_probable_members
+        if members is None:
+            return no_intent(name, 'no hypothesis is left (the space collapsed)')
+        try:
+            best = factorised_best_instance(self._factors) if (
+                self._factors is not None and not self.negatives) else (
+                self.posterior().best_instance()[0])
+        except LfdError as error:
+            return no_intent(name, str(error))
+        return most_probable_intent(self.primitive, members,
+                                    isinstance(self.initial_space, CartesianSpace),
+                                    posterior.most_probable, posterior.most_probable_probability,
+                                    best)

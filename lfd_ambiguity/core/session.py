@@ -32,6 +32,7 @@ import uuid
 from .acting.candidates import Candidates, validated
 from .acting.choosers import Choice
 from .acting.explanations import explain, Explanations
+from .acting.intents import Intent
 from .acting.strategies import choose_with, DEFAULT_STRATEGY, STRATEGIES
 from .acting.suggestions import DEFAULT_CRITERION, suggest, Suggestions
 from .config import PrimitiveConfig
@@ -103,6 +104,10 @@ class TeachingSession:
         """Return the learner of ``primitive``; refuse an unknown or empty name."""
         return self.learners[check_known(primitive, self.primitives, 'primitive',
                                          'unknown_primitive')]
+
+    def intent(self, primitive: str) -> Intent:
+        """Return a primitive's most probable intention, for intent/<primitive>; may refuse."""
+        return self.learner(primitive).intent()
 
     def parameter_names(self, primitive: str) -> tuple[str, ...]:
         """Return a primitive's parameter names in order, to name the values of an instance."""

@@ -12,4 +12,4 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Acting under ambiguity: candidates, strategies, explanations and suggested demonstrations."""
+"""Acting under ambiguity: candidates, strategies, explanations, intents and suggestions."""
