@@ -46,7 +46,7 @@ def saturated_messages(params_file: str) -> tuple[AmbiguityMsg, Intent]:
     for instance in steady_cycle(config.primitive.value_sets):
         session.demonstrate(name, instance)
     return (ambiguity_msg(session.report(name), rclpy.clock.Clock().now().to_msg()),
-            intent_msg(session.learner(name), Intent))
+            intent_msg(session.intent(name), Intent))
 
 
 def steady_cycle(value_sets) -> list[list[tuple[str, str]]]:

@@ -286,7 +286,7 @@ class AmbiguityParts:
         self._send(self._entity(ambiguity_topic(name).name), self._messages.message(
             report, self.get_clock().now().to_msg(), self._max_decimal_digits))
         self._send(self._entity(intent_topic(name).name),
-                   intent_msg(self.session.learner(name), self._intent_type))
+                   intent_msg(self.session.intent(name), self._intent_type))
 
     def _send(self, publisher: Publisher, msg: Any) -> None:
         """

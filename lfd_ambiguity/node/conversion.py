@@ -26,10 +26,10 @@ from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Dem
                                     ParameterValue, SuggestedDemonstration)
 from lfd_ambiguity_msgs.srv import ChooseParameters, ExplainHypotheses, SuggestDemonstration
 
-from ..core import Choice, DEMONSTRATION, Event, FEEDBACK, LfdError, SpaceReport
-from ..core.acting.explanations import explain, Explanations
+from ..core import Choice, DEMONSTRATION, Event, FEEDBACK, SpaceReport
+from ..core.acting.explanations import Explanations
+from ..core.acting.intents import Intent
 from ..core.acting.suggestions import Suggestions
-from ..core.learner import IntentionLearner
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
 
 
@@ -181,39 +181,16 @@ INTENT_MODALITY = 'motion'
 INTENT_PRIORITY = 128
 
 
-def intent_data(learner: IntentionLearner) -> tuple[dict[str, Any], float]:
+def intent_msg(intent: Intent, msg_type: Any) -> Any:
     """
-    Return the most probable intention as Intent data, and its posterior probability.
+    Build the latched intent/<primitive> message (our Intent or hri_actions_msgs').
 
-    ``acceptable`` holds the values each parameter of that hypothesis accepts, ``chosen``
-    the one to use (the instance most probably intended where the hypothesis accepts it).
-    Without a posterior the data says why and the confidence is 0.
+    ``data`` holds ``hypothesis``, ``acceptable`` (the values each parameter of that hypothesis
+    accepts), ``chosen`` (the value to use per parameter) and ``note`` (why there is none).
     """
-    try:
-        posterior = learner.posterior()
-        found = explain(posterior, 1).hypotheses
-        best, _ = posterior.best_instance()
-    except LfdError as error:
-        return {'hypothesis': '', 'chosen': {}, 'acceptable': {}, 'note': str(error)}, 0.0
-    if not found:
-        return {'hypothesis': '', 'chosen': {}, 'acceptable': {},
-                'note': 'no hypothesis is left (the space collapsed)'}, 0.0
-    top = found[0]
-    value_sets = learner.primitive.value_sets
-    if top.parameter_sets:   # a Cartesian hypothesis: a set of values per parameter
-        acceptable = {s.name: list(s.values) for s in top.parameter_sets}
-    else:                    # a set of instances: the values its instances take
-        acceptable = {v.parameter: [x for x in v.values if x in {i[k] for i in top.instances}]
-                      for k, v in enumerate(value_sets)}
-    chosen = {v.parameter: value if value in acceptable[v.parameter]
-              else acceptable[v.parameter][0] for v, value in zip(value_sets, best)}
-    return {'hypothesis': top.phrase, 'chosen': chosen, 'acceptable': acceptable,
-            'note': ''}, top.probability
-
-
-def intent_msg(learner: IntentionLearner, msg_type: Any) -> Any:
-    """Build the latched intent/<primitive> message (our Intent or hri_actions_msgs')."""
-    data, confidence = intent_data(learner)
-    return msg_type(action=learner.primitive.name, data=json.dumps(data, sort_keys=True),
+    data = {'hypothesis': intent.hypothesis, 'chosen': dict(intent.chosen),
+            'acceptable': {name: list(values) for name, values in intent.acceptable.items()},
+            'note': intent.note}
+    return msg_type(action=intent.primitive, data=json.dumps(data, sort_keys=True),
                     source=INTENT_SOURCE, modality=INTENT_MODALITY, priority=INTENT_PRIORITY,
-                    confidence=confidence)
+                    confidence=intent.confidence)

@@ -42,7 +42,7 @@ def test_the_intent_after_the_papers_demonstrations_is_the_most_probable_hypothe
     assert data['acceptable']['type'] == ['ball']
     assert data['acceptable']['colour'] == ['red', 'blue', 'green']
     assert data['chosen']['type'] == 'ball'
-    assert data['chosen']['colour'] in GRIP_VALUES['colour']
+    assert data['chosen']['colour'] == 'red'   # every colour certain: the first of the value set
 
 
 def test_the_intent_is_latched_before_any_demonstration(node, client):
