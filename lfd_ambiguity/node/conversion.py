@@ -16,7 +16,8 @@
 
 from array import array
 from fractions import Fraction
-from typing import Optional, Sequence
+import json
+from typing import Any, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Demonstration,
@@ -27,6 +28,7 @@ from lfd_ambiguity_msgs.srv import ChooseParameters, ExplainHypotheses, SuggestD
 
 from ..core import Choice, DEMONSTRATION, Event, FEEDBACK, SpaceReport
 from ..core.acting.explanations import Explanations
+from ..core.acting.intents import Intent
 from ..core.acting.suggestions import Suggestions
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
 
@@ -175,3 +177,25 @@ def fill_suggestions(response: SuggestDemonstration.Response, result: Suggestion
         expected_log2_ambiguity=s.expected_log2_ambiguity, probability=s.probability,
         expected_entropy_bits=s.expected_entropy_bits,
         information_gain_bits=s.information_gain_bits) for s in result.ranked]
+
+
+#: hri_actions_msgs/Intent's constants our intents use: a teacher not uniquely identified,
+#: who showed the behaviour (motion), at the default priority.
+INTENT_SOURCE = '__unknown_agent__'
+INTENT_MODALITY = 'motion'
+INTENT_PRIORITY = 128
+
+
+def intent_msg(intent: Intent, msg_type: Any) -> Any:
+    """
+    Build the latched intent/<primitive> message (our Intent or hri_actions_msgs').
+
+    ``data`` holds ``hypothesis``, ``acceptable`` (the values each parameter of that hypothesis
+    accepts), ``chosen`` (the value to use per parameter) and ``note`` (why there is none).
+    """
+    data = {'hypothesis': intent.hypothesis, 'chosen': dict(intent.chosen),
+            'acceptable': {name: list(values) for name, values in intent.acceptable.items()},
+            'note': intent.note}
+    return msg_type(action=intent.primitive, data=json.dumps(data, sort_keys=True),
+                    source=INTENT_SOURCE, modality=INTENT_MODALITY, priority=INTENT_PRIORITY,
+                    confidence=intent.confidence)
