@@ -1,6 +1,6 @@
 # The paper's grip example (Bensch & Hellström, Section 2): type {cube, ball},
 # colour {red, green, blue}, learned in the power-set Cartesian space H'.
-ambiguity_node:
+/**:
   ros__parameters:
     primitives: [grip]
     grip:

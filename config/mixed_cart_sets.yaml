@@ -2,7 +2,7 @@
 # cart-set family. `space` is the default family; a parameter's `cart_set` overrides it; an
 # `explicit` cart set lists its members, each a comma-separated subset of the value set.
 # Initial ambiguity: 5 (object) * 4 (colour) * 2 (grasp) * 7 (place) = 280.
-ambiguity_node:
+/**:
   ros__parameters:
     primitives: [pick]
     pick:

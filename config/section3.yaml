@@ -2,7 +2,7 @@
 # instances. The paper leaves the parameters of V3 and V4 unnamed; here they are `size` and
 # `label`. `space` is H' (power_set); `lfd_figure2` replays the same value sets in all four
 # spaces (unrestricted, power_set, value_or_wildcard, singletons) for Figure 2.
-ambiguity_node:
+/**:
   ros__parameters:
     primitives: [grip]
     grip:

@@ -1,6 +1,6 @@
 # Two primitives learned at once, each with its own value sets, space and preference bias.
 # Each publishes its own latched state on ambiguity/<primitive>.
-ambiguity_node:
+/**:
   ros__parameters:
     primitives: [grip, place]
     # support, most_specific or bayesian: used when a choose_parameters request names none.

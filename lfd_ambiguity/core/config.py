@@ -168,7 +168,7 @@ def primitives_config(mapping: Any) -> dict[str, PrimitiveConfig]:
         raise ConfigError(f'configuration must be a mapping, got {type(mapping).__name__}',
                           'not_a_mapping')
     names = _strings(mapping.get('primitives'), 'primitives',
-                     ' (a params file needs ambiguity_node: ros__parameters: primitives: [...])')
+                     ' (a params file needs /**: ros__parameters: primitives: [...])')
     if not names:
         raise ConfigError('primitives: no primitive configured', 'no_primitives')
     configs: dict[str, PrimitiveConfig] = {}

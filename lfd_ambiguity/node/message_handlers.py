@@ -55,9 +55,9 @@ def _demonstrated(msg: Demonstration, result: Applied | LfdError, log_accepted: 
     """Describe what became of one demonstration message; ``after`` ends an accepted line."""
     if isinstance(result, LfdError):
         return Outcome('warning', f'refused demonstration {shown(msg.id)}: {result}')
-    if result.duplicate:
-        return Outcome('info', f'duplicate demonstration {shown(msg.id)} ignored: '
-                               'already applied')
+    if result.duplicate:   # a re-send is routine; /diagnostics counts it as duplicate
+        return Outcome('debug', f'duplicate demonstration {shown(msg.id)} ignored: '
+                                'already applied')
     return Outcome('info' if log_accepted else 'debug',
                    f'accepted demonstration {shown(msg.id)} (journaled as event '
                    f'#{result.sequence}): {result.report.primitive} ambiguity '
@@ -105,7 +105,7 @@ def on_feedback(session: TeachingSession, msg: Feedback) -> Outcome:
     except LfdError as error:
         return Outcome('warning', f'refused feedback {shown(msg.id)}: {error}')
     if applied.duplicate:
-        return Outcome('info', f'duplicate feedback {shown(msg.id)} ignored: already applied')
+        return Outcome('debug', f'duplicate feedback {shown(msg.id)} ignored: already applied')
     return Outcome('debug', f'feedback {shown(msg.id)} ({verdict}) journaled as event '
                             f'#{applied.sequence}', applied.report)
 
@@ -127,7 +127,7 @@ def on_give_feedback(session: TeachingSession, request: GiveFeedback.Request,
     response.state = ambiguity_msg(applied.report, stamp)
     if applied.duplicate:
         response.message = f'feedback {shown(request.id)} was already applied; nothing changed'
-        return Outcome('info', response.message)
+        return Outcome('debug', response.message)
     response.message = (f'{applied.report.primitive}: attempt marked {verdict}; ambiguity now '
                         f'{applied.report.ambiguity}')
     return Outcome('info', f'{response.message} (journaled as event #{applied.sequence})',

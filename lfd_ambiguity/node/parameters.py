@@ -23,8 +23,10 @@ descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it
 ``guard.value(name)`` or follow it with ``guard.on_change(name, listener)``.
 """
 
-from dataclasses import dataclass
-from typing import Any, Callable, Iterable, Optional
+from dataclasses import dataclass, replace
+import os
+import sys
+from typing import Any, Callable, Iterable, Optional, Sequence
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
@@ -32,6 +34,7 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
                               ParameterUninitializedException)
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+import yaml
 
 from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
@@ -55,6 +58,7 @@ class ParameterSpec:
     float_range: Optional[tuple[float, float]] = None
     constraints: str = ''
     dynamic_typing: bool = False        # a number that YAML may write as 0 or 0.0
+    node_default: Optional['NodeDefault'] = None   # a default that depends on the node
 
     def descriptor(self) -> ParameterDescriptor:
         """Return the rcl descriptor ``ros2 param describe`` shows."""
@@ -83,6 +87,40 @@ class ParameterSpec:
         return None
 
 
+class NodeDefault:
+    """A default computed from the node it is declared on (its name, its namespace)."""
+
+    def value(self, node: Node) -> Any:
+        """Return the default for ``node``."""
+        raise NotImplementedError
+
+    def taken(self, node: Node, value: Any) -> None:
+        """Hear that ``node`` runs with ``value`` (the default or a params file's)."""
+
+
+#: Stands for the fully qualified node name in the documented journal_path default.
+JOURNAL_PLACEHOLDER = '/<namespace>/<node>'
+
+
+class JournalDefault(NodeDefault):
+    """The journal under the fully qualified node name, so two robots never share one."""
+
+    def value(self, node: Node) -> str:
+        """Return $ROS_HOME/lfd_ambiguity/<namespace>/<node>/journal.sqlite3 for ``node``."""
+        return str(default_journal_path(node=node.get_fully_qualified_name()))
+
+    def taken(self, node: Node, value: Any) -> None:
+        """Warn when the default is used while a journal sits at the pre-namespace default."""
+        old = str(default_journal_path())
+        if value != self.value(node) or not os.path.exists(old) or os.path.exists(value):
+            return
+        node.get_logger().warning(
+            f'journal_path: starting a new journal {value}, but {old} (the default before '
+            'the journal was kept per node) exists and is not replayed; to keep what it '
+            f'learned, stop the node and move it: mkdir -p {os.path.dirname(value)} && '
+            f'mv {old} {value} (or start with -p journal_path:={old})')
+
+
 #: Node-wide parameters (the per-primitive ones come from :func:`primitive_specs`).
 NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('executor', Parameter.Type.STRING,
@@ -103,7 +141,10 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   DEFAULT_STRATEGY, read_only=False, choices=STRATEGIES),
     ParameterSpec('journal_path', Parameter.Type.STRING,
                   'SQLite journal of every accepted event, replayed at start; empty disables '
-                  'it (learning then dies with the process).', str(default_journal_path())),
+                  'it (learning then dies with the process). Default: '
+                  '$ROS_HOME/lfd_ambiguity/<namespace>/<node>/journal.sqlite3, one per node.',
+                  str(default_journal_path(node=JOURNAL_PLACEHOLDER)),
+                  node_default=JournalDefault()),
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
                   float_range=(0.0, 3600.0)),
@@ -124,6 +165,8 @@ class ParameterGuard:
         """Declare ``spec`` on the node; return its value (None when unset and no default)."""
         self.specs[spec.name] = spec
         initial = spec.kind if spec.default is None else spec.default
+        if spec.node_default is not None:
+            initial = spec.node_default.value(self.node)
         try:
             self.node.declare_parameter(spec.name, initial, spec.descriptor())
         except (InvalidParameterValueException, InvalidParameterTypeException) as error:
@@ -131,7 +174,22 @@ class ParameterGuard:
             if not reason.startswith(f'{spec.name}: '):
                 reason = f'{spec.name}: {reason}'
             raise ConfigError(reason, 'invalid_parameter') from None
-        return self.value(spec.name)
+        value = self.value(spec.name)
+        if spec.node_default is not None:
+            spec.node_default.taken(self.node, value)
+        return value
+
+    def declare_if_set(self, spec: ParameterSpec) -> Any:
+        """
+        Declare ``spec`` only if the params file sets it; return its value or None.
+
+        A declared parameter without a value makes rclpy answer nothing to a get_parameters
+        request naming it, so ``ros2 param dump`` would print ``ros__parameters: {}``.
+        """
+        value = self.declare(replace(spec, read_only=False))   # read-only cannot be undeclared
+        self.node.undeclare_parameter(spec.name)
+        del self.specs[spec.name]
+        return None if value is None else self.declare(spec)
 
     def declare_all(self, specs: Iterable[ParameterSpec]) -> dict[str, Any]:
         """Declare several specs; return their values by name."""
@@ -195,8 +253,8 @@ def parameter_specs(primitive: str, parameter: str) -> tuple[ParameterSpec, ...]
     """
     Specs of one parameter of a primitive: values, cart_set, members, prior_relevant.
 
-    ``members`` is declared for every parameter, so members set without ``cart_set:
-    explicit`` is refused by the core instead of being silently ignored.
+    ``members`` is read for every parameter, so members set without ``cart_set: explicit``
+    is refused by the core instead of being silently ignored; it is declared only when set.
     """
     prefix = f'{primitive}.{parameter}'
     specs = [
@@ -229,14 +287,51 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
     mapping: dict[str, Any] = {'primitives': _strings(guard.declare(ParameterSpec(
         'primitives', Parameter.Type.STRING_ARRAY,
         'Names of the behaviour primitives to learn, e.g. [grip].')))}
+    if mapping['primitives'] is None:
+        raise ConfigError(primitives_not_set(node.get_fully_qualified_name(), sys.argv),
+                          'missing_setting')
     for primitive in mapping['primitives'] or []:
         space, parameters, noise, noun = (guard.declare(s) for s in primitive_specs(primitive))
         section: dict[str, Any] = {'space': space, 'parameters': _strings(parameters),
                                    'noise': noise, 'noun_parameter': noun}
         mapping[primitive] = section
         for parameter in section['parameters'] or []:
-            values, cart_set, members, prior = (
-                guard.declare(s) for s in parameter_specs(primitive, parameter))
+            values, cart_set, members_spec, prior_spec = parameter_specs(primitive, parameter)
+            values, cart_set = guard.declare(values), guard.declare(cart_set)
+            members, prior = guard.declare_if_set(members_spec), guard.declare(prior_spec)
             section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
                                   'members': _strings(members), 'prior_relevant': prior}
     return mapping
+
+
+def params_files(argv: Sequence[str]) -> list[str]:
+    """Return the ``--params-file`` paths among the ROS arguments of ``argv``."""
+    files, in_ros_args = [], False
+    for index, argument in enumerate(argv):
+        if argument == '--ros-args':
+            in_ros_args = True
+        elif argument == '--':
+            in_ros_args = False
+        elif in_ros_args and argument == '--params-file' and index + 1 < len(argv):
+            files.append(argv[index + 1])
+    return files
+
+
+def _top_keys(path: str) -> str:
+    """Say which top-level keys the params file at ``path`` has, or why it has none."""
+    try:
+        with open(path, encoding='utf-8') as stream:
+            content = yaml.safe_load(stream)
+    except (OSError, yaml.YAMLError) as error:
+        return f'{path} cannot be read ({type(error).__name__})'
+    if not isinstance(content, dict):
+        return f'{path} is not a mapping of node names'
+    return f'{path} has keys {", ".join(map(str, content)) or "none"}'
+
+
+def primitives_not_set(node_name: str, argv: Sequence[str]) -> str:
+    """Return why ``primitives`` is unset: which node asked, what the params files had."""
+    files = params_files(argv)
+    had = '; '.join(map(_top_keys, files)) if files else 'no --params-file was given'
+    return (f'primitives is not set for node {node_name} ({had}); key the params file '
+            f'/**: (any node) or {node_name}: and give it ros__parameters: primitives: [...]')

@@ -30,7 +30,8 @@ from typing import Callable, Iterable, Mapping, Optional, Sequence
 from rclpy.parameter import Parameter
 
 from ..core.persistence.journal import default_journal_path
-from ..node.parameters import NODE_PARAMETERS, parameter_specs, ParameterSpec, primitive_specs
+from ..node.parameters import (JOURNAL_PLACEHOLDER, NODE_PARAMETERS, parameter_specs,
+                               ParameterSpec, primitive_specs)
 
 ROOT = Path(__file__).resolve().parents[2]
 PRIMITIVE = '<primitive>'
@@ -73,8 +74,8 @@ def _cell(text: str) -> str:
 def _default(spec: ParameterSpec) -> str:
     if spec.default is None:
         return 'none'
-    if spec.name == 'journal_path' and spec.default == str(default_journal_path()):
-        portable = default_journal_path({'ROS_HOME': '$ROS_HOME'})
+    if spec.name == 'journal_path' and spec.node_default is not None:
+        portable = default_journal_path({'ROS_HOME': '$ROS_HOME'}, JOURNAL_PLACEHOLDER)
         return f'`{portable}` (`ROS_HOME` defaults to `~/.ros`)'
     if isinstance(spec.default, str):
         return f"`'{spec.default}'`" if spec.default == '' else f'`{spec.default}`'

@@ -70,11 +70,17 @@ def _way_out(path: Path, restore: bool = False) -> str:
     return aside[0].upper() + aside[1:] + '.'
 
 
-def default_journal_path(environ: Optional[Mapping[str, str]] = None) -> Path:
-    """Return $ROS_HOME/lfd_ambiguity/journal.sqlite3, ROS_HOME defaulting to ~/.ros."""
+def default_journal_path(environ: Optional[Mapping[str, str]] = None,
+                         node: str = '') -> Path:
+    """
+    Return $ROS_HOME/lfd_ambiguity/<node>/journal.sqlite3, ROS_HOME defaulting to ~/.ros.
+
+    ``node`` is the fully qualified node name (``/robot1/ambiguity_node``), so two robots never
+    share a journal; without it, the path of releases before namespaces were supported.
+    """
     environ = os.environ if environ is None else environ
     home = environ.get('ROS_HOME') or os.path.join(os.path.expanduser('~'), '.ros')
-    return Path(home) / 'lfd_ambiguity' / 'journal.sqlite3'
+    return Path(home, 'lfd_ambiguity', *node.strip('/').split('/'), 'journal.sqlite3')
 
 
 @dataclass(frozen=True)
