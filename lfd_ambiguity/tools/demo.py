@@ -134,7 +134,11 @@ def main(argv: Optional[list[str]] = None) -> int:
                         help='ROS_DOMAIN_ID to run on (default: a random one, so the demo '
                              'never joins a live system)')
     args = parser.parse_args(argv)
-    return run(args.config, args.script, args.timeout, args.domain_id)
+    try:
+        return run(args.config, args.script, args.timeout, args.domain_id)
+    except KeyboardInterrupt:   # Ctrl-C: run() has stopped the node and the teacher
+        print('demo: interrupted', file=sys.stderr)
+        return 0
 
 
 if __name__ == '__main__':

@@ -117,7 +117,8 @@ def live_points(primitives: Optional[Iterable[str]], duration: float,
     """
     Subscribe to a running node's latched ``ambiguity/<primitive>`` topics and collect points.
 
-    Stops after ``duration`` seconds, or once every primitive counts ``until`` demonstrations.
+    Stops after ``duration`` seconds, once every primitive counts ``until`` demonstrations,
+    or at Ctrl-C (KeyboardInterrupt only when nothing was seen yet).
     The topic keeps only the latest state, so states skipped during a burst are not seen.
     """
     import rclpy
@@ -142,8 +143,13 @@ def live_points(primitives: Optional[Iterable[str]], duration: float,
 
         for name in names:
             client.on_ambiguity(name, receive)
-        client.wait_until(lambda: until is not None
-                          and all(latest.get(n, -1) >= until for n in names), duration)
+        try:
+            client.wait_until(lambda: until is not None
+                              and all(latest.get(n, -1) >= until for n in names), duration)
+        except KeyboardInterrupt:   # Ctrl-C ends the watch early: keep what was seen
+            if not points:
+                raise
+            report(f'interrupted after {len(points)} points')
         return points
     finally:
         client.destroy()

@@ -135,6 +135,9 @@ def main(argv: Optional[list[str]] = None) -> int:
     except SourceError as error:
         print(f'lfd_plot: {error}', file=sys.stderr)
         return 2
+    except KeyboardInterrupt:   # Ctrl-C before any point: nothing to draw, not a failure
+        print('lfd_plot: interrupted before any point; nothing written', file=sys.stderr)
+        return 0
     if not summary:
         print('lfd_plot: no points to plot', file=sys.stderr)
         return 1

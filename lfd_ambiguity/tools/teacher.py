@@ -74,8 +74,8 @@ def main(args: Optional[list[str]] = None) -> int:
         return 2
     try:
         return 0 if node.run() else 1
-    except KeyboardInterrupt:
-        return 130
+    except KeyboardInterrupt:   # Ctrl-C is how a user ends it: ros2 launch reports non-zero
+        return 0
     finally:
         node.client.destroy()
         node.destroy_node()
