@@ -52,6 +52,7 @@ colcon-build: interfaces
 	  --event-handlers console_cohesion- summary+ \
 	  --cmake-args -DCMAKE_PROJECT_INCLUDE=$(abspath tools/pypi_wheel_include_fix.cmake) \
 	  -DPython3_EXECUTABLE=$(abspath $(PY)) -DBUILD_TESTING=OFF
+	@echo 'colcon-build: source $(COLCON_BASE)/install/setup.bash to use it (colcon-bash)'
 
 colcon-test: colcon-build xmllint
 	PATH="$(abspath $(VENV))/bin:$$PATH" $(COLCON) test $(COLCON_PATHS) $(COLCON_DIRS) \
