@@ -35,7 +35,7 @@ NODE_DEFAULT = 'default'
 
 
 def _nodes(context: LaunchContext) -> list[Node]:
-    """The node and the teacher, in the namespace; journal_path only when one is given."""
+    """Return the node and the teacher in the namespace; journal_path only when given."""
     namespace = LaunchConfiguration('namespace')
     journal = LaunchConfiguration('journal_path').perform(context)
     parameters = [LaunchConfiguration('params_file')]

@@ -22,8 +22,8 @@ RESENT = 50
 
 
 @pytest.mark.parametrize('level', ['info', 'debug'])
-def test_fifty_re_sent_demonstrations_log_no_info_line_and_are_counted(peer, tmp_path,
-                                                                        grip_config, level):
+def test_fifty_re_sent_demonstrations_log_no_info_line_and_are_counted(
+        peer, tmp_path, grip_config, level):
     node = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
                        tmp_path / 'node.log',
                        extra_ros_args=['--log-level', f'ambiguity_node:={level}'])

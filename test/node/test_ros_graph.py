@@ -27,9 +27,8 @@ import pytest
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import GetParameters, ListParameters
 from rclpy.parameter import parameter_value_to_python
-import yaml
-
 from ros_peer import LoggedProcess, NodeProcess, Peer
+import yaml
 
 CONFIG = PACKAGE_ROOT / 'config'
 

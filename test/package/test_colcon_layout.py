@@ -122,7 +122,7 @@ def described(monkeypatch, tmp_path):
     monkeypatch.setitem(sys.modules, 'ament_index_python.packages', share)
 
     def describe(path: Path) -> list[_Recorded]:
-        py_compile.compile(str(path), cfile=str(tmp_path / f"{path.stem}.pyc"), doraise=True)
+        py_compile.compile(str(path), cfile=str(tmp_path / f'{path.stem}.pyc'), doraise=True)
         spec = importlib.util.spec_from_file_location(path.stem.replace('.', '_'), path)
         module = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(module)
@@ -135,7 +135,7 @@ def _arguments(entities: list) -> dict[str, _Recorded]:
 
 
 def _show_args(path: Path, arguments: dict[str, _Recorded]) -> str:
-    """What ``ros2 launch --show-args`` prints: each argument, its description and default."""
+    """Return what ``ros2 launch --show-args`` prints: each argument, description, default."""
     return f'{path.name}:\n' + ''.join(
         f"    '{name}':\n        {a.kwargs['description']}\n"
         f"        (default: '{a.kwargs['default_value']}')\n" for name, a in arguments.items())
