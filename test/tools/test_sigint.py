@@ -23,8 +23,11 @@ import time
 
 from lfd_ambiguity.tools.launching import PACKAGE_ROOT, ros_environment
 import pytest
+from ros_peer import NodeProcess
+from test_demo import our_processes
 
 GRIP = str(PACKAGE_ROOT / 'config' / 'grip.yaml')
+PNG = b'\x89PNG\r\n\x1a\n'
 SCRIPT = str(PACKAGE_ROOT / 'config' / 'grip_demonstrations.yaml')
 
 
@@ -47,21 +50,42 @@ def _commands(tmp_path: Path) -> dict[str, list[str]]:
     }
 
 
-@pytest.mark.parametrize('name', list(_commands(Path('/tmp'))))
-def test_ctrl_c_ends_each_executable_with_exit_code_0(tmp_path, name):
+def _interrupted(command: list[str], log: Path, after: float = 4.0) -> int:
+    """Start ``python command``, Ctrl-C it after ``after`` seconds; return its exit code."""
     env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
-    log = tmp_path / 'out.log'
     with open(log, 'wb') as out:
-        process = subprocess.Popen([sys.executable, *_commands(tmp_path)[name]], env=env,
-                                   stdout=out, stderr=subprocess.STDOUT, cwd=tmp_path,
+        process = subprocess.Popen([sys.executable, *command], env=env, stdout=out,
+                                   stderr=subprocess.STDOUT, cwd=log.parent,
                                    start_new_session=True)
-        time.sleep(4.0)   # past start-up: imports, rclpy.init, the first spin
+        time.sleep(after)   # past start-up: imports, rclpy.init, the first spin
         assert process.poll() is None, log.read_text()
         os.killpg(process.pid, signal.SIGINT)   # what a terminal's Ctrl-C sends
         try:
-            code = process.wait(30)
+            return process.wait(30)
         finally:
             if process.poll() is None:
                 os.killpg(process.pid, signal.SIGKILL)
+
+
+@pytest.mark.parametrize('name', list(_commands(Path('/tmp'))))
+def test_ctrl_c_ends_each_executable_with_exit_code_0(tmp_path, name):
+    log = tmp_path / 'out.log'
+    code = _interrupted(_commands(tmp_path)[name], log)
     assert code == 0, f'{name} exited {code} on SIGINT:\n{log.read_text()}'
     assert 'Traceback' not in log.read_text(), log.read_text()
+    if name.startswith('lfd_demo'):   # it stopped the node and the teacher it started
+        assert not our_processes(os.environ['ROS_DOMAIN_ID']), 'left processes behind'
+
+
+def test_ctrl_c_ends_a_live_plot_with_the_points_it_saw(tmp_path):
+    node = NodeProcess(Path(GRIP), tmp_path / 'node.log')
+    try:
+        log = tmp_path / 'plot.log'
+        code = _interrupted(['-m', 'lfd_ambiguity.tools.plot', '--live', '--duration', '120',
+                             '--primitives', 'grip', '--out', str(tmp_path / 'live.png')],
+                            log, after=6.0)
+        assert code == 0, log.read_text()
+        assert 'interrupted after 1 points' in log.read_text(), log.read_text()
+        assert (tmp_path / 'live.png').read_bytes()[:8] == PNG
+    finally:
+        assert node.stop() == 0, node.log()
