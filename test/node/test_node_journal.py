@@ -35,7 +35,9 @@ def test_default_journal_lives_under_ros_home_and_is_private(ros, peer, tmp_path
             peer.wait_ready()
             peer.demonstrate(type='ball', colour='green')
             peer.wait_demonstrations(1)
-            expected = Path(env['ROS_HOME']) / 'lfd_ambiguity' / 'journal.sqlite3'
+            # One journal per node: under its fully qualified name (here /ambiguity_node).
+            expected = Path(env['ROS_HOME']) / 'lfd_ambiguity' / 'ambiguity_node' / \
+                'journal.sqlite3'
             health = peer.wait_diagnostics(lambda d: d.get('ambiguity_node: journal', {})
                                            .get('events') == '1')['ambiguity_node: journal']
             assert health['path'] == str(expected) and health['_level'] == '0'
@@ -68,7 +70,8 @@ def test_restart_recovers_state_ids_and_resets(ros, tmp_path, grip_config):
         assert node.stop() == 0, node.log()
 
     node = NodeProcess(params, tmp_path / 'second.log', journal=journal,
-                       extra_ros_args=['-p', 'diagnostics_period:=0.3'])
+                       extra_ros_args=['-p', 'diagnostics_period:=0.3',
+                                       '--log-level', 'ambiguity_node:=debug'])
     peer = Peer()
     try:
         recovered = peer.wait_ready()
@@ -87,7 +90,7 @@ def test_restart_recovers_state_ids_and_resets(ros, tmp_path, grip_config):
         assert peer.counter('demonstration.duplicate') == 1
         assert peer.counter('reset.duplicate') == 1
         assert peer.counter('replayed') == 5
-        assert "duplicate demonstration 'a' ignored" in node.log()
+        assert "duplicate demonstration 'a' ignored" in node.log()   # at DEBUG since issue 13
     finally:
         peer.destroy_node()
         assert node.stop() == 0, node.log()
