@@ -38,7 +38,7 @@ import yaml
 
 from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
-from ..core.config import SPACE_KINDS
+from ..core.config import SPACE_KINDS, unlisted_bins
 from ..core.errors import ConfigError
 from ..core.persistence.journal import default_journal_path
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
@@ -186,10 +186,12 @@ class ParameterGuard:
         A declared parameter without a value makes rclpy answer nothing to a get_parameters
         request naming it, so ``ros2 param dump`` would print ``ros__parameters: {}``.
         """
-        value = self.declare(replace(spec, read_only=False))   # read-only cannot be undeclared
-        self.node.undeclare_parameter(spec.name)
-        del self.specs[spec.name]
-        return None if value is None else self.declare(spec)
+        # rclpy has no public accessor for the overrides (params file, -p) of a node.
+        given = self.node._parameter_overrides.get(spec.name)
+        if given is None:
+            return None
+        # A value, not a type: rclpy cannot declare a dynamically typed one (bins) by type.
+        return self.declare(replace(spec, default=given.value))
 
     def declare_all(self, specs: Iterable[ParameterSpec]) -> dict[str, Any]:
         """Declare several specs; return their values by name."""
@@ -265,11 +267,27 @@ def parameter_specs(primitive: str, parameter: str) -> tuple[ParameterSpec, ...]
                       constraints='empty, explicit or one of: ' + ', '.join(SPACE_KINDS[1:])),
     ]
     specs.append(ParameterSpec(f'{prefix}.members', Parameter.Type.STRING_ARRAY,
-                               f'Explicit cart set of {parameter}: comma-separated subsets.'))
+                               f'Explicit cart set of {parameter}: comma-separated subsets.',
+                               constraints='declared only when set'))
     specs.append(ParameterSpec(f'{prefix}.prior_relevant', Parameter.Type.DOUBLE,
                                f'Prior probability that {parameter} matters (its member is '
                                'not the wildcard), in (0, 1).', 0.5, dynamic_typing=True))
+    specs.append(bins_spec(prefix))
     return tuple(specs)
+
+
+def bins_spec(prefix: str) -> ParameterSpec:
+    """Spec of ``<primitive>.<parameter>.bins``, declared only when the params file sets it."""
+    return ParameterSpec(f'{prefix}.bins', Parameter.Type.DOUBLE_ARRAY,
+                         f'Numeric bin edges of {prefix.split(".", 1)[1]}, strictly '
+                         'ascending, one fewer than its values: a number given as text '
+                         'then names the value of its bin.',
+                         constraints='declared only when set', dynamic_typing=True)
+
+
+def _given_bins(guard: ParameterGuard, prefix: str) -> Any:
+    """Declare and return ``<prefix>.bins`` if the params file sets it; else None, undeclared."""
+    return guard.declare_if_set(bins_spec(prefix))
 
 
 def _strings(value: Any) -> Optional[list[str]]:
@@ -296,11 +314,20 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
                                    'noise': noise, 'noun_parameter': noun}
         mapping[primitive] = section
         for parameter in section['parameters'] or []:
-            values, cart_set, members_spec, prior_spec = parameter_specs(primitive, parameter)
+            values, cart_set, members, prior, _ = parameter_specs(primitive, parameter)
             values, cart_set = guard.declare(values), guard.declare(cart_set)
-            members, prior = guard.declare_if_set(members_spec), guard.declare(prior_spec)
+            members, prior = guard.declare_if_set(members), guard.declare(prior)
             section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
                                   'members': _strings(members), 'prior_relevant': prior}
+            section[parameter]['bins'] = _given_bins(guard, f'{primitive}.{parameter}')
+        listed = section['parameters'] or []
+        for name in node._parameter_overrides:   # bins of a parameter that is not listed
+            unlisted = name[len(primitive) + 1:-len('.bins')]
+            if name.startswith(f'{primitive}.') and name.endswith('.bins') \
+                    and unlisted not in listed:
+                if unlisted in section:   # e.g. grip.space.bins: never a parameter section
+                    raise unlisted_bins(primitive, unlisted, listed)
+                section[unlisted] = {'bins': _given_bins(guard, f'{primitive}.{unlisted}')}
     return mapping
 
 

@@ -215,3 +215,11 @@ def test_a_params_file_for_another_node_name_is_refused_naming_the_node_and_its_
     assert 'primitives is not set for node /robot1/ambiguity_node' in log
     assert f'{keyed} has keys ambiguity_node' in log and '/**:' in log
     assert len([line for line in log.splitlines() if line.startswith('ambiguity_node:')]) == 1
+
+
+def test_every_shipped_params_file_is_keyed_for_any_namespace_and_node_name():
+    shipped = [path for path in sorted(CONFIG.glob('*.yaml'))
+               if 'ros__parameters' in path.read_text()]
+    assert len(shipped) >= 5
+    for path in shipped:
+        assert list(yaml.safe_load(path.read_text())) == ['/**'], path.name
