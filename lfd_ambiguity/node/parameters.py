@@ -24,7 +24,9 @@ descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it
 """
 
 from dataclasses import dataclass, replace
-from typing import Any, Callable, Iterable, Optional
+import os
+import sys
+from typing import Any, Callable, Iterable, Optional, Sequence
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 SetParametersResult)
@@ -32,6 +34,7 @@ from rclpy.exceptions import (InvalidParameterTypeException, InvalidParameterVal
                               ParameterUninitializedException)
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+import yaml
 
 from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
@@ -55,6 +58,7 @@ class ParameterSpec:
     float_range: Optional[tuple[float, float]] = None
     constraints: str = ''
     dynamic_typing: bool = False        # a number that YAML may write as 0 or 0.0
+    node_default: Optional['NodeDefault'] = None   # a default that depends on the node
 
     def descriptor(self) -> ParameterDescriptor:
         """Return the rcl descriptor ``ros2 param describe`` shows."""
@@ -86,6 +90,41 @@ class ParameterSpec:
 #: Packages whose Intent message intent/<primitive> can carry (the intent_type parameter).
 INTENT_TYPES = ('lfd_ambiguity_msgs', 'hri_actions_msgs')
 
+
+class NodeDefault:
+    """A default computed from the node it is declared on (its name, its namespace)."""
+
+    def value(self, node: Node) -> Any:
+        """Return the default for ``node``."""
+        raise NotImplementedError
+
+    def taken(self, node: Node, value: Any) -> None:
+        """Hear that ``node`` runs with ``value`` (the default or a params file's)."""
+
+
+#: Stands for the fully qualified node name in the documented journal_path default.
+JOURNAL_PLACEHOLDER = '/<namespace>/<node>'
+
+
+class JournalDefault(NodeDefault):
+    """The journal under the fully qualified node name, so two robots never share one."""
+
+    def value(self, node: Node) -> str:
+        """Return $ROS_HOME/lfd_ambiguity/<namespace>/<node>/journal.sqlite3 for ``node``."""
+        return str(default_journal_path(node=node.get_fully_qualified_name()))
+
+    def taken(self, node: Node, value: Any) -> None:
+        """Warn when the default is used while a journal sits at the pre-namespace default."""
+        old = str(default_journal_path())
+        if value != self.value(node) or not os.path.exists(old) or os.path.exists(value):
+            return
+        node.get_logger().warning(
+            f'journal_path: starting a new journal {value}, but {old} (the default before '
+            'the journal was kept per node) exists and is not replayed; to keep what it '
+            f'learned, stop the node and move it: mkdir -p {os.path.dirname(value)} && '
+            f'mv {old} {value} (or start with -p journal_path:={old})')
+
+
 #: Node-wide parameters (the per-primitive ones come from :func:`primitive_specs`).
 NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('executor', Parameter.Type.STRING,
@@ -106,7 +145,10 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   DEFAULT_STRATEGY, read_only=False, choices=STRATEGIES),
     ParameterSpec('journal_path', Parameter.Type.STRING,
                   'SQLite journal of every accepted event, replayed at start; empty disables '
-                  'it (learning then dies with the process).', str(default_journal_path())),
+                  'it (learning then dies with the process). Default: '
+                  '$ROS_HOME/lfd_ambiguity/<namespace>/<node>/journal.sqlite3, one per node.',
+                  str(default_journal_path(node=JOURNAL_PLACEHOLDER)),
+                  node_default=JournalDefault()),
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
                   float_range=(0.0, 3600.0)),
@@ -137,6 +179,8 @@ class ParameterGuard:
         if self.node.has_parameter(spec.name):   # a lifecycle node configured again
             return self.value(spec.name)
         initial = spec.kind if spec.default is None else spec.default
+        if spec.node_default is not None:
+            initial = spec.node_default.value(self.node)
         try:
             self.node.declare_parameter(spec.name, initial, spec.descriptor())
         except (InvalidParameterValueException, InvalidParameterTypeException) as error:
@@ -144,7 +188,24 @@ class ParameterGuard:
             if not reason.startswith(f'{spec.name}: '):
                 reason = f'{spec.name}: {reason}'
             raise ConfigError(reason, 'invalid_parameter') from None
-        return self.value(spec.name)
+        value = self.value(spec.name)
+        if spec.node_default is not None:
+            spec.node_default.taken(self.node, value)
+        return value
+
+    def declare_if_set(self, spec: ParameterSpec) -> Any:
+        """
+        Declare ``spec`` only if the params file sets it; return its value or None.
+
+        A declared parameter without a value makes rclpy answer nothing to a get_parameters
+        request naming it, so ``ros2 param dump`` would print ``ros__parameters: {}``.
+        """
+        # rclpy has no public accessor for the overrides (params file, -p) of a node.
+        given = self.node._parameter_overrides.get(spec.name)
+        if given is None:
+            return None
+        # A value, not a type: rclpy cannot declare a dynamically typed one (bins) by type.
+        return self.declare(replace(spec, default=given.value))
 
     def declare_all(self, specs: Iterable[ParameterSpec]) -> dict[str, Any]:
         """Declare several specs; return their values by name."""
@@ -208,8 +269,8 @@ def parameter_specs(primitive: str, parameter: str) -> tuple[ParameterSpec, ...]
     """
     Specs of one parameter of a primitive: values, cart_set, members, prior_relevant.
 
-    ``members`` is declared for every parameter, so members set without ``cart_set:
-    explicit`` is refused by the core instead of being silently ignored.
+    ``members`` is read for every parameter, so members set without ``cart_set: explicit``
+    is refused by the core instead of being silently ignored; it is declared only when set.
     """
     prefix = f'{primitive}.{parameter}'
     specs = [
@@ -220,7 +281,8 @@ def parameter_specs(primitive: str, parameter: str) -> tuple[ParameterSpec, ...]
                       constraints='empty, explicit or one of: ' + ', '.join(SPACE_KINDS[1:])),
     ]
     specs.append(ParameterSpec(f'{prefix}.members', Parameter.Type.STRING_ARRAY,
-                               f'Explicit cart set of {parameter}: comma-separated subsets.'))
+                               f'Explicit cart set of {parameter}: comma-separated subsets.',
+                               constraints='declared only when set'))
     specs.append(ParameterSpec(f'{prefix}.prior_relevant', Parameter.Type.DOUBLE,
                                f'Prior probability that {parameter} matters (its member is '
                                'not the wildcard), in (0, 1).', 0.5, dynamic_typing=True))
@@ -237,15 +299,9 @@ def bins_spec(prefix: str) -> ParameterSpec:
                          constraints='declared only when set', dynamic_typing=True)
 
 
-def _given_bins(node: Node, guard: ParameterGuard, prefix: str) -> Any:
+def _given_bins(guard: ParameterGuard, prefix: str) -> Any:
     """Declare and return ``<prefix>.bins`` if the params file sets it; else None, undeclared."""
-    spec = bins_spec(prefix)
-    # rclpy has no public accessor for the overrides (params file, -p) of a node.
-    given = node._parameter_overrides.get(spec.name)
-    if given is None:
-        return None
-    # Dynamically typed (integer edges are numbers too): rclpy wants a value, not a type.
-    return guard.declare(replace(spec, default=given.value))
+    return guard.declare_if_set(bins_spec(prefix))
 
 
 def _strings(value: Any) -> Optional[list[str]]:
@@ -263,17 +319,21 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
     mapping: dict[str, Any] = {'primitives': _strings(guard.declare(ParameterSpec(
         'primitives', Parameter.Type.STRING_ARRAY,
         'Names of the behaviour primitives to learn, e.g. [grip].')))}
+    if mapping['primitives'] is None:
+        raise ConfigError(primitives_not_set(node.get_fully_qualified_name(), sys.argv),
+                          'missing_setting')
     for primitive in mapping['primitives'] or []:
         space, parameters, noise, noun = (guard.declare(s) for s in primitive_specs(primitive))
         section: dict[str, Any] = {'space': space, 'parameters': _strings(parameters),
                                    'noise': noise, 'noun_parameter': noun}
         mapping[primitive] = section
         for parameter in section['parameters'] or []:
-            *declared, _ = parameter_specs(primitive, parameter)
-            values, cart_set, members, prior = (guard.declare(s) for s in declared)
+            values, cart_set, members, prior, _ = parameter_specs(primitive, parameter)
+            values, cart_set = guard.declare(values), guard.declare(cart_set)
+            members, prior = guard.declare_if_set(members), guard.declare(prior)
             section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
                                   'members': _strings(members), 'prior_relevant': prior}
-            section[parameter]['bins'] = _given_bins(node, guard, f'{primitive}.{parameter}')
+            section[parameter]['bins'] = _given_bins(guard, f'{primitive}.{parameter}')
         listed = section['parameters'] or []
         for name in node._parameter_overrides:   # bins of a parameter that is not listed
             unlisted = name[len(primitive) + 1:-len('.bins')]
@@ -281,5 +341,38 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
                     and unlisted not in listed:
                 if unlisted in section:   # e.g. grip.space.bins: never a parameter section
                     raise unlisted_bins(primitive, unlisted, listed)
-                section[unlisted] = {'bins': _given_bins(node, guard, f'{primitive}.{unlisted}')}
+                section[unlisted] = {'bins': _given_bins(guard, f'{primitive}.{unlisted}')}
     return mapping
+
+
+def params_files(argv: Sequence[str]) -> list[str]:
+    """Return the ``--params-file`` paths among the ROS arguments of ``argv``."""
+    files, in_ros_args = [], False
+    for index, argument in enumerate(argv):
+        if argument == '--ros-args':
+            in_ros_args = True
+        elif argument == '--':
+            in_ros_args = False
+        elif in_ros_args and argument == '--params-file' and index + 1 < len(argv):
+            files.append(argv[index + 1])
+    return files
+
+
+def _top_keys(path: str) -> str:
+    """Say which top-level keys the params file at ``path`` has, or why it has none."""
+    try:
+        with open(path, encoding='utf-8') as stream:
+            content = yaml.safe_load(stream)
+    except (OSError, yaml.YAMLError) as error:
+        return f'{path} cannot be read ({type(error).__name__})'
+    if not isinstance(content, dict):
+        return f'{path} is not a mapping of node names'
+    return f'{path} has keys {", ".join(map(str, content)) or "none"}'
+
+
+def primitives_not_set(node_name: str, argv: Sequence[str]) -> str:
+    """Return why ``primitives`` is unset: which node asked, what the params files had."""
+    files = params_files(argv)
+    had = '; '.join(map(_top_keys, files)) if files else 'no --params-file was given'
+    return (f'primitives is not set for node {node_name} ({had}); key the params file '
+            f'/**: (any node) or {node_name}: and give it ros__parameters: primitives: [...]')
