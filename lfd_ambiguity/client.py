@@ -268,8 +268,18 @@ class AmbiguityClient:
                                f'seen: {self._intents.get(primitive)}')
 
     def lifecycle_state(self, timeout: float = 10.0) -> str:
-        """Return the managed node's state label (e.g. 'inactive'), as ros2 lifecycle get."""
-        return self.call(GET_STATE, GetState.Request(), timeout).current_state.label
+        """
+        Return the managed node's state label (e.g. 'inactive'), as ros2 lifecycle get.
+
+        A read-only query, so it is asked again once if the first answer does not come within
+        half the timeout (a request sent while a just-started node joins its executor).
+        """
+        deadline = time.monotonic() + timeout
+        try:
+            return self.call(GET_STATE, GetState.Request(), timeout / 2).current_state.label
+        except NodeNotAvailable:
+            remaining = max(0.0, deadline - time.monotonic())
+            return self.call(GET_STATE, GetState.Request(), remaining).current_state.label
 
     def set_lifecycle(self, transition: str, timeout: float = 10.0) -> bool:
         """Ask for a transition by label (configure, activate, ...), as ros2 lifecycle set."""

@@ -15,6 +15,7 @@
 """The interval family: closed forms against brute force, twin to an explicit list of ranges."""
 
 from itertools import product
+import re
 import time
 
 from hypothesis import given, settings, strategies as st
@@ -263,6 +264,24 @@ def test_interval_and_explicit_twins_explain_the_same_members(case, limit):
         explain(theirs, limit, containing))
 
 
+def _words(message: str) -> str:
+    """Drop the rounded numbers of a message (two float paths may round 0.59375 apart)."""
+    return re.sub(r'\d+\.\d+', '#', message)
+
+
+def _tied_groups(ranking) -> list[frozenset]:
+    """Group a ranking into runs of candidates whose confidences agree within 1e-9."""
+    groups: list[list[int]] = []
+    last = None
+    for index in ranking.order:
+        confidence = ranking.confidence[index]
+        if last is None or abs(confidence - last) > 1e-9:
+            groups.append([])
+            last = confidence
+        groups[-1].append(index)
+    return [frozenset(g) for g in groups]
+
+
 @settings(max_examples=200, deadline=None)
 @given(twins())
 def test_interval_and_explicit_twins_choose_and_suggest_alike(case):
@@ -274,10 +293,10 @@ def test_interval_and_explicit_twins_choose_and_suggest_alike(case):
                 for x in (ours, listed))
             if not _comparable(a, b):
                 continue
-            assert (a.success, a.message, a.chosen_candidate, a.assignment) == (
-                b.success, b.message, b.chosen_candidate, b.assignment), strategy
+            assert (a.success, _words(a.message), a.chosen_candidate, a.assignment) == (
+                b.success, _words(b.message), b.chosen_candidate, b.assignment), strategy
             assert a.confidence == pytest.approx(b.confidence, abs=1e-9)
-            assert list(a.ranking.order) == list(b.ranking.order)
+            assert _tied_groups(a.ranking) == _tied_groups(b.ranking), strategy
             assert list(a.ranking.confidence) == pytest.approx(list(b.ranking.confidence),
                                                                abs=1e-9)
     for criterion in ('ambiguity', 'entropy'):

@@ -126,7 +126,8 @@ def test_the_anchor_rule_follows_github():
 
 def _interfaces() -> list:
     return [interfaces.DEMONSTRATIONS, interfaces.FEEDBACK,
-            interfaces.ambiguity_topic('<primitive>'), interfaces.DIAGNOSTICS,
+            interfaces.ambiguity_topic('<primitive>'), interfaces.intent_topic('<primitive>'),
+            interfaces.DIAGNOSTICS,
             *interfaces.SERVICES]
 
 
