@@ -308,6 +308,11 @@ def _strings(value: Any) -> Optional[list[str]]:
     return list(value) if value is not None else None
 
 
+#: The list of primitives, declared first: every per-primitive parameter is named after one.
+PRIMITIVES = ParameterSpec('primitives', Parameter.Type.STRING_ARRAY,
+                           'Names of the behaviour primitives to learn, e.g. [grip].')
+
+
 def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> dict[str, Any]:
     """
     Declare ``primitives`` and every per-primitive parameter; return the nested mapping.
@@ -316,9 +321,7 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
     would silently invalidate what was learned.
     """
     guard = guard if guard is not None else ParameterGuard(node)
-    mapping: dict[str, Any] = {'primitives': _strings(guard.declare(ParameterSpec(
-        'primitives', Parameter.Type.STRING_ARRAY,
-        'Names of the behaviour primitives to learn, e.g. [grip].')))}
+    mapping: dict[str, Any] = {'primitives': _strings(guard.declare(PRIMITIVES))}
     if mapping['primitives'] is None:
         raise ConfigError(primitives_not_set(node.get_fully_qualified_name(), sys.argv),
                           'missing_setting')

@@ -31,14 +31,11 @@ from rclpy.parameter import Parameter
 
 from ..core.persistence.journal import default_journal_path
 from ..node.parameters import (JOURNAL_PLACEHOLDER, NODE_PARAMETERS, parameter_specs,
-                               ParameterSpec, primitive_specs)
+                               ParameterSpec, primitive_specs, PRIMITIVES)
 
 ROOT = Path(__file__).resolve().parents[2]
 PRIMITIVE = '<primitive>'
 PARAMETER = '<parameter>'
-#: ``primitives`` is declared inline by ``declare_primitives``; this row mirrors it.
-PRIMITIVES_SPEC = ParameterSpec('primitives', Parameter.Type.STRING_ARRAY,
-                                'Names of the behaviour primitives to learn, e.g. [grip].')
 TYPE_NAMES = {Parameter.Type.STRING: 'string', Parameter.Type.STRING_ARRAY: 'string[]',
               Parameter.Type.INTEGER: 'integer', Parameter.Type.DOUBLE: 'double',
               Parameter.Type.BOOL: 'bool', Parameter.Type.DOUBLE_ARRAY: 'double[]'}
@@ -54,7 +51,7 @@ def node_specs() -> tuple[ParameterSpec, ...]:
 
 def primitive_key_specs() -> tuple[ParameterSpec, ...]:
     """Return ``primitives`` and the per-primitive and per-parameter keys, with placeholders."""
-    return ((PRIMITIVES_SPEC,) + primitive_specs(PRIMITIVE)
+    return ((PRIMITIVES,) + primitive_specs(PRIMITIVE)
             + parameter_specs(PRIMITIVE, PARAMETER))
 
 

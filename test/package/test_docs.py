@@ -23,7 +23,7 @@ import subprocess
 import sys
 
 from lfd_ambiguity.node import interfaces
-from lfd_ambiguity.node.parameters import declare_primitives
+from lfd_ambiguity.node.parameters import declare_primitives, PRIMITIVES
 from lfd_ambiguity.tools import docs
 import pytest
 
@@ -95,8 +95,9 @@ def test_a_doc_without_its_markers_is_reported_not_silently_skipped(tmp_path):
     assert all('<!-- parameters:node -->' in problem for problem in stale.values())
 
 
-def test_the_primitives_row_mirrors_what_declare_primitives_declares():
-    assert repr(docs.PRIMITIVES_SPEC.description) in inspect.getsource(declare_primitives)
+def test_the_primitives_row_is_the_spec_declare_primitives_declares():
+    assert docs.primitive_key_specs()[0] is PRIMITIVES
+    assert 'guard.declare(PRIMITIVES)' in inspect.getsource(declare_primitives)
 
 
 def test_choose_strategy_is_described_as_writable_everywhere():
