@@ -44,6 +44,8 @@ from .persistence.fingerprint import describe
 from .persistence.journal import Journal, JournalHealth
 
 Pairs = Sequence[tuple[str, str]]
+#: What happens to an input, as tallied per event kind (``<kind>.<outcome>``).
+OUTCOMES = ('received', 'accepted', 'duplicate', 'refused')
 #: Records the admitted events of one pipeline run (one journal commit); returns their sequences.
 Recorder = Callable[[list[Event]], Sequence[Optional[int]]]
 
@@ -117,6 +119,10 @@ class TeachingSession:
         """Count a refusal by its reason and hand the error back for logging."""
         self.refused[error.reason] += 1
         return error
+
+    def outcomes(self, kind: str) -> dict[str, int]:
+        """Return this run's count of each outcome of one event kind (0 for none yet)."""
+        return {outcome: self.tally[f'{kind}.{outcome}'] for outcome in OUTCOMES}
 
     def counts(self) -> list[tuple[str, int]]:
         """Return this run's inputs by kind and outcome, refusals by reason, events replayed."""

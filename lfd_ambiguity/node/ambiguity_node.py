@@ -46,13 +46,12 @@ from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic
 from .message_handlers import Outcome
 from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
-from ..core import (ConfigError, Journal, JournalError, primitives_config, SpaceReport,
-                    TeachingSession)
+from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
+                    SpaceReport, TeachingSession)
+from ..core.session import OUTCOMES
 
 #: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
 MAX_BURST = 256
-#: Outcomes of a demonstration counted per topic on /diagnostics.
-TOPIC_OUTCOMES = ('received', 'accepted', 'duplicate', 'refused')
 
 PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
 #: A service's pure handler: fills the response, returns what to log and publish.
@@ -151,7 +150,7 @@ class AmbiguityParts:
                 journal.close()
             raise
         self._messages = AmbiguityMessages()
-        self.topic_counts = {topic: dict.fromkeys(TOPIC_OUTCOMES, 0) for topic in self._topics}
+        self.topic_counts = {topic: dict.fromkeys(OUTCOMES, 0) for topic in self._topics}
         try:
             for entity in self.entities(settings['diagnostics_period']):
                 self._created[entity.key] = (entity.role, self._create(entity))
@@ -349,15 +348,14 @@ class AmbiguityParts:
 
     def _intake(self, topic: str, burst: list[Demonstration]) -> None:
         """Apply a burst of one topic with one journal commit; count it for that topic."""
-        before = dict(self.session.counts())
+        before = self.session.outcomes(DEMONSTRATION)
         for outcome in message_handlers.on_demonstrations(self.session, burst,
                                                           self._log_accepted):
             self._handled(outcome)
-        after = dict(self.session.counts())
+        after = self.session.outcomes(DEMONSTRATION)
         counts = self.topic_counts[topic]
-        for outcome in TOPIC_OUTCOMES:
-            key = f'demonstration.{outcome}'
-            counts[outcome] += after.get(key, 0) - before.get(key, 0)
+        for outcome, count in after.items():
+            counts[outcome] += count - before[outcome]
 
     def _on_feedback(self, msg: Feedback) -> None:
         if not self._active:
