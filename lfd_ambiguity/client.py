@@ -117,10 +117,10 @@ class AmbiguityClient:
         if self._owns_node:
             self._spinner().add_node(self.node)
         self._entities: dict[str, Any] = {}
-        self._latest: dict[str, Ambiguity] = {}
-        self._intents: dict[str, Intent] = {}
+        #: The latest message of each followed latched topic, by topic name.
+        self._latest: dict[str, Any] = {}
         # Tuples, replaced on change: the subscription callback iterates without copying.
-        self._listeners: dict[str, tuple[Callable[[Ambiguity], None], ...]] = {}
+        self._listeners: dict[str, tuple[Callable[[Any], None], ...]] = {}
 
     def __enter__(self) -> 'AmbiguityClient':
         """Use the client in a with block; it is destroyed at the end."""
@@ -199,10 +199,11 @@ class AmbiguityClient:
 
     def latest_ambiguity(self, primitive: str) -> Optional[Ambiguity]:
         """Return the latest ambiguity state of ``primitive`` seen, or None (spins briefly)."""
-        if self._subscribe(primitive):
-            self.wait_until(lambda: primitive in self._latest, FIRST_STATE_WAIT)
+        topic = ambiguity_topic(primitive)
+        if self._follow(topic):
+            self.wait_until(lambda: topic.name in self._latest, FIRST_STATE_WAIT)
         self.wait_until(lambda: False, BRIEF_SPIN)
-        return self._latest.get(primitive)
+        return self._latest.get(topic.name)
 
     def wait_for_ambiguity(self, primitive: str,
                            condition: Optional[Callable[[Ambiguity], bool]] = None,
@@ -213,23 +214,12 @@ class AmbiguityClient:
             return ((demonstrations is None or msg.demonstrations >= demonstrations)
                     and (condition is None or condition(msg)))
 
-        matched: list[Ambiguity] = []
-
-        def check(msg: Ambiguity) -> None:
-            if not matched and wanted(msg):
-                matched.append(msg)
-
-        if primitive in self._latest:
-            check(self._latest[primitive])
-        self.on_ambiguity(primitive, check)
-        try:
-            if self.wait_until(lambda: bool(matched), timeout):
-                return matched[0]
-        finally:
-            self._listeners[primitive] = tuple(
-                f for f in self._listeners[primitive] if f is not check)
-        last = self._latest.get(primitive)
-        topic = self.node.resolve_topic_name(self._name(ambiguity_topic(primitive)))
+        interface = ambiguity_topic(primitive)
+        found = self._first(interface, wanted, timeout)
+        if found is not None:
+            return found
+        last = self._latest.get(interface.name)
+        topic = self.node.resolve_topic_name(self._name(interface))
         if last is None:
             raise NodeNotAvailable(f'no state on {topic} within {timeout:g} s: is the node '
                                    f'running with primitive {primitive!r}, on the same '
@@ -246,26 +236,12 @@ class AmbiguityClient:
                         timeout: float = 10.0) -> Intent:
         """Wait for the latched intent/<primitive> message that meets ``condition``."""
         topic = intent_topic(primitive)
-        seen: list[Intent] = []
-        key = f'sub:{topic.name}'
-        if key not in self._entities:
-            def receive(msg: Intent) -> None:
-                self._intents[primitive] = msg
-
-            self._entities[key] = self.node.create_subscription(
-                topic.type_, self._name(topic), receive, topic.qos)
-
-        def matched() -> bool:
-            msg = self._intents.get(primitive)
-            if msg is not None and (condition is None or condition(msg)):
-                seen.append(msg)
-            return bool(seen)
-
-        if self.wait_until(matched, timeout):
-            return seen[0]
+        found = self._first(topic, lambda msg: condition is None or condition(msg), timeout)
+        if found is not None:
+            return found
         name = self.node.resolve_topic_name(self._name(topic))
         raise NodeNotAvailable(f'no matching intent on {name} within {timeout:g} s; last '
-                               f'seen: {self._intents.get(primitive)}')
+                               f'seen: {self._latest.get(topic.name)}')
 
     def lifecycle_state(self, timeout: float = 10.0) -> str:
         """
@@ -288,8 +264,9 @@ class AmbiguityClient:
 
     def on_ambiguity(self, primitive: str, callback: Callable[[Ambiguity], None]) -> None:
         """Call ``callback(msg)`` on every ambiguity update of ``primitive`` (while spinning)."""
-        self._subscribe(primitive)
-        self._listeners[primitive] += (callback,)
+        topic = ambiguity_topic(primitive)
+        self._follow(topic)
+        self._listeners[topic.name] += (callback,)
 
     def wait_until(self, condition: Callable[[], bool], timeout: float = 10.0) -> bool:
         """Let callbacks run until ``condition()`` holds; False when ``timeout`` passes first."""
@@ -361,21 +338,40 @@ class AmbiguityClient:
     def _unavailable(self, what: str, timeout: float) -> str:
         return f'no ambiguity node answers {what} within {timeout:g} s: {_WAY_OUT}'
 
-    def _subscribe(self, primitive: str) -> bool:
-        """Subscribe to ``ambiguity/<primitive>`` unless done; True when it is new."""
-        if primitive in self._listeners:
+    def _follow(self, topic: Interface) -> bool:
+        """Subscribe to a latched topic unless done, keeping its latest message; True if new."""
+        if topic.name in self._listeners:
             return False
-        self._listeners[primitive] = ()
-        topic = ambiguity_topic(primitive)
+        self._listeners[topic.name] = ()
 
-        def receive(msg: Ambiguity) -> None:
-            self._latest[primitive] = msg
-            for listener in self._listeners[primitive]:
+        def receive(msg: Any) -> None:
+            self._latest[topic.name] = msg
+            for listener in self._listeners[topic.name]:
                 listener(msg)
 
         self._entities[f'sub:{topic.name}'] = self.node.create_subscription(
             topic.type_, self._name(topic), receive, topic.qos)
         return True
+
+    def _first(self, topic: Interface, wanted: Callable[[Any], bool],
+               timeout: float) -> Optional[Any]:
+        """Wait for the first wanted message of a followed topic, its latest one included."""
+        self._follow(topic)
+        matched: list[Any] = []
+
+        def check(msg: Any) -> None:
+            if not matched and wanted(msg):
+                matched.append(msg)
+
+        if topic.name in self._latest:
+            check(self._latest[topic.name])
+        self._listeners[topic.name] += (check,)
+        try:
+            self.wait_until(lambda: bool(matched), timeout)
+        finally:
+            self._listeners[topic.name] = tuple(
+                f for f in self._listeners[topic.name] if f is not check)
+        return matched[0] if matched else None
 
     def _spun_elsewhere(self) -> bool:
         """Tell whether a given node is in an executor of the caller's (which then spins it)."""
