@@ -282,6 +282,18 @@ def _tied_groups(ranking) -> list[frozenset]:
     return [frozenset(g) for g in groups]
 
 
+def _gain_groups(suggestions) -> list[frozenset]:
+    """Group ranked suggestions into runs whose information gains agree within 1e-9."""
+    groups: list[list[int]] = []
+    last = None
+    for s in suggestions.ranked:
+        if last is None or not abs(s.information_gain_bits - last) <= 1e-9:
+            groups.append([])
+            last = s.information_gain_bits
+        groups[-1].append(s.index)
+    return [frozenset(g) for g in groups]
+
+
 @settings(max_examples=200, deadline=None)
 @given(twins())
 def test_interval_and_explicit_twins_choose_and_suggest_alike(case):
@@ -308,12 +320,22 @@ def test_interval_and_explicit_twins_choose_and_suggest_alike(case):
             assert str(same.value) == str(refused)
             continue
         b = suggest(listed, candidates, criterion)
-        assert [s.index for s in a.ranked] == [s.index for s in b.ranked], criterion
-        assert [s.expected_ambiguity for s in a.ranked] == [
-            s.expected_ambiguity for s in b.ranked]
+        if criterion == 'ambiguity':   # exact fractions: the same order, ties by index
+            assert [s.index for s in a.ranked] == [s.index for s in b.ranked], criterion
+        else:                          # floats: the same order up to ties within 1e-9
+            assert _gain_groups(a) == _gain_groups(b), criterion
+        assert {s.index: s.expected_ambiguity for s in a.ranked} == {
+            s.index: s.expected_ambiguity for s in b.ranked}
+        gains = {s.index: s.information_gain_bits for s in b.ranked}
         assert [s.information_gain_bits for s in a.ranked] == pytest.approx(
-            [s.information_gain_bits for s in b.ranked], abs=1e-9, nan_ok=True)
-        assert a.message == b.message
+            [gains[s.index] for s in a.ranked], abs=1e-9, nan_ok=True)
+        top = _gain_groups(b)[0] if criterion == 'entropy' and b.ranked else frozenset()
+        if len(top) > 1:   # a float tie at the top: either tied candidate may be named first
+            assert a.ranked[0].index in top
+            assert re.sub(r'candidate \d+', '#', _words(a.message)) == re.sub(
+                r'candidate \d+', '#', _words(b.message))
+        else:
+            assert _words(a.message) == _words(b.message)
 
 
 @settings(max_examples=150, deadline=None)

@@ -84,7 +84,7 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
     best = []
     for factor in factors.factors:
         if factor.hard:   # in every member with weight: probability 1, and certain ones first
-            best.append(next(v for v in factor.values if v in factor.hard))
+            best.append(min(factor.hard, key=factor.family.value_set.position))
             continue
         weights = factor.weights()
         top_value, top_mass = None, -math.inf
