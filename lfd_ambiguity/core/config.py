@@ -40,12 +40,13 @@ l, xl], bins: [0.03, 0.06, 0.10]}`` reads ``'0.047'`` as ``m`` (see config/sizes
 
 from dataclasses import dataclass, field
 import re
-from typing import Any, Mapping
+from typing import Any, Mapping, Optional
+import unicodedata
 
 from .bayes.preference import Preference, preference_config
 from .errors import ConfigError
 from .learner import IntentionLearner
-from .limits import MAX_TEXT
+from .limits import MAX_PAIRS, MAX_TEXT
 from .spaces.cart_sets import CartSet, CartSetFamily, ExplicitFamily, FAMILIES
 from .spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace, UnrestrictedSpace
 from .spaces.value_sets import Primitive, ValueSet
@@ -68,11 +69,50 @@ class PrimitiveConfig:
         return IntentionLearner(self.primitive, self.initial_space, preference=self.preference)
 
 
+def is_name(text: Any) -> bool:
+    """Say whether ``text`` is a valid primitive or parameter name."""
+    return isinstance(text, str) and len(text) <= MAX_TEXT and bool(_NAME.match(text))
+
+
 def _name(text: Any, what: str) -> str:
+    if isinstance(text, str) and len(text) > MAX_TEXT:
+        raise ConfigError(f'{what} {text[:20]!r}... is {len(text)} characters long (limit '
+                          f'{MAX_TEXT}: no message could name it); shorten it',
+                          'oversized_string')
     if not isinstance(text, str) or not _NAME.match(text):
         raise ConfigError(f'{what} {text!r} is not a valid name (letters, digits, underscores; '
                           'starting with a letter)', 'bad_name')
     return text
+
+
+def _checked_values(values: list[str], where: str) -> None:
+    """Refuse a value no demonstration could give: oversized, not text, or untrimmed."""
+    for position, value in enumerate(values):
+        if len(value) > MAX_TEXT:
+            raise ConfigError(f'{where}.values: a value is {len(value)} characters long '
+                              f'(limit {MAX_TEXT}: it could never be demonstrated)',
+                              'oversized_string')
+        if value != value.strip():
+            raise ConfigError(f'{where}.values[{position}] {value!r} has leading or trailing '
+                              f'whitespace; write {value.strip()!r}', 'untrimmed_value')
+        if not value.isprintable():
+            raise ConfigError(f'{where}.values[{position}] {value!r} is not printable text '
+                              '(a control or invisible character, or a lone surrogate); write '
+                              'the value as plain text', 'bad_text')
+
+
+def _normalised_twice(values: tuple[str, ...], where: str) -> None:
+    """Refuse two values that differ only in case or Unicode form: a teacher means one."""
+    seen: dict[str, int] = {}
+    for position, value in enumerate(values):
+        key = unicodedata.normalize('NFC', value).casefold()
+        if key in seen:
+            first = seen[key]
+            raise ConfigError(
+                f'{where}.values: {values[first]!r} (position {first}) and {value!r} '
+                f'(position {position}) differ only in case or Unicode form; keep one',
+                'duplicate_value')
+        seen[key] = position
 
 
 def _strings(value: Any, what: str, hint: str = '') -> list[str]:
@@ -102,18 +142,19 @@ def bin_edges(raw: Any, where: str) -> tuple[float, ...]:
     return tuple(float(v) for v in raw)
 
 
-def unlisted_bins(name: str, key: str, parameters: list[str]) -> ConfigError:
-    """Return the refusal of ``<name>.<key>.bins`` where ``key`` is not a listed parameter."""
-    return ConfigError(f'{name}.{key}.bins: {key!r} is not in {name}.parameters '
-                       f'({", ".join(parameters)}); add it there or drop its bins',
-                       'unlisted_bins')
+def unlisted_setting(name: str, key: str, setting: str, parameters: list[str]) -> ConfigError:
+    """Return the refusal of ``<name>.<key>.<setting>`` where ``key`` is not a listed parameter."""
+    return ConfigError(f'{name}.{key}.{setting}: {key!r} is not in {name}.parameters '
+                       f'({", ".join(parameters)}); add it there or drop its {setting}',
+                       'unlisted_bins' if setting == 'bins' else 'unlisted_parameter')
 
 
-def _check_unlisted_bins(name: str, section: Mapping[str, Any], parameters: list[str]) -> None:
+def _check_unlisted(name: str, section: Mapping[str, Any], parameters: list[str]) -> None:
+    """Refuse a section of settings for a parameter that ``parameters`` does not list."""
     for key, value in section.items():
-        if isinstance(value, Mapping) and value.get('bins') is not None \
-                and key not in parameters:
-            raise unlisted_bins(name, key, parameters)
+        if isinstance(value, Mapping) and value and key not in parameters:
+            setting = 'bins' if value.get('bins') is not None else str(next(iter(value)))
+            raise unlisted_setting(name, str(key), setting, parameters)
 
 
 def explicit_members(value_set: ValueSet, raw: Any, where: str) -> ExplicitFamily:
@@ -161,6 +202,11 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
         raise ConfigError(f'{name}.space: unknown hypothesis space {space!r} '
                           f'(expected one of {", ".join(SPACE_KINDS)})', 'unknown_space')
     parameters = _strings(section.get('parameters'), f'{name}.parameters')
+    if len(parameters) > MAX_PAIRS:
+        raise ConfigError(
+            f'{name}.parameters lists {len(parameters)} parameters (limit {MAX_PAIRS} per '
+            f'demonstration: every demonstration of {name} would be refused); split {name} '
+            f'into primitives of at most {MAX_PAIRS} parameters', 'too_many_parameters')
     value_sets, families = [], []
     for parameter in parameters:
         where = f'{name}.{_name(parameter, f"{name}: parameter")}'
@@ -168,11 +214,7 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
         values = _strings(psection.get('values'), f'{where}.values',
                           ' (ROS drops an empty list [] from a params file; a value set needs '
                           'at least one value)')
-        for value in values:
-            if len(value) > MAX_TEXT:
-                raise ConfigError(f'{where}.values: a value is {len(value)} characters long '
-                                  f'(limit {MAX_TEXT}: it could never be demonstrated)',
-                                  'oversized_string')
+        _checked_values(values, where)
         edges = bin_edges(psection.get('bins'), where)
         try:
             value_set = ValueSet(parameter, tuple(values), edges)
@@ -181,6 +223,7 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
                 raise
             detail = str(error).split(': ', 1)[1]
             raise ConfigError(f'{where}.bins: {detail}', 'bad_bins') from None
+        _normalised_twice(value_set.values, where)
         value_sets.append(value_set)
         override = psection.get('cart_set') or ''
         if not isinstance(override, str):
@@ -191,7 +234,7 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
                                   'cart_set_in_unrestricted')
             continue
         families.append(_family(value_set, override or space, psection, where))
-    _check_unlisted_bins(name, section, parameters)
+    _check_unlisted(name, section, parameters)
     primitive = Primitive(name, tuple(value_sets))
     preference = preference_config(name, section, parameters)
     if space == 'unrestricted':
@@ -218,16 +261,160 @@ def primitives_config(mapping: Any) -> dict[str, PrimitiveConfig]:
     return configs
 
 
-def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, Any]:
-    """Read the ``ros__parameters`` of ``node_name`` (or ``/**``) from a ROS params YAML."""
-    import yaml  # local: the pure core needs PyYAML only for this helper
+#: Where a params file holds a node's parameters, below the node's key.
+PARAMETERS_KEY = 'ros__parameters'
+_YAML_TAGS = 'tag:yaml.org,2002:'
+
+
+def _read_params_file(path: str) -> str:
+    """Return the text of a params file, or refuse one that cannot be read as UTF-8."""
     try:
-        with open(path, encoding='utf-8') as stream:
-            document = yaml.safe_load(stream)
+        with open(path, 'rb') as stream:
+            data = stream.read()
     except OSError as error:
         raise ConfigError(f'{path}: cannot read it: {error.strerror}', 'unreadable_file') \
             from None
-    except (yaml.YAMLError, UnicodeDecodeError) as error:
+    try:
+        return data.decode('utf-8')
+    except UnicodeDecodeError as error:
+        line = data[:error.start].count(b'\n') + 1
+        raise ConfigError(f'{path} line {line}: not valid UTF-8 (byte {error.start}); save the '
+                          'file as UTF-8', 'malformed_yaml') from None
+
+
+def _compose(text: str, path: str) -> tuple[Any, dict[int, str]]:
+    """Compose YAML ``text`` into nodes; return the root and the explicit tag of each node."""
+    import yaml  # local: the pure core needs PyYAML only for params files
+
+    class Composer(yaml.SafeLoader):
+        """A loader that only composes, noting every tag written in the file."""
+
+        def __init__(self, stream: str) -> None:
+            super().__init__(stream)
+            self.tags: dict[int, str] = {}
+
+        def compose_node(self, parent: Any, index: Any) -> Any:
+            event = self.peek_event()
+            if isinstance(event, yaml.AliasEvent):
+                raise ConfigError(f'{path} line {event.start_mark.line + 1}: a YAML alias '
+                                  f'(*{event.anchor}): rcl does not read aliases; write the '
+                                  'value out', 'yaml_alias')
+            node = super().compose_node(parent, index)
+            if getattr(event, 'tag', None) is not None:
+                self.tags[id(node)] = event.tag
+            return node
+
+    loader = Composer(text)
+    try:
+        return loader.get_single_node(), loader.tags
+    except yaml.YAMLError as error:
+        raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
+    except RecursionError:
+        raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \
+            from None
+    finally:
+        loader.dispose()
+
+
+class _Scan:
+    """One walk over a composed params file: each parameter's line, or the first defect."""
+
+    def __init__(self, path: str, tags: dict[int, str]) -> None:
+        self.path, self.tags = path, tags
+        self.lines: dict[str, int] = {}
+
+    def refuse(self, where: str, node: Any, problem: str, reason: str) -> ConfigError:
+        """Return the refusal of ``node`` at ``where``, naming the file and the line."""
+        return ConfigError(f'{where or "the file"} ({self.path} line '
+                           f'{node.start_mark.line + 1}): {problem}', reason)
+
+    def walk(self, node: Any, where: str, section: Optional[dict[str, int]]) -> None:
+        """Check ``node``; ``section`` holds the lines of the parameters of its node key."""
+        self.check_tag(where, node)
+        if node.id == 'mapping':
+            self.walk_mapping(node, where, section)
+            return
+        if node.id == 'sequence':
+            for index, item in enumerate(node.value):
+                self.check_tag(f'{where}[{index}]', item)
+                if item.id != 'scalar' and section is not None:
+                    raise self.refuse(f'{where}[{index}]', item, 'a list or mapping inside a '
+                                      'list: a ROS parameter is a flat list of one type and '
+                                      'rcl would read only part of it; flatten the list',
+                                      'nested_list')
+                self.walk(item, f'{where}[{index}]', None)
+        else:
+            self.check_scalar(where, node)
+        if section is not None:
+            if where in section:
+                raise self.refuse(where, node, f'set twice (first on line {section[where]}); '
+                                  'rcl keeps only the last one: keep one', 'duplicate_key')
+            section[where] = self.lines[where] = node.start_mark.line + 1
+
+    def check_tag(self, where: str, node: Any) -> None:
+        """Refuse a node written with a YAML tag: rcl reads what is beneath, ignoring it."""
+        tag = self.tags.get(id(node))
+        if tag is not None:
+            shown = '!!' + tag[len(_YAML_TAGS):] if tag.startswith(_YAML_TAGS) else tag
+            raise self.refuse(where, node, f'YAML tag {shown}: rcl ignores tags and reads what '
+                              'is beneath as plain values; remove the tag', 'yaml_tag')
+
+    def walk_mapping(self, node: Any, where: str, section: Optional[dict[str, int]]) -> None:
+        seen: dict[str, int] = {}
+        for key, value in node.value:
+            if key.id != 'scalar':
+                raise self.refuse(where, key, 'a key that is a list or mapping; a key is a '
+                                  'name', 'bad_key')
+            name = key.value
+            inner = f'{where}.{name}' if where else name
+            if name in seen:
+                raise self.refuse(inner, key, f'set twice (first on line {seen[name]}); rcl '
+                                  'keeps only the last one: merge them', 'duplicate_key')
+            seen[name] = key.start_mark.line + 1
+            self.walk(key, inner, None)
+            if section is None and name == PARAMETERS_KEY and value.id == 'mapping':
+                self.walk(value, '', {})          # a node key's parameters, named by rcl
+            else:
+                self.walk(value, inner, section)
+
+    def check_scalar(self, where: str, node: Any) -> None:
+        """Refuse a YAML null (rcl reads the text) and a NUL character (rcl cuts there)."""
+        if node.tag == _YAML_TAGS + 'null' and node.style is None and node.value:
+            raise self.refuse(where, node, f'no value (YAML null {node.value!r}): rcl reads it '
+                              f'as the text {node.value!r}; give a value, or remove the key for '
+                              'its default', 'null_value')
+        if '\x00' in node.value:
+            raise self.refuse(where, node, 'a NUL character: rcl cuts the text there; remove '
+                              'it', 'bad_text')
+
+
+def scan_params_file(path: str) -> dict[str, int]:
+    """
+    Refuse what rcl would read differently than written; return each parameter's line.
+
+    Parameters are named as rcl names them (``grip.colour.values``), across every node key of
+    the file; the file is refused, naming the key and the line, for a YAML tag, a key set
+    twice, a list inside a list, a YAML null or a NUL character.
+    """
+    return _scan(_read_params_file(path), path)
+
+
+def _scan(text: str, path: str) -> dict[str, int]:
+    root, tags = _compose(text, path)
+    scan = _Scan(path, tags)
+    if root is not None:
+        scan.walk(root, '', None)
+    return scan.lines
+
+
+def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, Any]:
+    """Read the ``ros__parameters`` of ``node_name`` (or ``/**``) from a ROS params YAML."""
+    import yaml  # local: the pure core needs PyYAML only for params files
+    text = _read_params_file(path)
+    _scan(text, path)
+    try:
+        document = yaml.safe_load(text)
+    except yaml.YAMLError as error:
         raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
     except RecursionError:
         raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \

@@ -44,7 +44,7 @@ from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic
                          EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, intent_message_type,
                          intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
 from .message_handlers import Outcome
-from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
+from .parameters import check_params_files, declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
@@ -133,6 +133,7 @@ class AmbiguityParts:
 
     def configure(self) -> None:
         """Read the configuration, open and replay the journal, create every entity."""
+        check_params_files(sys.argv)   # rcl read them already, ignoring tags and more
         settings = self.parameters.declare_all(NODE_PARAMETERS)
         self._log_accepted = settings['demonstration_log'] == 'all'
         self._max_decimal_digits: int = settings['max_decimal_digits']

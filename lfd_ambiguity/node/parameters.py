@@ -21,9 +21,13 @@ on-set-parameters callback that refuses, with a reason naming the parameter, any
 forbids; rclpy itself refuses read-only, wrong-type and out-of-range changes from the
 descriptor. To add a parameter, append a spec to ``NODE_PARAMETERS`` and read it with
 ``guard.value(name)`` or follow it with ``guard.on_change(name, listener)``.
+
+The specs are also the one list of known keys: :func:`refuse_unknown_keys` refuses any other
+key the params files (or ``-p``) give the node, with "did you mean" where a known key is close.
 """
 
 from dataclasses import dataclass, replace
+import difflib
 import os
 import sys
 from typing import Any, Callable, Iterable, Optional, Sequence
@@ -38,7 +42,7 @@ import yaml
 
 from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
-from ..core.config import SPACE_KINDS, unlisted_bins
+from ..core.config import is_name, scan_params_file, SPACE_KINDS, unlisted_setting
 from ..core.errors import ConfigError
 from ..core.persistence.journal import default_journal_path
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
@@ -59,6 +63,7 @@ class ParameterSpec:
     constraints: str = ''
     dynamic_typing: bool = False        # a number that YAML may write as 0 or 0.0
     node_default: Optional['NodeDefault'] = None   # a default that depends on the node
+    smallest_nonzero: Optional[float] = None   # 0 or at least this (0 switches it off)
 
     def descriptor(self) -> ParameterDescriptor:
         """Return the rcl descriptor ``ros2 param describe`` shows."""
@@ -84,7 +89,19 @@ class ParameterSpec:
         for bounds in (self.integer_range, self.float_range):
             if bounds is not None and not bounds[0] <= value <= bounds[1]:
                 return f'{value!r} is outside [{bounds[0]}, {bounds[1]}]'
+        if self.smallest_nonzero is not None and 0 < value < self.smallest_nonzero:
+            return (f'{value!r} is below {self.smallest_nonzero} (0 switches it off); give 0 '
+                    f'or at least {self.smallest_nonzero}')
         return None
+
+
+#: What to write for a parameter of each type, said when the params file gives another type.
+TYPE_HINTS = {Parameter.Type.STRING: "a text (quoted where it looks like a number: '5')",
+              Parameter.Type.STRING_ARRAY: 'a list of texts such as [red, green]',
+              Parameter.Type.INTEGER: 'a whole number such as 40',
+              Parameter.Type.DOUBLE: 'a number with a decimal point such as 1.0',
+              Parameter.Type.DOUBLE_ARRAY: 'a list of numbers such as [0.03, 0.06]',
+              Parameter.Type.BOOL: 'true or false'}
 
 
 #: Packages whose Intent message intent/<primitive> can carry (the intent_type parameter).
@@ -125,6 +142,9 @@ class JournalDefault(NodeDefault):
             f'mv {old} {value} (or start with -p journal_path:={old})')
 
 
+#: Shortest diagnostics period: a faster timer would spend a core on /diagnostics alone.
+MIN_DIAGNOSTICS_PERIOD = 0.1
+
 #: Node-wide parameters (the per-primitive ones come from :func:`primitive_specs`).
 NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('executor', Parameter.Type.STRING,
@@ -151,7 +171,8 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   node_default=JournalDefault()),
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
-                  float_range=(0.0, 3600.0)),
+                  float_range=(0.0, 3600.0), smallest_nonzero=MIN_DIAGNOSTICS_PERIOD,
+                  constraints=f'0 or at least {MIN_DIAGNOSTICS_PERIOD}'),
     ParameterSpec('demonstration_topics', Parameter.Type.STRING_ARRAY,
                   'Topics of the behaviour recognisers (vision, speech, a pendant): each is '
                   'subscribed like demonstrations; ids are unique across all of them.',
@@ -181,12 +202,16 @@ class ParameterGuard:
         initial = spec.kind if spec.default is None else spec.default
         if spec.node_default is not None:
             initial = spec.node_default.value(self.node)
+        if spec.default is not None and self._given_empty(spec.name):
+            raise empty_list(spec.name, f'remove the key for its default {initial!r}')
         try:
             self.node.declare_parameter(spec.name, initial, spec.descriptor())
         except (InvalidParameterValueException, InvalidParameterTypeException) as error:
             reason = _reason(error, spec.name)
             if not reason.startswith(f'{spec.name}: '):
                 reason = f'{spec.name}: {reason}'
+            if 'expecting type' in reason and spec.kind in TYPE_HINTS:
+                reason += f'; write {TYPE_HINTS[spec.kind]}'
             raise ConfigError(reason, 'invalid_parameter') from None
         value = self.value(spec.name)
         if spec.node_default is not None:
@@ -200,12 +225,22 @@ class ParameterGuard:
         A declared parameter without a value makes rclpy answer nothing to a get_parameters
         request naming it, so ``ros2 param dump`` would print ``ros__parameters: {}``.
         """
-        # rclpy has no public accessor for the overrides (params file, -p) of a node.
-        given = self.node._parameter_overrides.get(spec.name)
+        given = self.overrides().get(spec.name)
         if given is None:
             return None
+        if given.type_ == Parameter.Type.NOT_SET:
+            raise empty_list(spec.name, 'remove the key, or give at least one item')
         # A value, not a type: rclpy cannot declare a dynamically typed one (bins) by type.
         return self.declare(replace(spec, default=given.value))
+
+    def overrides(self) -> dict[str, Parameter]:
+        """Return what the params files and ``-p`` give the node, by parameter name."""
+        # rclpy has no public accessor for the overrides (params file, -p) of a node.
+        return self.node._parameter_overrides
+
+    def _given_empty(self, name: str) -> bool:
+        given = self.overrides().get(name)
+        return given is not None and given.type_ == Parameter.Type.NOT_SET
 
     def declare_all(self, specs: Iterable[ParameterSpec]) -> dict[str, Any]:
         """Declare several specs; return their values by name."""
@@ -238,6 +273,12 @@ class ParameterGuard:
         for parameter in parameters:
             for listener in self._listeners.get(parameter.name, ()):
                 listener(parameter.value)
+
+
+def empty_list(name: str, fix: str) -> ConfigError:
+    """Return the refusal of ``name: []``: ROS drops an empty list (it has no type)."""
+    return ConfigError(f'{name}: an empty list [] in the params file, which ROS drops (an '
+                       f'empty list has no type); {fix}', 'empty_list')
 
 
 def _reason(error: Exception, name: str) -> str:
@@ -337,15 +378,103 @@ def declare_primitives(node: Node, guard: Optional[ParameterGuard] = None) -> di
             section[parameter] = {'values': _strings(values), 'cart_set': cart_set,
                                   'members': _strings(members), 'prior_relevant': prior}
             section[parameter]['bins'] = _given_bins(guard, f'{primitive}.{parameter}')
-        listed = section['parameters'] or []
-        for name in node._parameter_overrides:   # bins of a parameter that is not listed
-            unlisted = name[len(primitive) + 1:-len('.bins')]
-            if name.startswith(f'{primitive}.') and name.endswith('.bins') \
-                    and unlisted not in listed:
-                if unlisted in section:   # e.g. grip.space.bins: never a parameter section
-                    raise unlisted_bins(primitive, unlisted, listed)
-                section[unlisted] = {'bins': _given_bins(guard, f'{primitive}.{unlisted}')}
+    refuse_unknown_keys(node, guard, mapping)
     return mapping
+
+
+def _suffixes(specs: Iterable[ParameterSpec], prefix: str) -> list[str]:
+    return [spec.name[len(prefix):] for spec in specs]
+
+
+def _close(name: str, known: Sequence[str]) -> str:
+    """Return ``; did you mean 'x'?`` for the known name closest to ``name``, or nothing."""
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+    return f'; did you mean {close[0]!r}?' if close else ''
+
+
+def unknown_key_problem(name: str, mapping: dict[str, Any], node_keys: Sequence[str],
+                        node_name: str) -> str:
+    """Say why ``name`` is no key of the node (its place in the mapping) and the way out."""
+    primitives = mapping['primitives'] or []
+    head, _, rest = name.partition('.')
+    if not rest:
+        return (f'unknown parameter of {node_name}{_close(name, node_keys)} (known: '
+                f'{", ".join(node_keys)})')
+    if head == 'qos_overrides':
+        return 'this node takes no QoS overrides (its QoS is fixed: docs/interfaces.md); drop it'
+    if head not in primitives:
+        return (f'{head!r} is not in primitives ({", ".join(primitives)})'
+                f'{_close(head, list(primitives) + list(node_keys))}; add it there or drop '
+                f'the {head} section')
+    section = mapping[head]
+    listed = section['parameters'] or []
+    settings = _suffixes(primitive_specs(head), f'{head}.')
+    parameter, _, setting = rest.partition('.')
+    if not setting:
+        return (f'unknown setting of primitive {head!r}{_close(rest, settings + listed)} '
+                f'(known: {", ".join(settings)}, and a section per parameter)')
+    if parameter not in listed:
+        problem = str(unlisted_setting(head, parameter, setting, listed)).split(': ', 1)[1]
+        return problem + _close(parameter, listed)
+    known = _suffixes(parameter_specs(head, parameter), f'{head}.{parameter}.')
+    return (f'unknown setting of parameter {parameter!r} of {head!r}{_close(setting, known)} '
+            f'(known: {", ".join(known)})')
+
+
+def names_are_clean(mapping: dict[str, Any]) -> bool:
+    """Say whether every listed primitive and parameter name is valid and listed once."""
+    primitives = mapping['primitives'] or []
+    lists = [primitives] + [mapping[name]['parameters'] or [] for name in set(primitives)]
+    return all(len(set(names)) == len(names) and all(map(is_name, names)) for names in lists)
+
+
+def known_keys(node: Node, mapping: dict[str, Any]) -> set[str]:
+    """Return every key the node takes: its specs for ``mapping`` and what rclpy declared."""
+    known = {spec.name for spec in NODE_PARAMETERS} | {PRIMITIVES.name}
+    known |= set(node._parameters)   # use_sim_time and the like, declared by rclpy itself
+    for primitive in mapping['primitives'] or []:
+        known |= {spec.name for spec in primitive_specs(primitive)}
+        for parameter in mapping[primitive]['parameters'] or []:
+            known |= {spec.name for spec in parameter_specs(primitive, parameter)}
+    return known
+
+
+def refuse_unknown_keys(node: Node, guard: ParameterGuard, mapping: dict[str, Any]) -> None:
+    """Refuse a key of the params files (or ``-p``) that no spec declares, naming the file."""
+    if not names_are_clean(mapping):
+        return   # the core names the invalid or repeated name, which explains the rest
+    known = known_keys(node, mapping)
+    unknown = [name for name in guard.overrides() if name not in known]
+    if not unknown:
+        return
+    node_keys = [spec.name for spec in NODE_PARAMETERS] + [PRIMITIVES.name]
+    first = unknown[0]
+    problem = unknown_key_problem(first, mapping, node_keys, node.get_fully_qualified_name())
+    also = f' (also unknown: {", ".join(unknown[1:6])}{", ..." * (len(unknown) > 6)})' \
+        if len(unknown) > 1 else ''
+    raise ConfigError(f'{first}{given_where(first, sys.argv)}: {problem}{also}',
+                      'unknown_key')
+
+
+def given_where(name: str, argv: Sequence[str]) -> str:
+    """Say where the node was given ``name``: `` (file line n)``, `` (-p)``, or nothing."""
+    found = ''
+    for path in params_files(argv):
+        try:
+            lines = scan_params_file(path)
+        except ConfigError:
+            continue
+        if name in lines:
+            found = f' ({path} line {lines[name]})'
+    if not found and any(argument.startswith(f'{name}:=') for argument in argv):
+        found = ' (given with -p)'
+    return found
+
+
+def check_params_files(argv: Sequence[str]) -> None:
+    """Refuse a params file where rcl reads something else than is written (a tag, a null)."""
+    for path in params_files(argv):
+        scan_params_file(path)
 
 
 def params_files(argv: Sequence[str]) -> list[str]:
