@@ -234,8 +234,8 @@ def primitive_config(name: str, section: Mapping[str, Any]) -> PrimitiveConfig:
                                   'cart_set_in_unrestricted')
             continue
         families.append(_family(value_set, override or space, psection, where))
-    _check_unlisted(name, section, parameters)
     primitive = Primitive(name, tuple(value_sets))
+    _check_unlisted(name, section, parameters)
     preference = preference_config(name, section, parameters)
     if space == 'unrestricted':
         return PrimitiveConfig(primitive, UnrestrictedSpace(primitive), preference)
@@ -278,8 +278,8 @@ def _read_params_file(path: str) -> str:
         return data.decode('utf-8')
     except UnicodeDecodeError as error:
         line = data[:error.start].count(b'\n') + 1
-        raise ConfigError(f'{path} line {line}: not valid UTF-8 (byte {error.start}); save the '
-                          'file as UTF-8', 'malformed_yaml') from None
+        raise ConfigError(f'{path}: malformed YAML: not valid UTF-8 (line {line}, byte '
+                          f'{error.start}); save the file as UTF-8', 'malformed_yaml') from None
 
 
 def _compose(text: str, path: str) -> tuple[Any, dict[int, str]]:
@@ -296,24 +296,25 @@ def _compose(text: str, path: str) -> tuple[Any, dict[int, str]]:
         def compose_node(self, parent: Any, index: Any) -> Any:
             event = self.peek_event()
             if isinstance(event, yaml.AliasEvent):
-                raise ConfigError(f'{path} line {event.start_mark.line + 1}: a YAML alias '
-                                  f'(*{event.anchor}): rcl does not read aliases; write the '
-                                  'value out', 'yaml_alias')
+                raise ConfigError(f'a YAML alias (*{event.anchor}): rcl does not read aliases; '
+                                  f'write the value out (in {path} line '
+                                  f'{event.start_mark.line + 1})', 'yaml_alias')
             node = super().compose_node(parent, index)
             if getattr(event, 'tag', None) is not None:
                 self.tags[id(node)] = event.tag
             return node
 
-    loader = Composer(text)
     try:
-        return loader.get_single_node(), loader.tags
+        loader = Composer(text)
+        try:
+            return loader.get_single_node(), loader.tags
+        finally:
+            loader.dispose()
     except yaml.YAMLError as error:
         raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
     except RecursionError:
         raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \
             from None
-    finally:
-        loader.dispose()
 
 
 class _Scan:
@@ -325,8 +326,8 @@ class _Scan:
 
     def refuse(self, where: str, node: Any, problem: str, reason: str) -> ConfigError:
         """Return the refusal of ``node`` at ``where``, naming the file and the line."""
-        return ConfigError(f'{where or "the file"} ({self.path} line '
-                           f'{node.start_mark.line + 1}): {problem}', reason)
+        return ConfigError(f'{where or "the file"}: {problem} (in {self.path} line '
+                           f'{node.start_mark.line + 1})', reason)
 
     def walk(self, node: Any, where: str, section: Optional[dict[str, int]]) -> None:
         """Check ``node``; ``section`` holds the lines of the parameters of its node key."""
@@ -411,7 +412,6 @@ def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, 
     """Read the ``ros__parameters`` of ``node_name`` (or ``/**``) from a ROS params YAML."""
     import yaml  # local: the pure core needs PyYAML only for params files
     text = _read_params_file(path)
-    _scan(text, path)
     try:
         document = yaml.safe_load(text)
     except yaml.YAMLError as error:
@@ -422,6 +422,7 @@ def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, 
     if not isinstance(document, Mapping):
         raise ConfigError(f'{path}: not a ROS parameters file (top level is not a mapping)',
                           'not_a_mapping')
+    _scan(text, path)
     for key in (node_name, '/' + node_name, '/**'):
         section = document.get(key)
         if isinstance(section, Mapping) and isinstance(section.get('ros__parameters'), Mapping):

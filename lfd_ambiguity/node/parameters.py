@@ -86,6 +86,9 @@ class ParameterSpec:
         """Say why ``value`` is not acceptable, or return None (type is rclpy's job)."""
         if self.choices and value not in self.choices:
             return (f'{value!r} is not one of {", ".join(map(str, self.choices))}')
+        numeric = self.integer_range or self.float_range or self.smallest_nonzero is not None
+        if numeric and (isinstance(value, bool) or not isinstance(value, (int, float))):
+            return f'{value!r} is not a number'
         for bounds in (self.integer_range, self.float_range):
             if bounds is not None and not bounds[0] <= value <= bounds[1]:
                 return f'{value!r} is outside [{bounds[0]}, {bounds[1]}]'
@@ -172,7 +175,7 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
                   float_range=(0.0, 3600.0), smallest_nonzero=MIN_DIAGNOSTICS_PERIOD,
-                  constraints=f'0 or at least {MIN_DIAGNOSTICS_PERIOD}'),
+                  constraints=f'0 or at least {MIN_DIAGNOSTICS_PERIOD}', dynamic_typing=True),
     ParameterSpec('demonstration_topics', Parameter.Type.STRING_ARRAY,
                   'Topics of the behaviour recognisers (vision, speech, a pendant): each is '
                   'subscribed like demonstrations; ids are unique across all of them.',
@@ -388,7 +391,8 @@ def _suffixes(specs: Iterable[ParameterSpec], prefix: str) -> list[str]:
 
 def _close(name: str, known: Sequence[str]) -> str:
     """Return ``; did you mean 'x'?`` for the known name closest to ``name``, or nothing."""
-    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+    close = difflib.get_close_matches(name, known, n=1, cutoff=0.6) \
+        or [key for key in known if len(name) > 2 and key.startswith(name)][:1]
     return f'; did you mean {close[0]!r}?' if close else ''
 
 
@@ -452,12 +456,12 @@ def refuse_unknown_keys(node: Node, guard: ParameterGuard, mapping: dict[str, An
     problem = unknown_key_problem(first, mapping, node_keys, node.get_fully_qualified_name())
     also = f' (also unknown: {", ".join(unknown[1:6])}{", ..." * (len(unknown) > 6)})' \
         if len(unknown) > 1 else ''
-    raise ConfigError(f'{first}{given_where(first, sys.argv)}: {problem}{also}',
+    raise ConfigError(f'{first}: {problem}{also}{given_where(first, sys.argv)}',
                       'unknown_key')
 
 
 def given_where(name: str, argv: Sequence[str]) -> str:
-    """Say where the node was given ``name``: `` (file line n)``, `` (-p)``, or nothing."""
+    """Say where the node was given ``name``: `` (in file line n)``, `` (-p)``, or nothing."""
     found = ''
     for path in params_files(argv):
         try:
@@ -465,7 +469,7 @@ def given_where(name: str, argv: Sequence[str]) -> str:
         except ConfigError:
             continue
         if name in lines:
-            found = f' ({path} line {lines[name]})'
+            found = f' (in {path} line {lines[name]})'
     if not found and any(argument.startswith(f'{name}:=') for argument in argv):
         found = ' (given with -p)'
     return found

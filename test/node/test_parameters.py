@@ -12,9 +12,11 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Parameters over DDS: descriptors, refused changes with a reason, accepted ones that act."""
+"""Parameters: descriptors, refused changes with a reason, accepted ones that act, known keys."""
 
 
+from lfd_ambiguity.node.parameters import (MIN_DIAGNOSTICS_PERIOD, names_are_clean,
+                                           NODE_PARAMETERS, PRIMITIVES, unknown_key_problem)
 import pytest
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
@@ -135,3 +137,58 @@ def test_invalid_setting_at_start_exits_2_naming_it(
     log = process.log()
     assert code == 2, log
     assert 'configuration error: ' + fragment in log and 'Traceback' not in log
+
+
+GRIP_KEYS = {'primitives': ['grip'],
+             'grip': {'parameters': ['type', 'colour'], 'type': {}, 'colour': {}}}
+NODE_KEYS = [spec.name for spec in NODE_PARAMETERS] + [PRIMITIVES.name]
+
+
+@pytest.mark.parametrize('name, problem', [
+    ('jounral_path', "unknown parameter of /ambiguity_node; did you mean 'journal_path'? "
+     '(known: executor, demonstration_log'),
+    ('primitive', "did you mean 'primitives'?"),
+    ('grip.spcae', "unknown setting of primitive 'grip'; did you mean 'space'? (known: space, "
+     'parameters, noise, noun_parameter, and a section per parameter)'),
+    ('grip.noize', "did you mean 'noise'?"),
+    ('grip.parameter', "did you mean 'parameters'?"),
+    ('grip.colour.cartset', "unknown setting of parameter 'colour' of 'grip'; did you mean "
+     "'cart_set'? (known: values, cart_set, members, prior_relevant, bins)"),
+    ('grip.colour.prior', "did you mean 'prior_relevant'?"),
+    ('grip.size.values', "'size' is not in grip.parameters (type, colour); add it there or "
+     'drop its values'),
+    ('grip.color.values', "'color' is not in grip.parameters (type, colour); add it there or "
+     "drop its values; did you mean 'colour'?"),
+    ('place.space', "'place' is not in primitives (grip); add it there or drop the place "
+     'section'),
+    ('gripp.space', "'gripp' is not in primitives (grip); did you mean 'grip'?; add it there"),
+    ('qos_overrides./demonstrations.subscription.depth', 'this node takes no QoS overrides'),
+])
+def test_an_unknown_key_is_placed_and_a_close_known_key_suggested(name, problem):
+    assert problem in unknown_key_problem(name, GRIP_KEYS, NODE_KEYS, '/ambiguity_node')
+
+
+def test_a_far_key_gets_no_suggestion_but_the_known_ones():
+    problem = unknown_key_problem('grip.zzz', GRIP_KEYS, NODE_KEYS, '/ambiguity_node')
+    assert 'did you mean' not in problem and '(known: space, parameters' in problem
+
+
+def test_unknown_keys_wait_for_the_names_they_hang_on_to_be_clean():
+    assert names_are_clean(GRIP_KEYS)
+    for primitives, parameters in ((['grip', 'grip'], ['type']), (['grip'], ['type', 'type']),
+                                   (['grip'], ['colour '])):
+        assert not names_are_clean({'primitives': primitives,
+                                    'grip': {'parameters': parameters}})
+
+
+def test_diagnostics_period_is_zero_or_at_least_the_minimum():
+    spec = next(s for s in NODE_PARAMETERS if s.name == 'diagnostics_period')
+    assert MIN_DIAGNOSTICS_PERIOD == 0.1
+    for fine in (0, 0.0, 0.1, 1, 3600.0):
+        assert spec.problem(fine) is None, fine
+    assert spec.problem(0.000001) == ('1e-06 is below 0.1 (0 switches it off); give 0 or at '
+                                      'least 0.1')
+    assert spec.problem(-1.0) == '-1.0 is outside [0.0, 3600.0]'
+    assert spec.problem(True) == 'True is not a number'
+    assert spec.problem('fast') == "'fast' is not a number"
+    assert '0 or at least 0.1' in spec.descriptor().additional_constraints
