@@ -205,8 +205,9 @@ class ParameterGuard:
         initial = spec.kind if spec.default is None else spec.default
         if spec.node_default is not None:
             initial = spec.node_default.value(self.node)
-        if spec.default is not None and self._given_empty(spec.name):
-            raise empty_list(spec.name, f'remove the key for its default {initial!r}')
+        if self._given_empty(spec.name):
+            raise empty_list(spec.name, 'give at least one item' if spec.default is None else
+                             f'remove the key for its default {initial!r}')
         try:
             self.node.declare_parameter(spec.name, initial, spec.descriptor())
         except (InvalidParameterValueException, InvalidParameterTypeException) as error:
@@ -280,8 +281,8 @@ class ParameterGuard:
 
 def empty_list(name: str, fix: str) -> ConfigError:
     """Return the refusal of ``name: []``: ROS drops an empty list (it has no type)."""
-    return ConfigError(f'{name}: an empty list [] in the params file, which ROS drops (an '
-                       f'empty list has no type); {fix}', 'empty_list')
+    return ConfigError(f'{name} is not set (ROS drops an empty list [] from a params file: '
+                       f'it has no type); {fix}', 'empty_list')
 
 
 def _reason(error: Exception, name: str) -> str:

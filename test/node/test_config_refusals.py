@@ -100,7 +100,8 @@ MISTAKES = [
         grip__colour__values=['red', 'green', 'Red']), (),
      ["grip.colour.values: 'red' (position 0) and 'Red' (position 2) differ only in case"]),
     ('silent default', 'an empty list ROS drops', grip_with(grip__colour__cart_set=[]), (),
-     ['grip.colour.cart_set: an empty list [] in the params file, which ROS drops']),
+     ['grip.colour.cart_set is not set (ROS drops an empty list [] from a params file: it '
+      "has no type); remove the key for its default ''"]),
     ('silent default', 'a YAML null rcl reads as text', HEAD + GRIP_TEXT
      + '    journal_path: ~\n', (), ["journal_path: no value (YAML null '~')"]),
     ('silent default', 'a key set twice', HEAD + GRIP_TEXT + '      space: singletons\n'
@@ -113,7 +114,11 @@ MISTAKES = [
         '[red, green, blue]', '[red, [green, blue]]'), (),
      ['grip.colour.values[1]: a list or mapping inside a list']),
     ('silent default', 'an empty list of bins', grip_with(grip__colour__bins=[]), (),
-     ['grip.colour.bins: an empty list [] in the params file']),
+     ['grip.colour.bins is not set (ROS drops an empty list [] from a params file: it has '
+      'no type); remove the key, or give at least one item']),
+    ('silent default', 'an empty list of primitives', grip_with(primitives=[]), (),
+     ['primitives is not set (ROS drops an empty list [] from a params file: it has no '
+      'type); give at least one item']),
 ]
 
 
