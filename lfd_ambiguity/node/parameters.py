@@ -99,8 +99,11 @@ class ParameterSpec:
 
 
 #: What to write for a parameter of each type, said when the params file gives another type.
-TYPE_HINTS = {Parameter.Type.STRING: "a text (quoted where it looks like a number: '5')",
-              Parameter.Type.STRING_ARRAY: 'a list of texts such as [red, green]',
+TYPE_HINTS = {Parameter.Type.STRING: 'a text, quoted where YAML reads a number or a boolean: '
+                                     "'5', 'yes'",
+              Parameter.Type.STRING_ARRAY: 'a list of texts such as [red, green], quoting '
+                                           "those YAML reads as numbers or booleans: ['1', "
+                                           "'yes']",
               Parameter.Type.INTEGER: 'a whole number such as 40',
               Parameter.Type.DOUBLE: 'a number with a decimal point such as 1.0',
               Parameter.Type.DOUBLE_ARRAY: 'a list of numbers such as [0.03, 0.06]',

@@ -99,6 +99,12 @@ MISTAKES = [
     ('value text', 'values that differ only in case', grip_with(
         grip__colour__values=['red', 'green', 'Red']), (),
      ["grip.colour.values: 'red' (position 0) and 'Red' (position 2) differ only in case"]),
+    ('wrong type', 'numbers for a value set', grip_with(grip__colour__values=[1, 2, 3]), (),
+     ["grip.colour.values: Trying to set parameter 'grip.colour.values' to '[1, 2, 3]' of type "
+      "'INTEGER_ARRAY', expecting type 'STRING_ARRAY'; write a list of texts such as [red, "
+      "green], quoting those YAML reads as numbers or booleans: ['1', 'yes']"]),
+    ('wrong type', 'a boolean for a period', grip_with(diagnostics_period=True), (),
+     ['diagnostics_period: True is not a number']),
     ('silent default', 'an empty list ROS drops', grip_with(grip__colour__cart_set=[]), (),
      ['grip.colour.cart_set is not set (ROS drops an empty list [] from a params file: it '
       "has no type); remove the key for its default ''"]),
