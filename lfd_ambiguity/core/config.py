@@ -403,8 +403,12 @@ def scan_params_file(path: str) -> dict[str, int]:
 def _scan(text: str, path: str) -> dict[str, int]:
     root, tags = _compose(text, path)
     scan = _Scan(path, tags)
-    if root is not None:
-        scan.walk(root, '', None)
+    try:
+        if root is not None:
+            scan.walk(root, '', None)
+    except RecursionError:
+        raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \
+            from None
     return scan.lines
 
 

@@ -18,16 +18,13 @@ import copy
 from pathlib import Path
 import unicodedata
 
+from bad_input_catalogue import GRIP
 from lfd_ambiguity.core import ConfigError, load_params_file, primitives_config
 from lfd_ambiguity.core.config import scan_params_file
 from lfd_ambiguity.core.limits import MAX_PAIRS, MAX_TEXT
 import pytest
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config'
-GRIP = {'primitives': ['grip'],
-        'grip': {'space': 'power_set', 'parameters': ['type', 'colour'],
-                 'type': {'values': ['cube', 'ball']},
-                 'colour': {'values': ['red', 'green', 'blue']}}}
 HEAD = '/**:\n  ros__parameters:\n    primitives: [grip]\n'
 
 
@@ -177,3 +174,11 @@ def test_printable_unicode_values_are_kept_as_written():
     config['grip']['colour']['values'] = ['rot', 'gr\u00fcn',
                                           unicodedata.normalize('NFD', 'bl\u00e4u')]
     assert primitives_config(config)['grip'].primitive.value_sets[1].values[1] == 'gr\u00fcn'
+
+
+def test_a_params_file_nested_too_deeply_is_refused_not_a_recursion_error(tmp_path):
+    path = tmp_path / 'deep.yaml'
+    path.write_text('/**:\n  ros__parameters:\n    a: ' + '{b: ' * 3000 + '1' + '}' * 3000 + '\n')
+    with pytest.raises(ConfigError, match='nested too deeply') as raised:
+        scan_params_file(str(path))
+    assert raised.value.reason == 'malformed_yaml'

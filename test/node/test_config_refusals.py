@@ -20,15 +20,12 @@ from pathlib import Path
 import subprocess
 import time
 
+from bad_input_catalogue import GRIP
 from lfd_ambiguity.core.limits import MAX_PAIRS
 from lfd_ambiguity.tools.launching import ros_environment, start_ambiguity_node, start_module
 from ros_peer import NodeProcess, write_params
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config'
-GRIP = {'primitives': ['grip'],
-        'grip': {'space': 'power_set', 'parameters': ['type', 'colour'],
-                 'type': {'values': ['cube', 'ball']},
-                 'colour': {'values': ['red', 'green', 'blue']}}}
 HEAD = '/**:\n  ros__parameters:\n    primitives: [grip]\n'
 GRIP_TEXT = ('    grip:\n      parameters: [type, colour]\n      type: {values: [cube, ball]}\n'
              '      colour: {values: [red, green, blue]}\n')
