@@ -410,6 +410,10 @@ def unknown_key_problem(name: str, mapping: dict[str, Any], node_keys: Sequence[
                 f'{", ".join(node_keys)})')
     if head == 'qos_overrides':
         return 'this node takes no QoS overrides (its QoS is fixed: docs/interfaces.md); drop it'
+    owners = [p for p in primitives if head in (mapping[p]['parameters'] or [])]
+    if head not in primitives and owners:
+        return (f'{head!r} is a parameter of {owners[0]}, not a primitive: indent its section '
+                f'under {owners[0]} ({owners[0]}.{name})')
     if head not in primitives:
         return (f'{head!r} is not in primitives ({", ".join(primitives)})'
                 f'{_close(head, list(primitives) + list(node_keys))}; add it there or drop '
@@ -455,6 +459,7 @@ def refuse_unknown_keys(node: Node, guard: ParameterGuard, mapping: dict[str, An
     unknown = [name for name in guard.overrides() if name not in known]
     if not unknown:
         return
+    unknown.sort(key=lambda name: name.count('.'))   # a typo above explains those below
     node_keys = [spec.name for spec in NODE_PARAMETERS] + [PRIMITIVES.name]
     first = unknown[0]
     problem = unknown_key_problem(first, mapping, node_keys, node.get_fully_qualified_name())

@@ -70,6 +70,10 @@ MISTAKES = [
      grip_with(place={'space': 'power_set'}), (),
      ["place.space: 'place' is not in primitives (grip); add it there or drop the place "
       'section']),
+    ('unknown key', 'a typo above the keys it hangs on to',
+     {'primitives': ['grip'], 'grip': {'parameter': ['type'], 'type': {'values': ['a']}}}, (),
+     ["grip.parameter: unknown setting of primitive 'grip'; did you mean 'parameters'?",
+      '(also unknown: grip.type.values)']),
     ('unknown key', 'a typo given with -p', GRIP, ('-p', 'jounral_path:=/tmp/j.sqlite3'),
      ["jounral_path: unknown parameter of /ambiguity_node; did you mean 'journal_path'?",
       '(given with -p)']),

@@ -163,6 +163,8 @@ NODE_KEYS = [spec.name for spec in NODE_PARAMETERS] + [PRIMITIVES.name]
      'section'),
     ('gripp.space', "'gripp' is not in primitives (grip); did you mean 'grip'?; add it there"),
     ('qos_overrides./demonstrations.subscription.depth', 'this node takes no QoS overrides'),
+    ('colour.values', "'colour' is a parameter of grip, not a primitive: indent its section "
+     'under grip (grip.colour.values)'),
 ])
 def test_an_unknown_key_is_placed_and_a_close_known_key_suggested(name, problem):
     assert problem in unknown_key_problem(name, GRIP_KEYS, NODE_KEYS, '/ambiguity_node')
