@@ -26,7 +26,7 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 from lfd_ambiguity.core import (default_journal_path, DEMONSTRATION, Event, FEEDBACK, Journal,
                                 JournalError, LfdError, primitives_config, RESET,
                                 TeachingSession)
-from lfd_ambiguity.core.persistence.journal import PAGE_SIZE
+from lfd_ambiguity.core.persistence.journal import event_checksum, PAGE_SIZE
 import pytest
 
 CONFIG = {
@@ -243,11 +243,11 @@ def test_unusable_files_are_refused_with_a_way_out(tmp_path, content, reason):
 
 
 @pytest.mark.parametrize('statements, fragment', [
-    (['INSERT INTO events (stamp, kind, primitive, event_id, payload) '
-      "VALUES (0, 'teleport', 'grip', 't1', '{}')"], "event #2 (teleport 't1')"),
+    (['INSERT INTO events (sequence, stamp, kind, primitive, event_id, payload, checksum) '
+      "VALUES (2, 0.0, 'teleport', 'grip', 't1', '{}', ?)"], "event #2 (teleport 't1')"),
     (['DROP INDEX events_by_id',
-      'INSERT INTO events (stamp, kind, primitive, event_id, payload) '
-      'SELECT stamp, kind, primitive, event_id, payload FROM events'],
+      'INSERT INTO events (sequence, stamp, kind, primitive, event_id, payload, checksum) '
+      'SELECT 2, stamp, kind, primitive, event_id, payload, ? FROM events'],
      "event #2 (demonstration 'd1') cannot be replayed: its id was journaled twice"),
 ], ids=['unknown event kind', 'id journaled twice'])
 def test_an_event_replay_refuses_stops_it(tmp_path, statements, fragment):
@@ -256,8 +256,12 @@ def test_an_event_replay_refuses_stops_it(tmp_path, statements, fragment):
         TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
                                                                  'colour': 'red'}, 'd1')
     with closing(sqlite3.connect(path)) as db, db:
+        first = db.execute('SELECT stamp, kind, primitive, event_id, payload FROM events'
+                           ).fetchone()
+        # Rows with valid checksums: what the session itself refuses, not a damaged row.
+        row = (0.0, 'teleport', 'grip', 't1', '{}') if 'teleport' in fragment else first
         for statement in statements:
-            db.execute(statement)
+            db.execute(statement, (event_checksum(2, *row),) if '?' in statement else ())
     with Journal(path) as journal:
         with pytest.raises(JournalError) as refused:
             TeachingSession(configs(), journal)

@@ -15,20 +15,31 @@
 """
 A durable, append-only log of state-changing events in SQLite (stdlib, embedded).
 
-Durability: WAL with ``synchronous=FULL``, one transaction per event (or per burst with
-``append_many``), so an event is on disk (WAL fsynced) when ``append`` returns, before the
-node publishes the state that includes it; ``NORMAL`` would survive a process crash but
-could lose the last events to a power cut.
-``locking_mode=EXCLUSIVE`` keeps a second node off the same journal. The file is mode 0600.
+Durability: WAL, one transaction per event (or per burst with ``append_many``), committed
+before the node publishes the state that includes it; ``journal_sync`` ``full``
+(``synchronous=FULL``: survives a power cut) or ``normal`` (``synchronous=NORMAL``: survives a
+crash of the node, may lose the last commits to a power cut). Every row carries a checksum of
+its canonical content, verified whenever it is read: a damaged journal is refused, never
+replayed as another state. The file is identified before it is touched, created 0600 (its
+folders 0700), locked with ``flock`` (one node per journal; readers such as ``lfd_journal
+backup`` may read it while the node runs), and watched: if the path stops naming the file the
+node opened, the journal is restored there from the open connection.
 """
 
 from dataclasses import dataclass
+import errno
+import fcntl
+import hashlib
 import json
+import logging
 import os
 from pathlib import Path
+import pwd
 import sqlite3
+import stat
+import tempfile
 import time
-from typing import Any, Callable, Iterator, Mapping, Optional, Sequence
+from typing import Any, Callable, Iterable, Iterator, Mapping, Optional, Sequence
 
 from .events import canonical_json, Event
 from .fingerprint import differences, fingerprint
@@ -36,29 +47,74 @@ from ..errors import JournalError
 
 #: PRAGMA application_id of our journals ("LfDA"): any other SQLite file is refused.
 APPLICATION_ID = 0x4C664441
-SCHEMA_VERSION = 1
-SYNCHRONOUS = 'FULL'
+SCHEMA_VERSION = 2
+#: journal_sync choices and the SQLite ``synchronous`` setting each stands for.
+SYNC_MODES = {'full': 'FULL', 'normal': 'NORMAL'}
+DEFAULT_SYNC = 'full'
+SYNCHRONOUS = SYNC_MODES[DEFAULT_SYNC]
 #: Page size of a new journal: a lone event's commit writes (and fsyncs) a few WAL frames of
 #: one page each, and 1 KiB frames make that commit faster than the 4 KiB default
 #: (docs/benchmarks.md).
 PAGE_SIZE = 1024
+#: The first 16 bytes of every SQLite 3 file.
+SQLITE_MAGIC = b'SQLite format 3\x00'
+#: The files SQLite keeps beside a journal in WAL mode.
+SIDECARS = ('-wal', '-shm')
+#: Health states: committing, the last commit failed, restored after a removal, refusing.
+OK, FAILING, RESTORED, LOST = 'ok', 'failing', 'restored', 'lost'
+#: meta ``state``: the node has the journal open, or closed it cleanly (checkpointed).
+RUNNING, CLOSED = 'running', 'closed'
 
-_SCHEMA = """
-CREATE TABLE configuration (
-    primitive TEXT PRIMARY KEY,
-    fingerprint TEXT NOT NULL,
-    description TEXT NOT NULL
-);
+_EVENTS = """
 CREATE TABLE events (
     sequence INTEGER PRIMARY KEY AUTOINCREMENT,
     stamp REAL NOT NULL,
     kind TEXT NOT NULL,
     primitive TEXT NOT NULL,
     event_id TEXT NOT NULL,
-    payload TEXT NOT NULL
+    payload TEXT NOT NULL,
+    checksum BLOB NOT NULL DEFAULT x''
+)"""
+_VERSION_2 = """
+CREATE TABLE snapshots (
+    sequence INTEGER PRIMARY KEY,
+    stamp REAL NOT NULL,
+    state TEXT NOT NULL,
+    checksum BLOB NOT NULL
 );
+CREATE TABLE meta (
+    key TEXT PRIMARY KEY,
+    value TEXT NOT NULL
+)"""
+_SCHEMA = f"""
+CREATE TABLE configuration (
+    primitive TEXT PRIMARY KEY,
+    fingerprint TEXT NOT NULL,
+    description TEXT NOT NULL
+);
+{_EVENTS};
 CREATE UNIQUE INDEX events_by_id ON events (kind, event_id) WHERE event_id != '';
+{_VERSION_2}
 """
+#: Version 1 (no checksums, snapshots or meta) to 2, in one transaction at open.
+_UPGRADE_1 = f"""
+ALTER TABLE events ADD COLUMN checksum BLOB NOT NULL DEFAULT x'';
+{_VERSION_2}
+"""
+_INSERT = ('INSERT INTO events (sequence, stamp, kind, primitive, event_id, payload, checksum) '
+           'VALUES (?, ?, ?, ?, ?, ?, ?)')
+_COLUMNS = 'sequence, stamp, kind, primitive, event_id, payload, checksum'
+#: What reading a damaged file can raise besides JournalError.
+_DAMAGE = (sqlite3.Error, UnicodeError, ValueError, TypeError, KeyError, OverflowError,
+           IndexError, RecursionError)
+
+#: Logs one line at a level ('warning' or 'error'); the node passes its ROS logger.
+Log = Callable[[str, str], None]
+
+
+def _python_log(level: str, text: str) -> None:
+    logging.getLogger('lfd_ambiguity.journal').log(
+        logging.ERROR if level == 'error' else logging.WARNING, text)
 
 
 def _way_out(path: Path, restore: bool = False) -> str:
@@ -70,6 +126,24 @@ def _way_out(path: Path, restore: bool = False) -> str:
     return aside[0].upper() + aside[1:] + '.'
 
 
+def _damaged_way_out(path: Path) -> str:
+    return (f'Restore it from a backup (lfd_journal backup makes one; lfd_journal check {path} '
+            'lists every problem), or ' + _way_out(path)[0].lower() + _way_out(path)[1:])
+
+
+def event_checksum(sequence: int, stamp: float, kind: str, primitive: str, event_id: str,
+                   payload: str) -> bytes:
+    """Checksum of one journal row: every column, the payload as stored, canonically."""
+    text = canonical_json([sequence, stamp, kind, primitive, event_id, payload])
+    return hashlib.blake2b(text.encode('utf-8'), digest_size=16).digest()
+
+
+def snapshot_checksum(sequence: int, stamp: float, state: str) -> bytes:
+    """Checksum of one snapshot row (its state as stored, canonical JSON)."""
+    text = canonical_json(['snapshot', sequence, stamp, state])
+    return hashlib.blake2b(text.encode('utf-8'), digest_size=16).digest()
+
+
 def default_journal_path(environ: Optional[Mapping[str, str]] = None,
                          node: str = '') -> Path:
     """
@@ -78,9 +152,22 @@ def default_journal_path(environ: Optional[Mapping[str, str]] = None,
     ``node`` is the fully qualified node name (``/robot1/ambiguity_node``), so two robots never
     share a journal; without it, the path of releases before namespaces were supported.
     """
+    return Path(ros_home(environ), 'lfd_ambiguity', *node.strip('/').split('/'),
+                'journal.sqlite3')
+
+
+def ros_home(environ: Optional[Mapping[str, str]] = None) -> str:
+    """Return $ROS_HOME, or ~/.ros where it is not set (as ROS 2 itself does)."""
     environ = os.environ if environ is None else environ
-    home = environ.get('ROS_HOME') or os.path.join(os.path.expanduser('~'), '.ros')
-    return Path(home, 'lfd_ambiguity', *node.strip('/').split('/'), 'journal.sqlite3')
+    return environ.get('ROS_HOME') or os.path.join(os.path.expanduser('~'), '.ros')
+
+
+def resolve_journal_path(value: str, environ: Optional[Mapping[str, str]] = None) -> str:
+    """Expand ``~``; resolve a relative journal_path against ROS_HOME ('' disables: stays '')."""
+    if not value:
+        return ''
+    path = os.path.expanduser(value)
+    return path if os.path.isabs(path) else os.path.join(ros_home(environ), path)
 
 
 @dataclass(frozen=True)
@@ -105,101 +192,368 @@ class JournalHealth:
     synchronous: str = SYNCHRONOUS
     #: Fingerprint of the configuration the journal was bound to ('' before bind).
     fingerprint: str = ''
+    #: ok, failing (the last commit failed), restored (after a removal) or lost (refusing).
+    status: str = OK
+    #: The journal_sync setting (full or normal).
+    sync: str = DEFAULT_SYNC
 
 
-def _create_private(path: Path) -> None:
-    """Create the file (and missing parent folders) readable by its owner only."""
-    if not path.parent.exists():
-        path.parent.mkdir(parents=True, mode=0o700)
-    created = not path.exists()
-    descriptor = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o600)
+def _refuse(path: Path, text: str, reason: str) -> JournalError:
+    return JournalError(f'journal {path}{"" if text.startswith(":") else " "}{text}', reason)
+
+
+def _owner(uid: int) -> str:
     try:
-        if os.fstat(descriptor).st_mode & 0o077:
-            os.fchmod(descriptor, 0o600)
+        return pwd.getpwuid(uid).pw_name
+    except KeyError:
+        return f'uid {uid}'
+
+
+def _identify(path: Path, what: str = '') -> Optional[os.stat_result]:
+    """
+    Return the lstat of ``path`` if it is a regular file of ours, None if it is absent.
+
+    Anything else (a symlink, a directory, a device, a FIFO, another user's file) is refused
+    untouched, with the reason.
+    """
+    try:
+        status = os.lstat(path)
+    except FileNotFoundError:
+        return None
+    except OSError as error:
+        raise _refuse(path, f'{what}cannot be examined ({error.strerror})',
+                      'journal_unavailable') from None
+    kind = ('a symbolic link' if stat.S_ISLNK(status.st_mode) else
+            'a directory' if stat.S_ISDIR(status.st_mode) else
+            None if stat.S_ISREG(status.st_mode) else
+            'a device, FIFO or socket')
+    if kind is not None:
+        raise _refuse(path, f'{what}is {kind}, not a regular file: it was left untouched; set '
+                      'journal_path to a regular file (or a path that does not exist yet)',
+                      'journal_not_regular')
+    if status.st_uid != os.geteuid():
+        raise _refuse(path, f'{what}belongs to {_owner(status.st_uid)}, not to the user '
+                      f'running the node ({_owner(os.geteuid())}): it was left untouched; run '
+                      'the node as its owner or set journal_path to a file of your own',
+                      'journal_not_regular')
+    return status
+
+
+def _private(descriptor: int, status: os.stat_result) -> None:
+    if stat.S_IMODE(status.st_mode) & 0o077:
+        os.fchmod(descriptor, 0o600)
+
+
+def _make_folders(folder: Path) -> None:
+    """Create ``folder`` and every missing parent, each mode 0700."""
+    missing = []
+    while not folder.exists():
+        missing.append(folder)
+        if folder.parent == folder:
+            break
+        folder = folder.parent
+    for created in reversed(missing):
+        try:
+            os.mkdir(created, 0o700)
+        except FileExistsError:
+            continue
+        os.chmod(created, 0o700)   # the umask may have narrowed it; never widened
+
+
+def _fsync_folder(folder: Path) -> None:
+    descriptor = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        os.fsync(descriptor)   # a new directory entry survives a power cut too
     finally:
         os.close(descriptor)
-    if created:
-        directory = os.open(path.parent, os.O_RDONLY | os.O_DIRECTORY)
+
+
+def _writable_folder(path: Path) -> None:
+    """Refuse a folder SQLite cannot create the -wal and -shm in, naming it and the fix."""
+    folder = path.parent
+    if folder.is_dir() and not os.access(folder, os.W_OK | os.X_OK):
+        raise _refuse(path, f'cannot be written: its folder {folder} is read-only (SQLite '
+                      f'creates {path.name}-wal and -shm beside it); make the folder writable '
+                      f'(chmod u+w {folder}) or set journal_path to a writable folder',
+                      'journal_readonly')
+
+
+def _creation_error(path: Path, error: OSError) -> JournalError:
+    """Name a read-only folder as such, with the fix; any other failure as it is."""
+    if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+        folder = Path(error.filename) if error.filename else path.parent
+        return _refuse(path, f'cannot be created: {folder} is read-only ({error.strerror}); '
+                       f'make it writable (chmod u+w {folder}) or set journal_path to a '
+                       'writable folder', 'journal_readonly')
+    return _refuse(path, f'cannot be created: {error}', 'journal_unavailable')
+
+
+def _install(path: Path, fill: Callable[[sqlite3.Connection], None]) -> None:
+    """
+    Create a complete journal at the absent ``path``, never a half-made one.
+
+    It is filled in a private temporary file (O_EXCL, 0600), fsynced, then linked into place,
+    which fails if anything appeared there meanwhile.
+    """
+    _make_folders(path.parent)
+    _writable_folder(path)
+    descriptor, temporary = tempfile.mkstemp(prefix=f'.{path.name}.', suffix='.new',
+                                             dir=path.parent)
+    try:
+        os.fchmod(descriptor, 0o600)
+        db = sqlite3.connect(temporary, isolation_level=None)
         try:
-            os.fsync(directory)   # the new directory entry survives a power cut too
+            db.execute('PRAGMA journal_mode=MEMORY')   # a half-made file is never linked
+            fill(db)
         finally:
-            os.close(directory)
+            db.close()
+        os.fsync(descriptor)
+        os.link(temporary, path)
+    finally:
+        os.close(descriptor)
+        os.unlink(temporary)
+    _fsync_folder(path.parent)
+
+
+def _initialise(db: sqlite3.Connection) -> None:
+    db.execute(f'PRAGMA page_size={PAGE_SIZE}')
+    db.execute('BEGIN IMMEDIATE')
+    for statement in _SCHEMA.split(';'):
+        if statement.strip():
+            db.execute(statement)
+    db.execute('INSERT INTO meta (key, value) VALUES (?, ?)', ('state', CLOSED))
+    db.execute(f'PRAGMA application_id={APPLICATION_ID}')
+    db.execute(f'PRAGMA user_version={SCHEMA_VERSION}')
+    db.execute('COMMIT')
+
+
+def _verified(path: Path, row: Sequence[Any]) -> JournalEntry:
+    """Check one events row's types and checksum; return it as an entry or refuse it."""
+    sequence, stamp, kind, primitive, event_id, payload, checksum = row
+    where = f'event #{sequence}' if isinstance(sequence, int) else 'an event'
+    if not (isinstance(sequence, int) and isinstance(stamp, float)
+            and all(isinstance(text, str) for text in (kind, primitive, event_id, payload))
+            and isinstance(checksum, bytes)
+            and checksum == event_checksum(sequence, stamp, kind, primitive, event_id,
+                                           payload)):
+        raise _refuse(path, f'is damaged: {where} does not match its checksum. '
+                      + _damaged_way_out(path), 'journal_corrupt')
+    data = json.loads(payload)
+    if not isinstance(data, dict):
+        raise _refuse(path, f'is damaged: {where} has an unreadable payload. '
+                      + _damaged_way_out(path), 'journal_corrupt')
+    return JournalEntry(sequence, stamp, Event(kind, primitive, event_id, data))
 
 
 class Journal:
     """The event log of one node; open it once, bind the configuration, replay, append."""
 
-    def __init__(self, path: os.PathLike | str, clock: Callable[[], float] = time.time) -> None:
+    def __init__(self, path: os.PathLike | str, clock: Callable[[], float] = time.time,
+                 sync: str = DEFAULT_SYNC, log: Optional[Log] = None) -> None:
         self.path = Path(path)
+        if sync not in SYNC_MODES:
+            raise JournalError(f'journal_sync: unknown mode {sync!r} (expected one of '
+                               f'{", ".join(SYNC_MODES)})', 'invalid_parameter')
+        self.sync = sync
         self._clock = clock
+        self._log = log or _python_log
         self.errors = 0
         self.last_error = ''
         self.last_commit: Optional[float] = None
+        self.status = OK
+        self.fingerprint = ''
+        #: True when this open created the journal (a new, empty one).
+        self.created = False
+        self._db: Optional[sqlite3.Connection] = None
+        self._descriptor = -1
+        self._marked = False
+        self._open_path()
+        if self.created:
+            self._log('warning', f'created a new journal at {self.path}')
+
+    # -- opening ---------------------------------------------------------------------------
+
+    def _open_path(self) -> None:
+        """Identify the path, create a journal there if absent, open and lock it, check it."""
+        if _identify(self.path) is None:
+            try:
+                _install(self.path, _initialise)
+            except FileExistsError:
+                pass   # another process created it meanwhile: open it as found below
+            except JournalError:
+                raise
+            except OSError as error:
+                raise _creation_error(self.path, error) from None
+            except sqlite3.Error as error:
+                raise _refuse(self.path, f'cannot be created: {error}',
+                              'journal_unavailable') from None
+            else:
+                self.created = True
+        status = _identify(self.path)
+        if status is None:
+            raise _refuse(self.path, 'disappeared while it was being opened',
+                          'journal_unavailable')
+        _writable_folder(self.path)
+        wal_present = self._sidecars()
         try:
-            _create_private(self.path)
+            descriptor = os.open(self.path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
         except OSError as error:
-            raise JournalError(f'journal {self.path}: cannot create it: {error}',
-                               'journal_unavailable') from None
+            if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+                raise _refuse(self.path, f'cannot be opened for writing ({error.strerror}): '
+                              f'make it writable (chmod u+w {self.path}) or set journal_path '
+                              'to another file', 'journal_readonly') from None
+            raise _refuse(self.path, f'cannot be opened: {error.strerror}',
+                          'journal_unavailable') from None
+        try:
+            self._claim(descriptor, status)
+            self._descriptor = descriptor
+        except BaseException:
+            os.close(descriptor)
+            raise
         try:
             self._db = sqlite3.connect(str(self.path), isolation_level=None, timeout=0.5)
-        except sqlite3.Error as error:
-            raise JournalError(f'journal {self.path}: cannot open it: {error}',
-                               'journal_unavailable') from None
-        try:
-            self._open()
-        except sqlite3.Error as error:
-            self._db.close()
-            raise self._open_error(error) from None
-        except JournalError:
-            self._db.close()
+            self._open(wal_present)
+            self._sidecars()   # -wal and -shm exist now: 0600 from the first write
+        except BaseException as error:
+            self._release()
+            if isinstance(error, JournalError):
+                raise
+            if isinstance(error, _DAMAGE):
+                raise self._open_error(error) from None
             raise
 
-    def _open_error(self, error: sqlite3.Error) -> JournalError:
+    def _sidecars(self) -> bool:
+        """Identify -wal and -shm (refusing anything odd), make them 0600; say if a -wal is."""
+        present = False
+        for suffix in SIDECARS:
+            sidecar = Path(f'{self.path}{suffix}')
+            status = _identify(sidecar, f'(its {suffix} file {sidecar}) ')
+            if status is None:
+                continue
+            present = present or suffix == '-wal'
+            if stat.S_IMODE(status.st_mode) & 0o077:
+                os.chmod(sidecar, 0o600, follow_symlinks=False)
+        return present
+
+    def _claim(self, descriptor: int, status: os.stat_result) -> None:
+        """Check what was opened is what was identified, a SQLite file; lock it, 0600."""
+        opened = os.fstat(descriptor)
+        if (opened.st_dev, opened.st_ino) != (status.st_dev, status.st_ino):
+            raise _refuse(self.path, 'was replaced while it was being opened',
+                          'journal_unavailable')
+        header = os.pread(descriptor, len(SQLITE_MAGIC), 0)
+        if header != SQLITE_MAGIC and opened.st_size == 0:
+            raise _refuse(self.path, 'is an empty (0-byte) file, not an lfd_ambiguity '
+                          'journal: it was left untouched. ' + _way_out(self.path),
+                          'journal_foreign')
+        if header != SQLITE_MAGIC:
+            raise _refuse(self.path, 'is not an SQLite file (or its header is damaged): it '
+                          'was left untouched. ' + _way_out(self.path), 'journal_corrupt')
+        try:
+            fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            raise _refuse(self.path, 'is in use by another process (locked): stop the other '
+                          'node or set journal_path to another file', 'journal_locked') from None
+        _private(descriptor, opened)
+        self._identity = (opened.st_dev, opened.st_ino)
+
+    def _open_error(self, error: BaseException) -> JournalError:
         text = str(error)
         if 'locked' in text or 'busy' in text:
-            return JournalError(f'journal {self.path} is in use by another process ({text}): '
-                                'stop the other node or set journal_path to another file',
-                                'journal_locked')
-        return JournalError(f'journal {self.path} is unreadable ({text}). '
-                            + _way_out(self.path), 'journal_corrupt')
+            return _refuse(self.path, f'is in use by another process ({text}): stop the other '
+                           'node or set journal_path to another file', 'journal_locked')
+        if 'readonly' in text or 'read-only' in text:
+            return _refuse(self.path, f'cannot be written ({text}): make it and its folder '
+                           'writable or set journal_path to another file', 'journal_readonly')
+        return _refuse(self.path, f'is unreadable ({text}). ' + _damaged_way_out(self.path),
+                       'journal_corrupt')
 
-    def _open(self) -> None:
+    def _open(self, wal_present: bool) -> None:
         db = self._db
-        db.execute('PRAGMA locking_mode=EXCLUSIVE')   # the lock is held until close
         # Identify the file before changing anything: a foreign file is left byte for byte.
         application = db.execute('PRAGMA application_id').fetchone()[0]
-        tables = db.execute('SELECT count(*) FROM sqlite_master').fetchone()[0]
         version = db.execute('PRAGMA user_version').fetchone()[0]
-        fresh = application == 0 and tables == 0
-        if not fresh and application != APPLICATION_ID:
-            raise JournalError(f'{self.path} is an SQLite file but not an lfd_ambiguity '
-                               'journal. ' + _way_out(self.path), 'journal_foreign')
-        if not fresh and version != SCHEMA_VERSION:
-            raise JournalError(f'journal {self.path} has schema version {version}, this node '
-                               f'reads version {SCHEMA_VERSION}. ' + _way_out(self.path),
-                               'journal_version')
-        if fresh:
-            db.execute(f'PRAGMA page_size={PAGE_SIZE}')   # only takes before the first write
+        if application != APPLICATION_ID:
+            raise _refuse(self.path, 'is an SQLite file but not an lfd_ambiguity journal: it '
+                          'was left untouched. ' + _way_out(self.path), 'journal_foreign')
+        if version not in (1, SCHEMA_VERSION):
+            raise _refuse(self.path, f'has schema version {version}, this node reads version '
+                          f'{SCHEMA_VERSION}. ' + _way_out(self.path), 'journal_version')
         mode = db.execute('PRAGMA journal_mode=WAL').fetchone()[0]
         if mode != 'wal':
-            raise JournalError(f'journal {self.path}: SQLite refused WAL mode ({mode})',
-                               'journal_unavailable')
-        db.execute(f'PRAGMA synchronous={SYNCHRONOUS}')
-        if fresh:
-            db.execute('BEGIN IMMEDIATE')
-            try:
-                for statement in _SCHEMA.split(';'):
-                    if statement.strip():
-                        db.execute(statement)
-                db.execute(f'PRAGMA application_id={APPLICATION_ID}')
-                db.execute(f'PRAGMA user_version={SCHEMA_VERSION}')
-                db.execute('COMMIT')
-            except BaseException:
-                db.execute('ROLLBACK')
-                raise
+            raise _refuse(self.path, f': SQLite refused WAL mode ({mode})',
+                          'journal_unavailable')
+        db.execute(f'PRAGMA synchronous={SYNC_MODES[self.sync]}')
+        if version == 1:
+            self._upgrade()
+        state = self._meta('state')
+        if state not in (RUNNING, CLOSED):
+            raise _refuse(self.path, f'is damaged: its state is {state!r}. '
+                          + _damaged_way_out(self.path), 'journal_corrupt')
+        if state == RUNNING and not wal_present:
+            raise _refuse(
+                self.path, f'was not closed cleanly and its -wal file ({self.path}-wal) is '
+                'missing: the events committed after its last checkpoint are lost (a -wal '
+                'deleted after a crash, or a copy of the main file alone). Put the -wal back '
+                f'beside it if you have it; otherwise lfd_journal salvage {self.path} goes on '
+                'with the events the file holds. A backup is lfd_journal backup, or both files '
+                'of a stopped node', 'journal_wal_lost')
         self._events, self._last_sequence, self.last_commit = db.execute(
             'SELECT count(*), coalesce(max(sequence), 0), max(stamp) FROM events').fetchone()
-        self.fingerprint = ''
+        self._marked = False
+
+    def _mark_running(self) -> None:
+        """
+        Before the first write, record in the main file that the journal is open.
+
+        Events then live in the -wal until a checkpoint: a later open that finds the mark but
+        no -wal knows the -wal was lost. A journal only read is never written.
+        """
+        if not self._marked:
+            self._set_meta('state', RUNNING)
+            self._db.execute('PRAGMA wal_checkpoint(TRUNCATE)')
+            self._marked = True
+
+    def _upgrade(self) -> None:
+        """Upgrade a version-1 journal in place, in one transaction: checksums for old rows."""
+        db = self._db
+        db.execute('BEGIN IMMEDIATE')
+        try:
+            for statement in _UPGRADE_1.split(';'):
+                if statement.strip():
+                    db.execute(statement)
+            rows = db.execute('SELECT sequence, stamp, kind, primitive, event_id, payload '
+                              'FROM events').fetchall()
+            db.executemany('UPDATE events SET stamp = ?, checksum = ? WHERE sequence = ?',
+                           [(float(stamp), event_checksum(sequence, float(stamp), *rest),
+                             sequence) for sequence, stamp, *rest in rows])
+            db.execute('INSERT INTO meta (key, value) VALUES (?, ?)', ('state', CLOSED))
+            db.execute(f'PRAGMA user_version={SCHEMA_VERSION}')
+            db.execute('COMMIT')
+        except BaseException:
+            db.execute('ROLLBACK')
+            raise
+        self._log('warning', f'journal {self.path}: upgraded from schema version 1 to '
+                  f'{SCHEMA_VERSION} in place (checksums computed for its {len(rows)} events); '
+                  'releases before it cannot read it any more')
+
+    def _meta(self, key: str, default: str = '') -> str:
+        row = self._db.execute('SELECT value FROM meta WHERE key = ?', (key,)).fetchone()
+        return default if row is None else row[0]
+
+    def _set_meta(self, key: str, value: str) -> None:
+        self._db.execute('INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)', (key, value))
+
+    def _release(self) -> None:
+        """Close the connection and the locked descriptor (the lock goes with it)."""
+        if self._db is not None:
+            self._db.close()
+            self._db = None
+        if self._descriptor >= 0:
+            os.close(self._descriptor)
+            self._descriptor = -1
+
+    # -- configuration ---------------------------------------------------------------------
 
     def bind(self, descriptions: Mapping[str, Any]) -> list[str]:
         """
@@ -208,13 +562,7 @@ class Journal:
         A journaled primitive that is no longer configured, or configured differently, is
         refused with every difference named; new primitives are recorded. Return those.
         """
-        try:
-            rows = {primitive: (print_, json.loads(text)) for primitive, print_, text in
-                    self._db.execute('SELECT primitive, fingerprint, description '
-                                     'FROM configuration')}
-        except (sqlite3.Error, ValueError) as error:
-            raise JournalError(f'journal {self.path}: unreadable configuration ({error}). '
-                               + _way_out(self.path), 'journal_corrupt') from None
+        rows = self.configuration()
         problems = []
         for primitive, (print_, journaled) in rows.items():
             if primitive not in descriptions:
@@ -233,58 +581,174 @@ class Journal:
                 'INSERT INTO configuration (primitive, fingerprint, description) '
                 'VALUES (?, ?, ?)',
                 (p, fingerprint(descriptions[p]), canonical_json(descriptions[p])))
-                for p in added])
+                for p in added], 'the configuration')
         self.fingerprint = fingerprint(dict(descriptions))
         return added
 
-    def _transaction(self, statements: list[tuple[str, tuple]]) -> None:
+    def configuration(self) -> dict[str, tuple[str, Any]]:
+        """Return each journaled primitive's (fingerprint, description), each one verified."""
         try:
-            self._db.execute('BEGIN IMMEDIATE')
+            rows = {}
+            for primitive, print_, text in self._db.execute(
+                    'SELECT primitive, fingerprint, description FROM configuration'):
+                description = json.loads(text)
+                if fingerprint(description) != print_:
+                    raise _refuse(self.path, f'is damaged: the configuration of {primitive!r} '
+                                  'does not match its fingerprint. '
+                                  + _damaged_way_out(self.path), 'journal_corrupt')
+                rows[primitive] = (print_, description)
+            return rows
+        except _DAMAGE as error:
+            raise _refuse(self.path, f'is damaged: unreadable configuration ({error}). '
+                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+
+    # -- reading ---------------------------------------------------------------------------
+
+    def entries(self, after: int = 0) -> Iterator[JournalEntry]:
+        """
+        Yield every journaled event with a sequence above ``after``, in order, verified.
+
+        A row that does not match its checksum, a missing row, or anything SQLite cannot read
+        is refused (``journal_corrupt``, naming the event), never yielded.
+        """
+        compacted = self._compacted_through()
+        if after < compacted:
+            raise _refuse(self.path, f'holds no events up to #{compacted} any more (they '
+                          'were compacted into a snapshot): replay from its snapshot',
+                          'journal_compacted')
+        expected = after + 1
+        try:
+            last = self._sequence_counter()
+            cursor = self._db.execute(f'SELECT {_COLUMNS} FROM events WHERE sequence > ? '
+                                      'ORDER BY sequence', (after,))
+            for row in cursor:
+                entry = _verified(self.path, row)
+                if entry.sequence != expected:
+                    raise self._missing(expected, entry.sequence - 1)
+                expected += 1
+                yield entry
+        except JournalError:
+            raise
+        except _DAMAGE as error:
+            raise _refuse(self.path, f'is damaged after event #{expected - 1} ({error}). '
+                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+        if expected - 1 < last:
+            raise self._missing(expected, last)
+
+    def _missing(self, first: int, last: int) -> JournalError:
+        which = f'#{first}' if first == last else f'#{first} to #{last}'
+        return _refuse(self.path, f'is damaged: event {which} is missing. '
+                       + _damaged_way_out(self.path), 'journal_corrupt')
+
+    def _sequence_counter(self) -> int:
+        """Return the last sequence ever given (SQLite's AUTOINCREMENT counter), 0 before any."""
+        row = self._db.execute("SELECT seq FROM sqlite_sequence WHERE name = 'events'").fetchone()
+        value = 0 if row is None else row[0]
+        if not isinstance(value, int):
+            raise TypeError(f'sequence counter {value!r}')
+        return value
+
+    def _compacted_through(self) -> int:
+        """Return the last sequence folded into a snapshot and deleted (0: none)."""
+        try:
+            return int(self._meta('compacted_through', '0'))
+        except _DAMAGE as error:
+            raise _refuse(self.path, f'is damaged: unreadable meta table ({error}). '
+                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+
+    def digest(self, kind: str, event_id: str) -> Optional[bytes]:
+        """
+        Return the content digest of the journaled event with this id (None: not journaled).
+
+        That is Event.digest, read through the unique index and verified, so a session can
+        recognise a re-sent event without holding every id in memory.
+        """
+        if not event_id:
+            return None
+        try:
+            row = self._db.execute(f'SELECT {_COLUMNS} FROM events INDEXED BY events_by_id '
+                                   "WHERE kind = ? AND event_id = ? AND event_id != ''",
+                                   (kind, event_id)).fetchone()
+            if row is None:
+                return None
+            entry = _verified(self.path, row)
+        except JournalError:
+            raise
+        except _DAMAGE as error:
+            raise _refuse(self.path, f'is damaged: the event with id {event_id!r} is '
+                          f'unreadable ({error}). ' + _damaged_way_out(self.path),
+                          'journal_corrupt') from None
+        if (entry.event.kind, entry.event.event_id) != (kind, event_id):
+            raise _refuse(self.path, f'is damaged: its index of ids points {event_id!r} at '
+                          f'event #{entry.sequence}. ' + _damaged_way_out(self.path),
+                          'journal_corrupt')
+        return entry.event.digest()
+
+    def latest_snapshot(self) -> Optional[tuple[int, dict]]:
+        """Return the newest snapshot as (sequence, state), verified; None if there is none."""
+        try:
+            row = self._db.execute('SELECT sequence, stamp, state, checksum FROM snapshots '
+                                   'ORDER BY sequence DESC LIMIT 1').fetchone()
+            if row is None:
+                return None
+            sequence, stamp, text, checksum = row
+            if not (isinstance(sequence, int) and isinstance(stamp, float)
+                    and isinstance(text, str) and isinstance(checksum, bytes)
+                    and checksum == snapshot_checksum(sequence, stamp, text)):
+                raise _refuse(self.path, f'is damaged: the snapshot at event #{sequence} does '
+                              'not match its checksum. ' + _damaged_way_out(self.path),
+                              'journal_corrupt')
+            state = json.loads(text)
+            if not isinstance(state, dict):
+                raise TypeError('the snapshot is not an object')
+            return sequence, state
+        except JournalError:
+            raise
+        except _DAMAGE as error:
+            raise _refuse(self.path, f'is damaged: unreadable snapshot ({error}). '
+                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+
+    # -- writing ---------------------------------------------------------------------------
+
+    def _transaction(self, statements: Iterable[tuple[str, tuple]], what: str) -> None:
+        """Run statements in ONE transaction on the journal at the path (one fsync)."""
+        restored = self._ensure_present()
+        db = self._db
+        try:
+            self._mark_running()
+            db.execute('BEGIN IMMEDIATE')
             for sql, arguments in statements:
-                self._db.execute(sql, arguments)
-            self._db.execute('COMMIT')
+                db.execute(sql, arguments)
+            db.execute('COMMIT')
         except sqlite3.Error as error:
-            if self._db.in_transaction:
-                self._db.execute('ROLLBACK')
-            raise self._write_error(error, 'the configuration') from None
+            if db.in_transaction:
+                db.execute('ROLLBACK')
+            raise self._write_error(error, what) from None
+        # Moved during the commit: the copy restored now holds it too.
+        restored = self._ensure_present() or restored
+        if not restored:
+            self.status = OK   # a commit succeeded again: /diagnostics is back to OK
 
     def _write_error(self, error: sqlite3.Error, what: str) -> JournalError:
         self.errors += 1
         self.last_error = f'{type(error).__name__}: {error}'
-        return JournalError(f'journal {self.path}: could not record {what} ({error}); '
-                            'nothing was applied', 'journal_write_failed')
+        self.status = FAILING
+        return _refuse(self.path, f': could not record {what} ({error}); nothing was applied',
+                       'journal_write_failed')
 
-    def entries(self) -> Iterator[JournalEntry]:
-        """Yield every journaled event in the order it was applied."""
-        cursor = self._db.execute('SELECT sequence, stamp, kind, primitive, event_id, payload '
-                                  'FROM events ORDER BY sequence')
-        for sequence, stamp, kind, primitive, event_id, payload in cursor:
-            try:
-                data = json.loads(payload)
-            except ValueError:
-                data = None
-            if not isinstance(data, dict):
-                raise JournalError(f'journal {self.path}: event #{sequence} has an unreadable '
-                                   'payload. ' + _way_out(self.path),
-                                   'journal_corrupt')
-            yield JournalEntry(sequence, stamp, Event(kind, primitive, event_id, data))
+    def _rows(self, events: Sequence[Event], stamp: float) -> list[tuple[str, tuple]]:
+        rows = []
+        for sequence, event in enumerate(events, self._last_sequence + 1):
+            payload = canonical_json(event.payload)
+            rows.append((_INSERT, (sequence, stamp, event.kind, event.primitive,
+                                   event.event_id, payload,
+                                   event_checksum(sequence, stamp, event.kind, event.primitive,
+                                                  event.event_id, payload))))
+        return rows
 
     def append(self, event: Event) -> int:
-        """Record one event durably (committed and fsynced on return); return its sequence."""
-        stamp = self._clock()
-        try:
-            # Autocommit: the INSERT is its own transaction, committed before execute returns.
-            cursor = self._db.execute(
-                'INSERT INTO events (stamp, kind, primitive, event_id, payload) '
-                'VALUES (?, ?, ?, ?, ?)',
-                (stamp, event.kind, event.primitive, event.event_id,
-                 canonical_json(event.payload)))
-        except sqlite3.Error as error:
-            raise self._write_error(error, f'{event.kind} {event.event_id!r}') from None
-        self.last_commit = stamp
-        self._events += 1
-        self._last_sequence = cursor.lastrowid
-        return cursor.lastrowid
+        """Record one event durably (committed on return); return its sequence."""
+        return self.append_many([event])[0]
 
     def append_many(self, events: Sequence[Event]) -> list[int]:
         """
@@ -294,35 +758,122 @@ class Journal:
         """
         if not events:
             return []
-        stamp = self._clock()
-        sequences = []
-        try:
-            self._db.execute('BEGIN IMMEDIATE')
-            for event in events:
-                sequences.append(self._db.execute(
-                    'INSERT INTO events (stamp, kind, primitive, event_id, payload) '
-                    'VALUES (?, ?, ?, ?, ?)',
-                    (stamp, event.kind, event.primitive, event.event_id,
-                     canonical_json(event.payload))).lastrowid)
-            self._db.execute('COMMIT')
-        except sqlite3.Error as error:
-            if self._db.in_transaction:
-                self._db.execute('ROLLBACK')
-            raise self._write_error(error, f'{len(events)} events') from None
+        stamp = float(self._clock())
+        what = (f'{events[0].kind} {events[0].event_id!r}' if len(events) == 1
+                else f'{len(events)} events')
+        self._transaction(self._rows(events, stamp), what)
+        first = self._last_sequence + 1
         self.last_commit = stamp
         self._events += len(events)
-        self._last_sequence = sequences[-1]
-        return sequences
+        self._last_sequence += len(events)
+        return list(range(first, first + len(events)))
+
+    def write_snapshot(self, sequence: int, state: Mapping[str, Any]) -> None:
+        """Record the state after event ``sequence`` (canonical JSON, checksummed), one commit."""
+        if not 0 <= sequence <= self._last_sequence:
+            raise ValueError(f'snapshot at event #{sequence}: the journal ends at '
+                             f'#{self._last_sequence}')
+        stamp = float(self._clock())
+        text = canonical_json(dict(state))
+        self._transaction([('INSERT OR REPLACE INTO snapshots (sequence, stamp, state, '
+                            'checksum) VALUES (?, ?, ?, ?)',
+                            (sequence, stamp, text, snapshot_checksum(sequence, stamp, text)))],
+                          f'the snapshot at event #{sequence}')
+
+    # -- the path stays the journal --------------------------------------------------------
+
+    def _moved(self) -> str:
+        """Say how the path no longer names the file the node opened ('' if it still does)."""
+        try:
+            status = os.lstat(self.path)
+        except FileNotFoundError:
+            return 'it was removed or renamed'
+        except OSError as error:
+            return f'it cannot be examined ({error.strerror})'
+        if (status.st_dev, status.st_ino) != self._identity:
+            return 'another file took its place'
+        return ''
+
+    def _ensure_present(self) -> bool:
+        """
+        Restore the journal at its path if the path lost it; True if it restored one now.
+
+        Refuse (``journal_lost``) while it cannot be restored: an event journaled in a file
+        nobody can find again would be lost at the next start.
+        """
+        if self._db is None:
+            raise _refuse(self.path, 'is closed', 'journal_lost')
+        how = self._moved()
+        if not how:
+            return False
+        problem = self._restore()
+        if problem:
+            self.errors += 1
+            self.last_error = (f'journal lost: {how} while the node ran, and it cannot be '
+                               f'restored there ({problem})')
+            if self.status != LOST:
+                self._log('error', f'journal {self.path}: {self.last_error}; new events are '
+                          'refused until it can be restored')
+            self.status = LOST
+            raise _refuse(self.path, f'is lost: {how} while the node ran and it cannot be '
+                          f'restored there ({problem}); new events are refused until it can '
+                          'be (make the folder writable, move what took its place away)',
+                          'journal_lost')
+        self.errors += 1
+        self.last_error = (f'journal restored: {how} while the node ran; restored at the path '
+                           f'from the open journal with all {self._events} events')
+        self._log('error', f'journal {self.path}: {self.last_error}')
+        self.status = RESTORED
+        return True
+
+    def _restore(self) -> str:
+        """
+        Write a complete copy of the open journal at the path and switch to it.
+
+        The copy is linked into place before the old connection closes: closing it deletes
+        the -wal and -shm names beside the path, which belong to the old file until the new
+        one is opened. Return the problem, '' once restored.
+        """
+        if os.path.lexists(self.path):
+            return f'{self.path} now holds another file: move it away'
+
+        def copy(target: sqlite3.Connection) -> None:
+            self._db.backup(target)
+            target.execute('UPDATE meta SET value = ? WHERE key = ?', (CLOSED, 'state'))
+
+        try:
+            _install(self.path, copy)
+        except (JournalError, OSError, sqlite3.Error) as error:
+            return str(error)
+        self._release()
+        try:
+            self._open_path()
+        except JournalError as error:
+            return str(error)
+        return ''
+
+    # -- health and closing ----------------------------------------------------------------
 
     def health(self) -> JournalHealth:
-        """Return path, event count, last commit and errors, for /diagnostics."""
+        """Return path, event count, last commit, errors and status, for /diagnostics."""
         return JournalHealth(str(self.path), self._events, self._last_sequence,
                              self.last_commit, self.errors, self.last_error,
-                             fingerprint=self.fingerprint)
+                             synchronous=SYNC_MODES[self.sync], fingerprint=self.fingerprint,
+                             status=self.status, sync=self.sync)
 
     def close(self) -> None:
-        """Close the database, releasing the lock."""
-        self._db.close()
+        """Mark the journal closed, checkpoint it into one self-contained file, unlock it."""
+        if self._db is None:
+            return
+        try:
+            self._ensure_present()   # removed since the last commit: restore it first
+            if self._marked:
+                self._set_meta('state', CLOSED)
+                self._db.execute('PRAGMA wal_checkpoint(TRUNCATE)')
+        except (JournalError, sqlite3.Error):
+            pass   # still closed; the next open recovers from the -wal (or says it is lost)
+        finally:
+            self._release()
 
     def __enter__(self) -> 'Journal':
         return self
