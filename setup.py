@@ -44,6 +44,7 @@ setup(
             'lfd_figure2 = lfd_ambiguity.tools.figure2:main',
             'lfd_record = lfd_ambiguity.tools.recorder:main',
             'lfd_plot = lfd_ambiguity.tools.plot:main',
+            'lfd_journal = lfd_ambiguity.tools.journal:main',
         ],
     },
 )

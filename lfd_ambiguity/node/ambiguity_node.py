@@ -25,7 +25,6 @@ configure and activate at start, the managed one (:mod:`.lifecycle_node`) on eac
 
 from dataclasses import dataclass
 from itertools import groupby
-import os
 import sys
 from typing import Any, Callable, Optional
 
@@ -48,6 +47,7 @@ from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
+from ..core.persistence.journal import resolve_journal_path
 from ..core.session import OUTCOMES
 
 #: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
@@ -139,8 +139,9 @@ class AmbiguityParts:
         self._intent_type = intent_message_type(settings['intent_type'])
         self._topics = checked_topics(settings['demonstration_topics'])
         configs = primitives_config(declare_primitives(self, self.parameters))
-        journal_path = os.path.expanduser(settings['journal_path'])
-        journal = Journal(journal_path) if journal_path else None
+        journal_path = resolve_journal_path(settings['journal_path'])
+        journal = (Journal(journal_path, sync=settings['journal_sync'], log=self._journal_log)
+                   if journal_path else None)
         try:
             # Replays the journal: the state every subscriber saw before a crash.
             self.session = TeachingSession(configs, journal,
@@ -315,6 +316,13 @@ class AmbiguityParts:
     def _set_choose_strategy(self, value: str) -> None:
         if self.session is not None:
             self.session.choose_strategy = value
+
+    def _journal_log(self, level: str, text: str) -> None:
+        """Log what the journal reports: a new journal (WARN), a removal or loss (ERROR)."""
+        if level == 'error':
+            self.get_logger().error(text)
+        else:
+            self.get_logger().warning(text)
 
     def _handled(self, outcome: Outcome) -> None:
         # One call site per severity: rclpy refuses a call site whose severity changes.

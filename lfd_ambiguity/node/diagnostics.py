@@ -80,22 +80,32 @@ def journal_status(session: TeachingSession, node_name: str) -> DiagnosticStatus
                                 message='journal disabled (journal_path is empty): learning '
                                         'is lost when the node stops',
                                 values=_values([('path', ''), ('replayed', 0)]))
-    level = DiagnosticStatus.ERROR if health.errors else DiagnosticStatus.OK
-    message = (f'{health.errors} write error(s), last: {health.last_error}' if health.errors
-               else f'{health.events} events journaled')
+    # ERROR while commits fail, the journal is lost, or was just restored; OK again once a
+    # commit succeeds (the error count stays).
+    level = DiagnosticStatus.OK if health.status == 'ok' else DiagnosticStatus.ERROR
+    message = f'{health.events} events journaled'
+    if health.status != 'ok':
+        message = f'{health.errors} journal error(s), last: {health.last_error}'
+    elif health.errors:
+        message += f'; {health.errors} earlier error(s), last: {health.last_error}'
+
     return DiagnosticStatus(level=level, name=name, hardware_id='', message=message,
                             values=_values([
                                 ('path', health.path), ('events', health.events),
                                 ('last_sequence', health.last_sequence),
                                 ('last_commit', _iso(health.last_commit)),
                                 ('errors', health.errors), ('last_error', health.last_error),
+                                ('status', health.status),
                                 ('synchronous', health.synchronous),
+                                ('journal_sync', health.sync),
                                 ('replayed', session.replayed),
                                 ('configuration_fingerprint', health.fingerprint)]))
 
 
 def diagnostic_array(session: TeachingSession, node_name: str, stamp: Time,
                      topics: Optional[TopicCounts] = None) -> DiagnosticArray:
-    """Build the array the node publishes periodically."""
+    """Build the array the node publishes periodically (checking the journal is in place)."""
+    if session.journal is not None:
+        session.journal.watch()   # one stat: a journal removed while idle is restored now
     return DiagnosticArray(header=Header(stamp=stamp), status=[
         learning_status(session, node_name, topics), journal_status(session, node_name)])

@@ -145,10 +145,16 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   DEFAULT_STRATEGY, read_only=False, choices=STRATEGIES),
     ParameterSpec('journal_path', Parameter.Type.STRING,
                   'SQLite journal of every accepted event, replayed at start; empty disables '
-                  'it (learning then dies with the process). Default: '
+                  'it (learning then dies with the process); a relative path is taken '
+                  'under $ROS_HOME (default ~/.ros). Default: '
                   '$ROS_HOME/lfd_ambiguity/<namespace>/<node>/journal.sqlite3, one per node.',
                   str(default_journal_path(node=JOURNAL_PLACEHOLDER)),
                   node_default=JournalDefault()),
+    ParameterSpec('journal_sync', Parameter.Type.STRING,
+                  'Durability of each journal commit: full (SQLite synchronous=FULL, an fsync '
+                  'per commit: survives a power cut) or normal (WAL with synchronous=NORMAL: '
+                  'survives a crash or SIGKILL of the node, may lose the last commits to a '
+                  'power cut).', 'full', choices=('full', 'normal')),
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
                   float_range=(0.0, 3600.0)),

@@ -15,9 +15,11 @@
 """The journal in the core: durable, private, replayed exactly, refused when it does not fit."""
 
 from contextlib import closing
+import logging
 import os
 from pathlib import Path
 import sqlite3
+import shutil
 import stat
 import subprocess
 import sys
@@ -353,3 +355,264 @@ def test_replay_of_any_event_stream_rebuilds_the_live_state(tmp_path_factory, ev
         assert states(memory) == expected
     with Journal(path) as journal:
         assert states(TeachingSession(configs(), journal)) == expected
+
+
+# -- the path: identified before it is touched ---------------------------------------------
+
+def teach_one(path: Path, ident: str = 'd1', colour: str = 'red', **options) -> None:
+    with Journal(path, **options) as journal:
+        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
+                                                                 'colour': colour}, ident)
+
+
+def refused_untouched(path: Path, reason: str, fragment: str) -> JournalError:
+    """Open ``path``; it must be refused with ``reason`` and left exactly as it was."""
+    before = os.lstat(path)
+    with pytest.raises(JournalError) as refused:
+        Journal(path)
+    after = os.lstat(path)
+    assert refused.value.reason == reason and fragment in str(refused.value), refused.value
+    assert (after.st_mode, after.st_size, after.st_mtime_ns) == \
+        (before.st_mode, before.st_size, before.st_mtime_ns)
+    assert not any(os.path.lexists(f'{path}{suffix}') for suffix in ('-wal', '-shm',
+                                                                      '-journal'))
+    return refused.value
+
+
+def test_a_symlink_at_the_path_is_refused_and_its_target_untouched(tmp_path):
+    target = tmp_path / 'notes.txt'
+    target.write_text('my notes')
+    target.chmod(0o644)
+    link = tmp_path / 'journal.sqlite3'
+    link.symlink_to(target)
+    refused_untouched(link, 'journal_not_regular', 'is a symbolic link')
+    assert stat.S_IMODE(target.stat().st_mode) == 0o644 and target.read_text() == 'my notes'
+
+
+def test_a_fifo_a_directory_and_a_device_are_refused_untouched(tmp_path):
+    fifo = tmp_path / 'fifo.sqlite3'
+    os.mkfifo(fifo, 0o644)
+    refused_untouched(fifo, 'journal_not_regular', 'a device, FIFO or socket')
+    folder = tmp_path / 'folder.sqlite3'
+    folder.mkdir(mode=0o755)
+    refused_untouched(folder, 'journal_not_regular', 'is a directory')
+    refused_untouched(Path('/dev/null'), 'journal_not_regular', 'a device, FIFO or socket')
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason='giving a file to another user needs root')
+def test_a_file_of_another_user_is_refused_untouched(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    teach_one(path)
+    path.chmod(0o644)
+    os.chown(path, 65534, 65534)
+    refused_untouched(path, 'journal_not_regular', 'not to the user running the node')
+
+
+def test_an_empty_file_is_refused_not_initialised(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    path.touch()
+    error = refused_untouched(path, 'journal_foreign', 'empty (0-byte) file')
+    assert f'mv {path} {path}.old' in str(error) and path.stat().st_size == 0
+
+
+def test_an_empty_sqlite_file_is_refused_as_foreign(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    sqlite3.connect(path).execute('PRAGMA user_version=0').connection.close()
+    with closing(sqlite3.connect(path)) as db, db:
+        db.execute('VACUUM')
+    assert path.read_bytes()[:16] == b'SQLite format 3\x00'
+    refused_untouched(path, 'journal_foreign', 'not an lfd_ambiguity journal')
+
+
+def test_a_loose_wal_left_by_a_crash_is_tightened_and_an_odd_one_refused(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    teach_one(path)
+    wal = Path(f'{path}-wal')
+    wal.touch(mode=0o644)
+    wal.chmod(0o644)
+    with Journal(path):
+        assert stat.S_IMODE(wal.stat().st_mode) == 0o600
+        assert stat.S_IMODE(Path(f'{path}-shm').stat().st_mode) == 0o600
+    wal.unlink(missing_ok=True)
+    wal.symlink_to(tmp_path / 'elsewhere')
+    with pytest.raises(JournalError) as refused:
+        Journal(path)
+    assert refused.value.reason == 'journal_not_regular' and '-wal' in str(refused.value)
+    assert not (tmp_path / 'elsewhere').exists()
+
+
+def test_created_folders_are_private_down_to_the_first_existing_one(tmp_path):
+    path = tmp_path / 'a' / 'b' / 'c' / 'journal.sqlite3'
+    old_umask = os.umask(0o022)
+    try:
+        teach_one(path)
+    finally:
+        os.umask(old_umask)
+    for folder in (tmp_path / 'a', tmp_path / 'a' / 'b', path.parent):
+        assert stat.S_IMODE(folder.stat().st_mode) == 0o700, folder
+    assert stat.S_IMODE(path.stat().st_mode) == 0o600
+    assert sorted(p.name for p in path.parent.iterdir()) == ['journal.sqlite3']
+
+
+def test_a_relative_journal_path_is_taken_under_ros_home(monkeypatch):
+    from lfd_ambiguity.core.persistence.journal import resolve_journal_path
+    assert resolve_journal_path('robot/journal.sqlite3', {'ROS_HOME': '/srv/ros'}) == \
+        '/srv/ros/robot/journal.sqlite3'
+    monkeypatch.setenv('HOME', '/home/teacher')
+    assert resolve_journal_path('j.sqlite3', {}) == '/home/teacher/.ros/j.sqlite3'
+    assert resolve_journal_path('~/j.sqlite3', {}) == '/home/teacher/j.sqlite3'
+    assert resolve_journal_path('/abs/j.sqlite3', {'ROS_HOME': '/srv'}) == '/abs/j.sqlite3'
+    assert resolve_journal_path('', {'ROS_HOME': '/srv'}) == ''
+
+
+def _without_root_powers() -> list[str]:
+    """Prefix a command so root, too, is held to file modes (setpriv drops DAC override)."""
+    if os.geteuid() != 0:
+        return []
+    return ['setpriv', '--inh-caps=-all', '--bounding-set=-dac_override,-dac_read_search']
+
+
+@pytest.mark.parametrize('existing', [False, True], ids=['new journal', 'existing journal'])
+def test_a_read_only_folder_is_named_as_such_with_the_fix(tmp_path, existing):
+    folder = tmp_path / 'readonly'
+    folder.mkdir()
+    path = folder / 'journal.sqlite3'
+    if existing:
+        teach_one(path)
+    folder.chmod(0o500)
+    probe = ('import sys\nfrom lfd_ambiguity.core import Journal, JournalError\n'
+             'try:\n    Journal(sys.argv[1])\nexcept JournalError as e:\n'
+             '    print(e.reason, e)\n')
+    env = {**os.environ, 'PYTHONPATH': str(Path(__file__).resolve().parents[2])}
+    try:
+        result = subprocess.run([*_without_root_powers(), sys.executable, '-c', probe,
+                                 str(path)], capture_output=True, text=True, timeout=60,
+                                env=env)
+    finally:
+        folder.chmod(0o700)
+    assert result.stdout.startswith('journal_readonly'), result.stdout + result.stderr
+    assert f'{folder} is read-only' in result.stdout and f'chmod u+w {folder}' in result.stdout
+    assert 'unreadable' not in result.stdout and 'move the file aside' not in result.stdout
+
+
+# -- removal while running, clean stop, sync modes, a lost -wal ----------------------------
+
+def test_a_journal_removed_while_running_is_restored_at_its_path(tmp_path, caplog):
+    path = tmp_path / 'ros' / 'lfd' / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        for index in range(5):
+            session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, f'a{index}')
+        before = states(session)
+        for remove in (lambda: path.unlink(), lambda: shutil.rmtree(tmp_path / 'ros'),
+                       lambda: path.rename(tmp_path / 'renamed.sqlite3')):
+            remove()
+            with caplog.at_level(logging.ERROR, logger='lfd_ambiguity.journal'):
+                session.demonstrate('place', {'where': 'box'}, f'p{journal.health().events}')
+            health = journal.health()
+            assert health.status == 'restored' and 'restored at the path' in health.last_error
+            assert any('was removed' in r.message or 'removed or renamed' in r.message
+                       for r in caplog.records if r.levelno == logging.ERROR), caplog.text
+            caplog.clear()
+            session.demonstrate('place', {'where': 'table'}, f'q{health.events}')
+            assert journal.health().status == 'ok' and journal.health().errors == health.errors
+        assert journal.health().errors == 3
+        live = states(session)
+        assert live != before
+    with Journal(path) as journal:
+        again = TeachingSession(configs(), journal)
+        assert again.replayed == 11 and states(again) == live
+    assert stat.S_IMODE(path.stat().st_mode) == 0o600
+    assert stat.S_IMODE(path.parent.stat().st_mode) == 0o700
+
+
+def test_a_removal_while_idle_is_restored_at_the_next_check_or_at_close(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        TeachingSession(configs(), journal).demonstrate('grip', {'type': 'ball',
+                                                                 'colour': 'red'}, 'd1')
+        path.unlink()
+        journal.watch()
+        assert path.exists() and journal.health().status == 'restored'
+        path.unlink()
+    assert path.exists()
+    with Journal(path) as journal:
+        assert [e.event.event_id for e in journal.entries()] == ['d1']
+
+
+def test_a_journal_that_cannot_be_restored_refuses_new_events_until_it_can(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+        path.unlink()
+        path.write_text('somebody else put this here')
+        before = states(session)
+        for attempt in range(2):
+            with pytest.raises(LfdError) as refused:
+                session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'd2')
+            assert refused.value.reason == 'journal_lost' and 'move it away' in \
+                str(refused.value)
+            assert states(session) == before and journal.health().status == 'lost'
+        path.rename(tmp_path / 'theirs.txt')
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'd2')
+        assert journal.health().status == 'restored'
+    assert (tmp_path / 'theirs.txt').read_text() == 'somebody else put this here'
+    with Journal(path) as journal:
+        assert [e.event.event_id for e in journal.entries()] == ['d1', 'd2']
+
+
+def test_a_clean_close_leaves_one_self_contained_file(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    teach_one(path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['journal.sqlite3']
+    copy = tmp_path / 'copy' / 'journal.sqlite3'
+    copy.parent.mkdir()
+    shutil.copyfile(path, copy)   # a plain copy of a stopped node's journal is a backup
+    with Journal(copy) as journal:
+        assert [e.event.event_id for e in journal.entries()] == ['d1']
+
+
+@pytest.mark.parametrize('sync, level', [('full', 2), ('normal', 1)])
+def test_journal_sync_sets_sqlite_synchronous_and_is_reported(tmp_path, sync, level):
+    with Journal(tmp_path / 'journal.sqlite3', sync=sync) as journal:
+        assert journal._db.execute('PRAGMA synchronous').fetchone()[0] == level
+        assert journal._db.execute('PRAGMA journal_mode').fetchone()[0] == 'wal'
+        health = journal.health()
+        assert (health.sync, health.synchronous) == (sync, sync.upper())
+    with pytest.raises(JournalError) as refused:
+        Journal(tmp_path / 'other.sqlite3', sync='off')
+    assert 'journal_sync' in str(refused.value)
+
+
+def _killed_after(path: Path, idents: list[str]) -> None:
+    """Journal demonstrations in another process, then end it without closing (a crash)."""
+    code = ('import os, sys\nfrom lfd_ambiguity.core import Journal, primitives_config, '
+            'TeachingSession\nimport yaml\n'
+            'journal = Journal(sys.argv[1])\n'
+            'session = TeachingSession(primitives_config(yaml.safe_load(sys.argv[2])), journal)\n'
+            'for ident in sys.argv[3:]:\n'
+            "    session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, ident)\n"
+            'os._exit(9)\n')
+    import yaml
+    env = {**os.environ, 'PYTHONPATH': str(Path(__file__).resolve().parents[2])}
+    subprocess.run([sys.executable, '-c', code, str(path), yaml.safe_dump(CONFIG), *idents],
+                   check=False, timeout=60, env=env)
+
+
+def test_a_wal_lost_after_a_crash_is_refused_and_salvage_goes_on(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    teach_one(path, 'd0')
+    _killed_after(path, ['d1', 'd2', 'd3'])
+    copy = tmp_path / 'naive-copy.sqlite3'
+    shutil.copyfile(path, copy)      # `cp journal.sqlite3` of a running or crashed node
+    with Journal(path) as journal:   # with its -wal: every acknowledged event is there
+        assert [e.event.event_id for e in journal.entries()] == ['d0', 'd1', 'd2', 'd3']
+    for damaged in (copy,):
+        with pytest.raises(JournalError) as refused:
+            Journal(damaged)
+        assert refused.value.reason == 'journal_wal_lost'
+        assert f'lfd_journal salvage {damaged}' in str(refused.value)
+    assert Journal.salvage(copy) == 1
+    with Journal(copy) as journal:
+        assert [e.event.event_id for e in journal.entries()] == ['d0']

@@ -348,6 +348,9 @@ def _verified(path: Path, row: Sequence[Any]) -> JournalEntry:
 class Journal:
     """The event log of one node; open it once, bind the configuration, replay, append."""
 
+    #: Opened by :meth:`reader`: read-only, unlocked or share-locked, never written.
+    _reading = False
+
     def __init__(self, path: os.PathLike | str, clock: Callable[[], float] = time.time,
                  sync: str = DEFAULT_SYNC, log: Optional[Log] = None) -> None:
         self.path = Path(path)
@@ -372,6 +375,185 @@ class Journal:
             self._log('warning', f'created a new journal at {self.path}')
 
     # -- opening ---------------------------------------------------------------------------
+
+    @classmethod
+    def reader(cls, path: os.PathLike | str) -> 'Journal':
+        """
+        Open an existing journal read-only, as lfd_journal does, even while its node runs.
+
+        It takes no lock and writes nothing; a journal written by an older release (schema
+        version 1) is refused: the node upgrades it at its next start.
+        """
+        journal = cls.__new__(cls)
+        journal._reading = True
+        journal.path = Path(path)
+        journal.sync, journal._clock, journal._log = DEFAULT_SYNC, time.time, _python_log
+        journal.errors, journal.last_error, journal.status = 0, '', OK
+        journal.fingerprint, journal.created, journal._marked = '', False, False
+        journal._db, journal._descriptor = None, -1
+        status = _identify(journal.path)
+        if status is None:
+            raise _refuse(journal.path, 'does not exist', 'journal_unavailable')
+        journal._descriptor = os.open(journal.path, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
+        try:
+            journal._check_header(journal._descriptor)
+            # A node holds LOCK_EX while it runs; without one, hold it off while reading.
+            try:
+                fcntl.flock(journal._descriptor, fcntl.LOCK_SH | fcntl.LOCK_NB)
+                journal._left = [Path(f'{journal.path}{suffix}') for suffix in SIDECARS
+                                 if not os.path.lexists(f'{journal.path}{suffix}')]
+            except OSError:
+                journal._left = []   # the node's own -wal and -shm: never removed here
+            journal._db = sqlite3.connect(f'file:{journal.path}?mode=ro', uri=True,
+                                          isolation_level=None, timeout=5.0)
+            application, version = (journal._db.execute(f'PRAGMA {name}').fetchone()[0]
+                                    for name in ('application_id', 'user_version'))
+            if application != APPLICATION_ID:
+                raise _refuse(journal.path, 'is an SQLite file but not an lfd_ambiguity '
+                              'journal', 'journal_foreign')
+            if version != SCHEMA_VERSION:
+                raise _refuse(journal.path, f'has schema version {version}, lfd_journal reads '
+                              f'version {SCHEMA_VERSION} (a version-1 journal is upgraded by '
+                              'the node at its next start)', 'journal_version')
+            journal._events, journal._last_sequence, journal.last_commit = journal._db.execute(
+                'SELECT count(*), coalesce(max(sequence), 0), max(stamp) FROM events'
+            ).fetchone()
+        except BaseException as error:
+            journal.close()
+            if isinstance(error, _DAMAGE) and not isinstance(error, JournalError):
+                raise journal._open_error(error) from None
+            raise
+        return journal
+
+    def backup(self, destination: os.PathLike | str) -> int:
+        """
+        Copy the journal into a new file (0600, refused if it exists), one self-contained file.
+
+        SQLite's online backup API: a consistent state, also while the node commits. Return
+        the number of events copied.
+        """
+        target = Path(destination)
+        if os.path.lexists(target):
+            raise _refuse(self.path, f'was not backed up: {target} exists already; name a new '
+                          'file', 'journal_unavailable')
+        counted: list[int] = []
+
+        def copy(db: sqlite3.Connection) -> None:
+            self._db.backup(db)
+            db.execute('UPDATE meta SET value = ? WHERE key = ?', (CLOSED, 'state'))
+            counted.append(db.execute('SELECT count(*) FROM events').fetchone()[0])
+
+        try:
+            _install(target, copy)
+        except OSError as error:
+            raise _creation_error(target, error) from None
+        except sqlite3.Error as error:
+            raise _refuse(self.path, f'was not backed up: {error}', 'journal_unavailable') \
+                from None
+        return counted[0]
+
+    @classmethod
+    def salvage(cls, path: os.PathLike | str) -> int:
+        """
+        Accept that a journal's -wal is lost: mark it closed, so a node opens what it holds.
+
+        Only for the journal_wal_lost refusal, on a stopped node's journal; return the events
+        the main file holds.
+        """
+        journal = cls.__new__(cls)
+        journal.path = Path(path)
+        journal._db, journal._descriptor, journal._left = None, -1, []
+        status = _identify(journal.path)
+        if status is None:
+            raise _refuse(journal.path, 'does not exist', 'journal_unavailable')
+        if os.path.lexists(f'{journal.path}-wal'):
+            raise _refuse(journal.path, 'has its -wal file: there is nothing to salvage',
+                          'journal_unavailable')
+        descriptor = os.open(journal.path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
+        try:
+            journal._claim(descriptor, status)
+            journal._descriptor = descriptor
+        except BaseException:
+            os.close(descriptor)
+            raise
+        try:
+            journal._db = sqlite3.connect(str(journal.path), isolation_level=None)
+            if journal._db.execute('PRAGMA application_id').fetchone()[0] != APPLICATION_ID:
+                raise _refuse(journal.path, 'is not an lfd_ambiguity journal',
+                              'journal_foreign')
+            if journal._meta('state') != RUNNING:
+                raise _refuse(journal.path, 'was closed cleanly: there is nothing to salvage',
+                              'journal_unavailable')
+            journal._set_meta('state', CLOSED)
+            return journal._db.execute('SELECT count(*) FROM events').fetchone()[0]
+        except sqlite3.Error as error:
+            raise journal._open_error(error) from None
+        finally:
+            journal._release()
+
+    def problems(self) -> Iterator[str]:
+        """
+        Yield one line per defect: every row and snapshot checked, not only the first.
+
+        What ``lfd_journal check`` prints; nothing yielded means every checksum matched.
+        """
+        checks: list[Callable[[], Any]] = [self.configuration, self._check_state]
+        for check in checks:
+            try:
+                check()
+            except JournalError as error:
+                yield str(error)
+        yield from self._row_problems()
+        yield from self._snapshot_problems()
+        try:
+            for (line,) in self._db.execute('PRAGMA integrity_check(20)'):
+                if line != 'ok':
+                    yield f'journal {self.path}: SQLite integrity check: {line}'
+        except _DAMAGE as error:
+            yield f'journal {self.path}: SQLite integrity check failed: {error}'
+
+    def _check_state(self) -> None:
+        state = self._meta('state')
+        if state not in (RUNNING, CLOSED):
+            raise _refuse(self.path, f'is damaged: its state is {state!r}', 'journal_corrupt')
+        if state == RUNNING and self._left and Path(f'{self.path}-wal') in self._left:
+            raise _refuse(self.path, 'was not closed cleanly and its -wal file is missing: the '
+                          'events committed after its last checkpoint are lost; lfd_journal '
+                          f'salvage {self.path} lets a node start from the rest',
+                          'journal_wal_lost')
+
+    def _row_problems(self) -> Iterator[str]:
+        """Check every event row: its checksum, and no sequence missing."""
+        expected = self._compacted_through() + 1
+        try:
+            last = self._sequence_counter()
+            for row in self._db.execute(f'SELECT {_COLUMNS} FROM events ORDER BY sequence'):
+                sequence = row[0]
+                if isinstance(sequence, int) and sequence > expected:
+                    yield str(self._missing(expected, sequence - 1)).split('. ')[0]
+                try:
+                    _verified(self.path, row)
+                except (JournalError, ValueError) as error:
+                    yield str(error).split('. ')[0]
+                expected = sequence + 1 if isinstance(sequence, int) else expected + 1
+        except _DAMAGE as error:
+            yield f'journal {self.path} is damaged after event #{expected - 1} ({error})'
+            return
+        if expected - 1 < last:
+            yield str(self._missing(expected, last)).split('. ')[0]
+
+    def _snapshot_problems(self) -> Iterator[str]:
+        try:
+            for sequence, stamp, text, checksum in self._db.execute(
+                    'SELECT sequence, stamp, state, checksum FROM snapshots'):
+                if not (isinstance(sequence, int) and isinstance(stamp, float)
+                        and isinstance(text, str) and isinstance(checksum, bytes)
+                        and checksum == snapshot_checksum(sequence, stamp, text)):
+                    yield (f'journal {self.path} is damaged: the snapshot at event '
+                           f'#{sequence} does not match its checksum')
+        except _DAMAGE as error:
+            yield f'journal {self.path} is damaged: unreadable snapshots ({error})'
+
 
     def _open_path(self) -> None:
         """Identify the path, create a journal there if absent, open and lock it, check it."""
@@ -413,7 +595,8 @@ class Journal:
         try:
             self._db = sqlite3.connect(str(self.path), isolation_level=None, timeout=0.5)
             self._open(wal_present)
-            self._sidecars()   # -wal and -shm exist now: 0600 from the first write
+            _private(self._descriptor, status)   # ours and a journal: tightened to 0600
+            self._sidecars(tighten=True)   # -wal and -shm exist now: 0600 from the start
         except BaseException as error:
             self._release()
             if isinstance(error, JournalError):
@@ -422,8 +605,8 @@ class Journal:
                 raise self._open_error(error) from None
             raise
 
-    def _sidecars(self) -> bool:
-        """Identify -wal and -shm (refusing anything odd), make them 0600; say if a -wal is."""
+    def _sidecars(self, tighten: bool = False) -> bool:
+        """Identify -wal and -shm (refusing anything odd), if asked make them 0600; a -wal?"""
         present = False
         for suffix in SIDECARS:
             sidecar = Path(f'{self.path}{suffix}')
@@ -431,31 +614,34 @@ class Journal:
             if status is None:
                 continue
             present = present or suffix == '-wal'
-            if stat.S_IMODE(status.st_mode) & 0o077:
+            if tighten and stat.S_IMODE(status.st_mode) & 0o077:
                 os.chmod(sidecar, 0o600, follow_symlinks=False)
         return present
 
     def _claim(self, descriptor: int, status: os.stat_result) -> None:
-        """Check what was opened is what was identified, a SQLite file; lock it, 0600."""
+        """Check what was opened is what was identified, an SQLite file; lock it."""
         opened = os.fstat(descriptor)
         if (opened.st_dev, opened.st_ino) != (status.st_dev, status.st_ino):
             raise _refuse(self.path, 'was replaced while it was being opened',
                           'journal_unavailable')
-        header = os.pread(descriptor, len(SQLITE_MAGIC), 0)
-        if header != SQLITE_MAGIC and opened.st_size == 0:
-            raise _refuse(self.path, 'is an empty (0-byte) file, not an lfd_ambiguity '
-                          'journal: it was left untouched. ' + _way_out(self.path),
-                          'journal_foreign')
-        if header != SQLITE_MAGIC:
-            raise _refuse(self.path, 'is not an SQLite file (or its header is damaged): it '
-                          'was left untouched. ' + _way_out(self.path), 'journal_corrupt')
+        self._check_header(descriptor)
         try:
             fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
             raise _refuse(self.path, 'is in use by another process (locked): stop the other '
                           'node or set journal_path to another file', 'journal_locked') from None
-        _private(descriptor, opened)
         self._identity = (opened.st_dev, opened.st_ino)
+
+    def _check_header(self, descriptor: int) -> None:
+        """Refuse, untouched, a file that is not SQLite: empty, foreign or a damaged header."""
+        if os.pread(descriptor, len(SQLITE_MAGIC), 0) == SQLITE_MAGIC:
+            return
+        if os.fstat(descriptor).st_size == 0:
+            raise _refuse(self.path, 'is an empty (0-byte) file, not an lfd_ambiguity '
+                          'journal: it was left untouched. ' + _way_out(self.path),
+                          'journal_foreign')
+        raise _refuse(self.path, 'is not an SQLite file (or its header is damaged): it was '
+                      'left untouched. ' + _way_out(self.path), 'journal_corrupt')
 
     def _open_error(self, error: BaseException) -> JournalError:
         text = str(error)
@@ -496,8 +682,8 @@ class Journal:
                 'missing: the events committed after its last checkpoint are lost (a -wal '
                 'deleted after a crash, or a copy of the main file alone). Put the -wal back '
                 f'beside it if you have it; otherwise lfd_journal salvage {self.path} goes on '
-                'with the events the file holds. A backup is lfd_journal backup, or both files '
-                'of a stopped node', 'journal_wal_lost')
+                'with the events the file holds. A safe backup is lfd_journal backup (or the '
+                'one file of a stopped node).', 'journal_wal_lost')
         self._events, self._last_sequence, self.last_commit = db.execute(
             'SELECT count(*), coalesce(max(sequence), 0), max(stamp) FROM events').fetchone()
         self._marked = False
@@ -549,6 +735,9 @@ class Journal:
         if self._db is not None:
             self._db.close()
             self._db = None
+        for sidecar in getattr(self, '_left', ()):   # what a reader's connection left behind
+            sidecar.unlink(missing_ok=True)
+        self._left = []
         if self._descriptor >= 0:
             os.close(self._descriptor)
             self._descriptor = -1
@@ -854,6 +1043,15 @@ class Journal:
 
     # -- health and closing ----------------------------------------------------------------
 
+    def watch(self) -> None:
+        """Check, between commits, that the path is still the journal (restore it if not)."""
+        if self._db is not None and not self._reading:
+            try:
+                self._ensure_present()
+            except JournalError:
+                pass   # logged once, on /diagnostics; new events are refused meanwhile
+
+
     def health(self) -> JournalHealth:
         """Return path, event count, last commit, errors and status, for /diagnostics."""
         return JournalHealth(str(self.path), self._events, self._last_sequence,
@@ -863,7 +1061,8 @@ class Journal:
 
     def close(self) -> None:
         """Mark the journal closed, checkpoint it into one self-contained file, unlock it."""
-        if self._db is None:
+        if self._db is None or self._reading:
+            self._release()
             return
         try:
             self._ensure_present()   # removed since the last commit: restore it first
