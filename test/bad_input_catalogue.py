@@ -206,3 +206,71 @@ CONFIGURATIONS = [
     ('bins on a parameter that is not listed', _with('grip.size', {'bins': [0.5]}),
      'unlisted_bins', "grip.size.bins: 'size' is not in grip.parameters (type, colour)"),
 ]
+
+
+def _journal_with_events(path) -> None:
+    """Write a sound journal of the grip example, two demonstrations, closed cleanly."""
+    from lfd_ambiguity.core import Journal, primitives_config, TeachingSession
+    with Journal(path) as journal:
+        session = TeachingSession(primitives_config(GRIP), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'green'}, 'seed')
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'd104')
+
+
+def _sql(path, *statements: str) -> None:
+    import sqlite3
+    db = sqlite3.connect(path)
+    try:
+        for statement in statements:
+            db.execute(statement)
+        db.commit()
+    finally:
+        db.close()
+
+
+def _flipped_id(path) -> None:
+    """Change one byte of an event: the issue's id d104 that became d-VT-04."""
+    _journal_with_events(path)
+    data = bytearray(path.read_bytes())
+    at = data.index(b'd104{')   # in the events row: its id, then its payload
+    data[at + 1] ^= 0x3B
+    path.write_bytes(bytes(data))
+
+
+def _truncated(path) -> None:
+    _journal_with_events(path)
+    with open(path, 'r+b') as handle:
+        handle.truncate(path.stat().st_size - 357)
+
+
+def _wal_lost(path) -> None:
+    """Leave what a crash and a deleted -wal (or a `cp` of a running node's file) leave."""
+    _journal_with_events(path)
+    _sql(path, "UPDATE meta SET value = 'running' WHERE key = 'state'")
+
+
+def _fifo(path) -> None:
+    import os
+    os.mkfifo(path)
+
+
+#: Journal files at journal_path: (name, make it at a path, reason, message fragment). Each
+#: stops the node at start, exit 2, one line ``journal error: ...``, the file untouched.
+JOURNALS = [
+    ('0-byte file', lambda path: path.touch(), 'journal_foreign', 'is an empty (0-byte) file'),
+    ('text file', lambda path: path.write_text('my notes\n' * 100), 'journal_corrupt',
+     'is not an SQLite file'),
+    ("another application's SQLite file", lambda path: _sql(path, 'CREATE TABLE photos (x)'),
+     'journal_foreign', 'is an SQLite file but not an lfd_ambiguity journal'),
+    ('journal of an unknown schema version',
+     lambda path: (_journal_with_events(path), _sql(path, 'PRAGMA user_version=99')),
+     'journal_version', 'has schema version 99'),
+    ('symbolic link', lambda path: path.symlink_to(path.with_name('elsewhere')),
+     'journal_not_regular', 'is a symbolic link, not a regular file'),
+    ('directory', lambda path: path.mkdir(), 'journal_not_regular', 'is a directory'),
+    ('FIFO', _fifo, 'journal_not_regular', 'is a device, FIFO or socket'),
+    ('a flipped byte in an event', _flipped_id, 'journal_corrupt',
+     'does not match its checksum'),
+    ('journal cut short', _truncated, 'journal_corrupt', 'lfd_journal check'),
+    ('-wal lost after a crash', _wal_lost, 'journal_wal_lost', 'its -wal file'),
+]

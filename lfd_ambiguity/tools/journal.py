@@ -41,7 +41,7 @@ class Subcommand:
     """One subcommand: its name, one line of help, its arguments and what it runs."""
 
     name: str
-    help: str
+    summary: str
     arguments: Callable[[argparse.ArgumentParser], None]
     run: Callable[[argparse.Namespace, TextIO], int]
 
@@ -174,8 +174,8 @@ def parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(prog=PROGRAM, description=__doc__.strip().splitlines()[0])
     commands = top.add_subparsers(dest='command', required=True, metavar='COMMAND')
     for subcommand in SUBCOMMANDS:
-        sub = commands.add_parser(subcommand.name, help=subcommand.help,
-                                  description=subcommand.help)
+        sub = commands.add_parser(subcommand.name, help=subcommand.summary,
+                                  description=subcommand.summary)
         subcommand.arguments(sub)
         sub.set_defaults(run=subcommand.run)
     return top

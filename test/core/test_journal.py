@@ -18,8 +18,8 @@ from contextlib import closing
 import logging
 import os
 from pathlib import Path
-import sqlite3
 import shutil
+import sqlite3
 import stat
 import subprocess
 import sys
@@ -374,8 +374,8 @@ def refused_untouched(path: Path, reason: str, fragment: str) -> JournalError:
     assert refused.value.reason == reason and fragment in str(refused.value), refused.value
     assert (after.st_mode, after.st_size, after.st_mtime_ns) == \
         (before.st_mode, before.st_size, before.st_mtime_ns)
-    assert not any(os.path.lexists(f'{path}{suffix}') for suffix in ('-wal', '-shm',
-                                                                      '-journal'))
+    sidecars = ('-wal', '-shm', '-journal')
+    assert not any(os.path.lexists(f'{path}{suffix}') for suffix in sidecars)
     return refused.value
 
 
@@ -497,7 +497,9 @@ def test_a_read_only_folder_is_named_as_such_with_the_fix(tmp_path, existing):
 
 # -- removal while running, clean stop, sync modes, a lost -wal ----------------------------
 
-def test_a_journal_removed_while_running_is_restored_at_its_path(tmp_path, caplog):
+def test_a_journal_removed_while_running_is_restored_at_its_path(
+        tmp_path, caplog, monkeypatch):
+    from lfd_ambiguity.core.persistence import journal as module
     path = tmp_path / 'ros' / 'lfd' / 'journal.sqlite3'
     with Journal(path) as journal:
         session = TeachingSession(configs(), journal)
@@ -515,7 +517,11 @@ def test_a_journal_removed_while_running_is_restored_at_its_path(tmp_path, caplo
                        for r in caplog.records if r.levelno == logging.ERROR), caplog.text
             caplog.clear()
             session.demonstrate('place', {'where': 'table'}, f'q{health.events}')
+            # ERROR for a while, so a monitor sees it, then OK; the error count stays.
+            assert journal.health().status == 'restored'
+            monkeypatch.setattr(module, 'RESTORED_ERROR_SECONDS', 0.0)
             assert journal.health().status == 'ok' and journal.health().errors == health.errors
+            monkeypatch.undo()
         assert journal.health().errors == 3
         live = states(session)
         assert live != before

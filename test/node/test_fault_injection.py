@@ -65,7 +65,8 @@ def demonstration(index: int, value: str) -> Demonstration:
                          parameters=[ParameterValue(name='position', value=value)])
 
 
-def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_path):
+@pytest.mark.parametrize('sync', ['full', 'normal'])
+def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_path, sync):
     seed = int(os.environ.get('LFD_FAULT_SEED', random.SystemRandom().randrange(1 << 30)))
     kill_points = sorted(random.Random(seed).sample(range(20, STREAM - 20), 3))
     print(f'fault injection: seed {seed}, SIGKILL after the subscriber saw {kill_points}')
@@ -78,7 +79,8 @@ def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_p
     sent = 0              # the most demonstrations ever published
     for round_index, kill_at in enumerate(kill_points + [None]):
         node = NodeProcess(params, tmp_path / f'node{round_index}.log', journal=journal,
-                           extra_ros_args=['-p', 'diagnostics_period:=0.5'])
+                           extra_ros_args=['-p', 'diagnostics_period:=0.5',
+                                           '-p', f'journal_sync:={sync}'])
         peer = Peer(['slot'])
         try:
             recovered = peer.wait_ready('slot', timeout=60).demonstrations
@@ -113,6 +115,9 @@ def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_p
                 assert peer.counter('demonstration.duplicate') == recovered - resent_from
                 assert peer.counter('demonstration.accepted') == STREAM - recovered
                 assert peer.counter('demonstration.refused') == 0
+                journal_status = peer.diagnostics['ambiguity_node: journal']
+                assert journal_status['journal_sync'] == sync
+                assert journal_status['synchronous'] == sync.upper()
         finally:
             peer.destroy_node()
         if kill_at is None:

@@ -143,3 +143,133 @@ def test_an_empty_journal_path_runs_without_durability_and_says_so(
         assert not list(tmp_path.glob('*.sqlite3'))
     finally:
         assert node.stop() == 0, node.log()
+
+
+# -- issue 11: the journal stays the journal while the node runs ---------------------------
+
+def _journal_status(peer: Peer, condition) -> dict:
+    return peer.wait_diagnostics(lambda d: condition(d.get('ambiguity_node: journal', {})),
+                                 timeout=30.0)['ambiguity_node: journal']
+
+
+def _send(peer: Peer, prefix: str, count: int, start: int = 0) -> None:
+    colours = ('red', 'blue', 'green')
+    for index in range(start, start + count):
+        peer.demonstrate(ident=f'{prefix}{index}', type=('cube', 'ball')[index % 2],
+                         colour=colours[index % 3])
+
+
+def test_a_journal_removed_while_running_is_restored_and_nothing_is_lost(
+        ros, tmp_path, grip_config):
+    params = write_params(tmp_path / 'params.yaml', grip_config)
+    journal = tmp_path / 'ros_home' / 'lfd' / 'journal.sqlite3'
+    node = NodeProcess(params, tmp_path / 'first.log', journal=journal,
+                       extra_ros_args=['-p', 'diagnostics_period:=0.3'])
+    peer = Peer()
+    try:
+        peer.wait_ready()
+        assert peer.spin_until(lambda: f'created a new journal at {journal}' in node.log())
+        _send(peer, 'a', 100)
+        peer.wait_demonstrations(100, timeout=60.0)
+        subprocess.run(['rm', '-rf', str(tmp_path / 'ros_home')], check=True)   # a clean-up
+        _send(peer, 'b', 100)
+        peer.wait_demonstrations(200, timeout=60.0)
+        health = _journal_status(peer, lambda j: j.get('events') == '200')
+        assert health['_level'] == '2' and health['status'] == 'restored', health
+        assert int(health['errors']) >= 1 and 'restored at the path' in health['last_error']
+        assert 'removed or renamed while the node ran' in node.log()
+        assert journal.exists() and stat.S_IMODE(journal.stat().st_mode) == 0o600
+        peer.demonstrate(ident='c0', type='ball', colour='red')
+        peer.wait_demonstrations(201)
+        # ERROR for some seconds after the restore, then OK; the error count stays.
+        health = _journal_status(peer, lambda j: j.get('status') == 'ok')
+        assert health['_level'] == '0' and int(health['errors']) >= 1, health
+        assert health['events'] == '201'
+
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+    node = NodeProcess(params, tmp_path / 'second.log', journal=journal)
+    peer = Peer()
+    try:
+        assert peer.wait_ready().demonstrations == 201
+        assert 'replayed 201 events' in node.log()
+        assert 'created a new journal' not in node.log()
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+    assert sorted(p.name for p in journal.parent.iterdir()) == ['journal.sqlite3']
+
+
+def test_diagnostics_return_to_ok_once_commits_succeed_again(ros, tmp_path, grip_config):
+    import resource
+    params = write_params(tmp_path / 'params.yaml', grip_config)
+    node = NodeProcess(params, tmp_path / 'node.log', journal=tmp_path / 'journal.sqlite3',
+                       extra_ros_args=['-p', 'diagnostics_period:=0.3'])
+    peer = Peer()
+    pid = node.process.pid
+    soft, hard = resource.prlimit(pid, resource.RLIMIT_FSIZE)
+    try:
+        peer.wait_ready()
+        _send(peer, 'a', 3)
+        peer.wait_demonstrations(3)
+        resource.prlimit(pid, resource.RLIMIT_FSIZE, (1, hard))   # no file may grow now
+        _send(peer, 'full', 3)
+        health = _journal_status(peer, lambda j: j.get('status') == 'failing')
+        assert health['_level'] == '2' and int(health['errors']) >= 1, health
+        resource.prlimit(pid, resource.RLIMIT_FSIZE, (soft, hard))   # the disk recovered
+        _send(peer, 'b', 2)
+        peer.wait_demonstrations(5, timeout=30.0)
+        health = _journal_status(peer, lambda j: j.get('events') == '5')
+        assert health['_level'] == '0' and health['status'] == 'ok', health
+        assert int(health['errors']) >= 1 and health['last_error']   # the count stays
+        assert 'earlier error(s)' in health['_message']
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+
+
+def test_a_relative_journal_path_is_taken_under_ros_home(ros, peer, tmp_path, grip_config):
+    env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
+    env['ROS_HOME'] = str(tmp_path / 'ros_home')
+    params = write_params(tmp_path / 'params.yaml', grip_config)
+    with open(tmp_path / 'node.log', 'wb') as log:
+        process = start_ambiguity_node(
+            str(params), env, ['-p', 'journal_path:=robot/journal.sqlite3',
+                               '-p', 'journal_sync:=normal', '-p', 'diagnostics_period:=0.3'],
+            stdout=log, stderr=subprocess.STDOUT, cwd=str(tmp_path))
+        try:
+            peer.wait_ready()
+            expected = tmp_path / 'ros_home' / 'robot' / 'journal.sqlite3'
+            health = peer.wait_diagnostics(lambda d: 'ambiguity_node: journal' in d)[
+                'ambiguity_node: journal']
+            assert health['path'] == str(expected) and expected.exists()
+            assert (health['journal_sync'], health['synchronous']) == ('normal', 'NORMAL')
+            assert not (tmp_path / 'robot').exists()
+        finally:
+            assert stop(process) == 0, (tmp_path / 'node.log').read_text()
+
+
+def test_every_damaged_or_odd_journal_stops_the_node_with_one_line(ros, tmp_path, grip_config):
+    from bad_input_catalogue import JOURNALS
+    params = write_params(tmp_path / 'params.yaml', grip_config)
+    cases = []
+    for index, (name, make, reason, fragment) in enumerate(JOURNALS):
+        folder = tmp_path / f'case{index}'
+        folder.mkdir()
+        path = folder / 'journal.sqlite3'
+        make(path)
+        before = sorted((p.name, p.lstat().st_mode, p.lstat().st_size)
+                        for p in folder.iterdir())
+        cases.append((name, path, fragment, before,
+                      NodeProcess(params, folder / 'node.log', journal=path)))
+    for name, path, fragment, before, node in cases:
+        code = node.process.wait(timeout=60)
+        lines = [line for line in node.log().splitlines() if 'ambiguity_node:' in line]
+        assert code == 2, (name, node.log())
+        assert 'Traceback' not in node.log(), (name, node.log())
+        assert len(lines) == 1 and 'journal error: journal ' in lines[0], (name, node.log())
+        assert fragment in lines[0] and str(path) in lines[0], (name, lines)
+        after = sorted((p.name, p.lstat().st_mode, p.lstat().st_size)
+                       for p in path.parent.iterdir() if p.name != 'node.log')
+        assert after == [b for b in before if b[0] != 'node.log'], name

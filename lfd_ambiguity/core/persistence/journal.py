@@ -62,6 +62,8 @@ SQLITE_MAGIC = b'SQLite format 3\x00'
 SIDECARS = ('-wal', '-shm')
 #: Health states: committing, the last commit failed, restored after a removal, refusing.
 OK, FAILING, RESTORED, LOST = 'ok', 'failing', 'restored', 'lost'
+#: A restored journal stays ERROR on /diagnostics this long, so a monitor sees it happened.
+RESTORED_ERROR_SECONDS = 10.0
 #: meta ``state``: the node has the journal open, or closed it cleanly (checkpointed).
 RUNNING, CLOSED = 'running', 'closed'
 
@@ -350,6 +352,7 @@ class Journal:
 
     #: Opened by :meth:`reader`: read-only, unlocked or share-locked, never written.
     _reading = False
+    _restored_at = 0.0
 
     def __init__(self, path: os.PathLike | str, clock: Callable[[], float] = time.time,
                  sync: str = DEFAULT_SYNC, log: Optional[Log] = None) -> None:
@@ -374,7 +377,7 @@ class Journal:
         if self.created:
             self._log('warning', f'created a new journal at {self.path}')
 
-    # -- opening ---------------------------------------------------------------------------
+    # -- lfd_journal: read beside a running node, back up, salvage -------------------------
 
     @classmethod
     def reader(cls, path: os.PathLike | str) -> 'Journal':
@@ -554,6 +557,7 @@ class Journal:
         except _DAMAGE as error:
             yield f'journal {self.path} is damaged: unreadable snapshots ({error})'
 
+    # -- opening ---------------------------------------------------------------------------
 
     def _open_path(self) -> None:
         """Identify the path, create a journal there if absent, open and lock it, check it."""
@@ -606,7 +610,7 @@ class Journal:
             raise
 
     def _sidecars(self, tighten: bool = False) -> bool:
-        """Identify -wal and -shm (refusing anything odd), if asked make them 0600; a -wal?"""
+        """Identify -wal and -shm (refusing anything odd), maybe tighten them; is a -wal there."""
         present = False
         for suffix in SIDECARS:
             sidecar = Path(f'{self.path}{suffix}')
@@ -915,7 +919,7 @@ class Journal:
             raise self._write_error(error, what) from None
         # Moved during the commit: the copy restored now holds it too.
         restored = self._ensure_present() or restored
-        if not restored:
+        if not restored and not self._restored_recently():
             self.status = OK   # a commit succeeded again: /diagnostics is back to OK
 
     def _write_error(self, error: sqlite3.Error, what: str) -> JournalError:
@@ -1013,7 +1017,12 @@ class Journal:
                            f'from the open journal with all {self._events} events')
         self._log('error', f'journal {self.path}: {self.last_error}')
         self.status = RESTORED
+        self._restored_at = time.monotonic()
         return True
+
+    def _restored_recently(self) -> bool:
+        return (self.status == RESTORED
+                and time.monotonic() - self._restored_at < RESTORED_ERROR_SECONDS)
 
     def _restore(self) -> str:
         """
@@ -1051,9 +1060,10 @@ class Journal:
             except JournalError:
                 pass   # logged once, on /diagnostics; new events are refused meanwhile
 
-
     def health(self) -> JournalHealth:
         """Return path, event count, last commit, errors and status, for /diagnostics."""
+        if self.status == RESTORED and not self._restored_recently():
+            self.status = OK
         return JournalHealth(str(self.path), self._events, self._last_sequence,
                              self.last_commit, self.errors, self.last_error,
                              synchronous=SYNC_MODES[self.sync], fingerprint=self.fingerprint,
