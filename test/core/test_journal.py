@@ -532,6 +532,31 @@ def test_a_journal_removed_while_running_is_restored_at_its_path(
     assert stat.S_IMODE(path.parent.stat().st_mode) == 0o700
 
 
+def test_a_removal_during_a_commit_is_restored_with_that_commit_in_it(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+        removals = []
+
+        def remove_at_commit(statement: str) -> None:
+            if statement == 'COMMIT' and not removals:
+                removals.append(statement)
+                path.unlink()
+
+        journal._db.set_trace_callback(remove_at_commit)
+        applied = session.apply_many([Event(DEMONSTRATION, 'grip', f'b{index}', {
+            'parameters': {'type': 'cube', 'colour': 'red'}}) for index in range(3)])
+        assert removals and [a.sequence for a in applied] == [2, 3, 4]
+        assert journal.health().status == 'restored' and journal.health().events == 4
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'blue'}, 'd5')
+        assert journal.health().last_sequence == 5 and journal.health().events == 5
+        live = states(session)
+    with Journal(path) as journal:
+        assert [e.sequence for e in journal.entries()] == [1, 2, 3, 4, 5]
+        assert states(TeachingSession(configs(), journal)) == live
+
+
 def test_a_removal_while_idle_is_restored_at_the_next_check_or_at_close(tmp_path):
     path = tmp_path / 'journal.sqlite3'
     with Journal(path) as journal:

@@ -15,8 +15,9 @@
 """
 A damaged journal is refused, never replayed as another state; the version-2 journal API.
 
-Run as a script for the corruption probe's counts:
-``python test/core/test_journal_integrity.py 1500`` (flips, then an optional seed).
+Run as a script for the corruption probe's counts, from the repository root:
+``PYTHONPATH=. python test/core/test_journal_integrity.py 1500 2026 3000`` (flips, seed,
+events in the journal).
 """
 
 from collections import Counter
@@ -278,9 +279,22 @@ def test_a_new_journal_is_announced_and_an_existing_one_is_not(tmp_path, caplog)
         assert len(caplog.records) == 1
 
 
+def test_every_journal_of_the_catalogue_is_refused_in_the_core(tmp_path):
+    from bad_input_catalogue import GRIP, JOURNALS
+    for index, (name, make, reason, fragment) in enumerate(JOURNALS):
+        path = tmp_path / f'case{index}' / 'journal.sqlite3'
+        path.parent.mkdir()
+        make(path)
+        with pytest.raises(JournalError) as refused:
+            with Journal(path) as journal:
+                TeachingSession(primitives_config(GRIP), journal)
+        assert (refused.value.reason, name) == (reason, name), refused.value
+        assert fragment in str(refused.value) and str(path) in str(refused.value), name
+        assert '\n' not in str(refused.value)
+
+
 if __name__ == '__main__':
-    sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-    counts = probe(int(sys.argv[1]) if len(sys.argv) > 1 else 1500,
-                   int(sys.argv[2]) if len(sys.argv) > 2 else 2026)
+    arguments = [int(argument) for argument in sys.argv[1:4]]
+    counts = probe(*arguments)
     print(', '.join(f'{key}: {n}' for key, n in sorted(counts.items())))
     os._exit(0)

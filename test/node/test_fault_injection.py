@@ -237,3 +237,38 @@ def test_service_answers_during_a_stream_follow_a_prefix(ros, tmp_path):
     finally:
         peer.destroy_node()
         assert node.stop() == 0, node.log()
+
+
+def test_a_journal_removed_mid_stream_then_sigkill_loses_nothing_acknowledged(ros, tmp_path):
+    import shutil
+    count = 300
+    config = slot_config(count)
+    values = [f'p{k}' for k in range(count)]
+    oracle = Oracle(config, values)
+    params = write_params(tmp_path / 'params.yaml', config)
+    journal = tmp_path / 'home' / 'journal.sqlite3'
+    node = NodeProcess(params, tmp_path / 'first.log', journal=journal)
+    peer = Peer(['slot'])
+    try:
+        peer.wait_ready('slot', timeout=60)
+        for index in range(count):
+            peer.publisher.publish(demonstration(index, values[index]))
+            if index == count // 2:
+                shutil.rmtree(journal.parent)   # a clean-up mid-stream
+            if index % 25 == 0:
+                rclpy.spin_once(peer, timeout_sec=0.01)
+        peer.wait_demonstrations(count, 'slot', timeout=120)
+        acknowledged = peer.latest['slot'].demonstrations
+        node.kill()                             # and then a crash
+    finally:
+        peer.destroy_node()
+    assert 'journal restored' in node.log(), node.log()
+    node = NodeProcess(params, tmp_path / 'second.log', journal=journal)
+    peer = Peer(['slot'])
+    try:
+        recovered = peer.wait_ready('slot', timeout=60)
+        assert recovered.demonstrations == acknowledged == count
+        assert oracle.matches(recovered, count)
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()

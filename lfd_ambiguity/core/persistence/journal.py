@@ -917,8 +917,13 @@ class Journal:
             if db.in_transaction:
                 db.execute('ROLLBACK')
             raise self._write_error(error, what) from None
-        # Moved during the commit: the copy restored now holds it too.
-        restored = self._ensure_present() or restored
+        # Moved during the commit: the copy restored now holds it too. If it cannot be
+        # restored, this event is still committed in the open file, which the copy will
+        # hold once it can be made: it is applied; the next commit is refused.
+        try:
+            restored = self._ensure_present() or restored
+        except JournalError:
+            restored = True
         if not restored and not self._restored_recently():
             self.status = OK   # a commit succeeded again: /diagnostics is back to OK
 
@@ -1043,11 +1048,14 @@ class Journal:
             _install(self.path, copy)
         except (JournalError, OSError, sqlite3.Error) as error:
             return str(error)
+        # The copy holds what the counters count (a commit in flight is counted after it).
+        counters = self._events, self._last_sequence, self.last_commit
         self._release()
         try:
             self._open_path()
         except JournalError as error:
             return str(error)
+        self._events, self._last_sequence, self.last_commit = counters
         return ''
 
     # -- health and closing ----------------------------------------------------------------
