@@ -14,10 +14,12 @@
 
 """The journal through the node: default path, restart, reset service, idempotent ids."""
 
+from contextlib import contextmanager
 import os
 from pathlib import Path
 import stat
 import subprocess
+from typing import Iterator
 
 from lfd_ambiguity.tools.launching import ros_environment, start_ambiguity_node, stop
 
@@ -159,15 +161,25 @@ def _send(peer: Peer, prefix: str, count: int, start: int = 0) -> None:
                          colour=colours[index % 3])
 
 
+@contextmanager
+def running(params: Path, log: Path, journal: Path, *ros_args: str) -> Iterator[tuple]:
+    """Run a node on ``journal`` with a peer; stop both, the node cleanly (exit 0)."""
+    node = NodeProcess(params, log, journal=journal, extra_ros_args=list(ros_args))
+    peer = Peer()
+    try:
+        peer.wait_ready()
+        yield node, peer
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+
+
 def test_a_journal_removed_while_running_is_restored_and_nothing_is_lost(
         ros, tmp_path, grip_config):
     params = write_params(tmp_path / 'params.yaml', grip_config)
     journal = tmp_path / 'ros_home' / 'lfd' / 'journal.sqlite3'
-    node = NodeProcess(params, tmp_path / 'first.log', journal=journal,
-                       extra_ros_args=['-p', 'diagnostics_period:=0.3'])
-    peer = Peer()
-    try:
-        peer.wait_ready()
+    with running(params, tmp_path / 'first.log', journal,
+                 '-p', 'diagnostics_period:=0.3') as (node, peer):
         assert peer.spin_until(lambda: f'created a new journal at {journal}' in node.log())
         _send(peer, 'a', 100)
         peer.wait_demonstrations(100, timeout=60.0)
@@ -185,32 +197,20 @@ def test_a_journal_removed_while_running_is_restored_and_nothing_is_lost(
         health = _journal_status(peer, lambda j: j.get('status') == 'ok')
         assert health['_level'] == '0' and int(health['errors']) >= 1, health
         assert health['events'] == '201'
-
-    finally:
-        peer.destroy_node()
-        assert node.stop() == 0, node.log()
-    node = NodeProcess(params, tmp_path / 'second.log', journal=journal)
-    peer = Peer()
-    try:
-        assert peer.wait_ready().demonstrations == 201
+    with running(params, tmp_path / 'second.log', journal) as (node, peer):
+        assert peer.latest['grip'].demonstrations == 201
         assert 'replayed 201 events' in node.log()
         assert 'created a new journal' not in node.log()
-    finally:
-        peer.destroy_node()
-        assert node.stop() == 0, node.log()
     assert sorted(p.name for p in journal.parent.iterdir()) == ['journal.sqlite3']
 
 
 def test_diagnostics_return_to_ok_once_commits_succeed_again(ros, tmp_path, grip_config):
     import resource
     params = write_params(tmp_path / 'params.yaml', grip_config)
-    node = NodeProcess(params, tmp_path / 'node.log', journal=tmp_path / 'journal.sqlite3',
-                       extra_ros_args=['-p', 'diagnostics_period:=0.3'])
-    peer = Peer()
-    pid = node.process.pid
-    soft, hard = resource.prlimit(pid, resource.RLIMIT_FSIZE)
-    try:
-        peer.wait_ready()
+    with running(params, tmp_path / 'node.log', tmp_path / 'journal.sqlite3',
+                 '-p', 'diagnostics_period:=0.3') as (node, peer):
+        pid = node.process.pid
+        soft, hard = resource.prlimit(pid, resource.RLIMIT_FSIZE)
         _send(peer, 'a', 3)
         peer.wait_demonstrations(3)
         resource.prlimit(pid, resource.RLIMIT_FSIZE, (1, hard))   # no file may grow now
@@ -224,9 +224,6 @@ def test_diagnostics_return_to_ok_once_commits_succeed_again(ros, tmp_path, grip
         assert health['_level'] == '0' and health['status'] == 'ok', health
         assert int(health['errors']) >= 1 and health['last_error']   # the count stays
         assert 'earlier error(s)' in health['_message']
-    finally:
-        peer.destroy_node()
-        assert node.stop() == 0, node.log()
 
 
 def test_a_relative_journal_path_is_taken_under_ros_home(ros, peer, tmp_path, grip_config):

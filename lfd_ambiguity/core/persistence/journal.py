@@ -472,13 +472,7 @@ class Journal:
         if os.path.lexists(f'{journal.path}-wal'):
             raise _refuse(journal.path, 'has its -wal file: there is nothing to salvage',
                           'journal_unavailable')
-        descriptor = os.open(journal.path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
-        try:
-            journal._claim(descriptor, status)
-            journal._descriptor = descriptor
-        except BaseException:
-            os.close(descriptor)
-            raise
+        journal._open_locked(status)
         try:
             journal._db = sqlite3.connect(str(journal.path), isolation_level=None)
             if journal._db.execute('PRAGMA application_id').fetchone()[0] != APPLICATION_ID:
@@ -581,21 +575,7 @@ class Journal:
                           'journal_unavailable')
         _writable_folder(self.path)
         wal_present = self._sidecars()
-        try:
-            descriptor = os.open(self.path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
-        except OSError as error:
-            if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
-                raise _refuse(self.path, f'cannot be opened for writing ({error.strerror}): '
-                              f'make it writable (chmod u+w {self.path}) or set journal_path '
-                              'to another file', 'journal_readonly') from None
-            raise _refuse(self.path, f'cannot be opened: {error.strerror}',
-                          'journal_unavailable') from None
-        try:
-            self._claim(descriptor, status)
-            self._descriptor = descriptor
-        except BaseException:
-            os.close(descriptor)
-            raise
+        self._open_locked(status)
         try:
             self._db = sqlite3.connect(str(self.path), isolation_level=None, timeout=0.5)
             self._open(wal_present)
@@ -621,6 +601,24 @@ class Journal:
             if tighten and stat.S_IMODE(status.st_mode) & 0o077:
                 os.chmod(sidecar, 0o600, follow_symlinks=False)
         return present
+
+    def _open_locked(self, status: os.stat_result) -> None:
+        """Open the identified file for writing and lock it; it stays open until close."""
+        try:
+            descriptor = os.open(self.path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
+        except OSError as error:
+            if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+                raise _refuse(self.path, f'cannot be opened for writing ({error.strerror}): '
+                              f'make it writable (chmod u+w {self.path}) or set journal_path '
+                              'to another file', 'journal_readonly') from None
+            raise _refuse(self.path, f'cannot be opened: {error.strerror}',
+                          'journal_unavailable') from None
+        try:
+            self._claim(descriptor, status)
+        except BaseException:
+            os.close(descriptor)
+            raise
+        self._descriptor = descriptor
 
     def _claim(self, descriptor: int, status: os.stat_result) -> None:
         """Check what was opened is what was identified, an SQLite file; lock it."""
