@@ -34,15 +34,14 @@ import json
 import logging
 import os
 from pathlib import Path
-import pwd
 import sqlite3
 import stat
-import tempfile
 import time
 from typing import Any, Callable, Iterable, Iterator, Mapping, Optional, Sequence
 
 from .events import canonical_json, Event
 from .fingerprint import differences, fingerprint
+from .journal_files import creation_error, identify, install, private, refuse, writable_folder
 from ..errors import JournalError
 
 #: PRAGMA application_id of our journals ("LfDA"): any other SQLite file is refused.
@@ -200,123 +199,6 @@ class JournalHealth:
     sync: str = DEFAULT_SYNC
 
 
-def _refuse(path: Path, text: str, reason: str) -> JournalError:
-    return JournalError(f'journal {path}{"" if text.startswith(":") else " "}{text}', reason)
-
-
-def _owner(uid: int) -> str:
-    try:
-        return pwd.getpwuid(uid).pw_name
-    except KeyError:
-        return f'uid {uid}'
-
-
-def _identify(path: Path, what: str = '') -> Optional[os.stat_result]:
-    """
-    Return the lstat of ``path`` if it is a regular file of ours, None if it is absent.
-
-    Anything else (a symlink, a directory, a device, a FIFO, another user's file) is refused
-    untouched, with the reason.
-    """
-    try:
-        status = os.lstat(path)
-    except FileNotFoundError:
-        return None
-    except OSError as error:
-        raise _refuse(path, f'{what}cannot be examined ({error.strerror})',
-                      'journal_unavailable') from None
-    kind = ('a symbolic link' if stat.S_ISLNK(status.st_mode) else
-            'a directory' if stat.S_ISDIR(status.st_mode) else
-            None if stat.S_ISREG(status.st_mode) else
-            'a device, FIFO or socket')
-    if kind is not None:
-        raise _refuse(path, f'{what}is {kind}, not a regular file: it was left untouched; set '
-                      'journal_path to a regular file (or a path that does not exist yet)',
-                      'journal_not_regular')
-    if status.st_uid != os.geteuid():
-        raise _refuse(path, f'{what}belongs to {_owner(status.st_uid)}, not to the user '
-                      f'running the node ({_owner(os.geteuid())}): it was left untouched; run '
-                      'the node as its owner or set journal_path to a file of your own',
-                      'journal_not_regular')
-    return status
-
-
-def _private(descriptor: int, status: os.stat_result) -> None:
-    if stat.S_IMODE(status.st_mode) & 0o077:
-        os.fchmod(descriptor, 0o600)
-
-
-def _make_folders(folder: Path) -> None:
-    """Create ``folder`` and every missing parent, each mode 0700."""
-    missing = []
-    while not folder.exists():
-        missing.append(folder)
-        if folder.parent == folder:
-            break
-        folder = folder.parent
-    for created in reversed(missing):
-        try:
-            os.mkdir(created, 0o700)
-        except FileExistsError:
-            continue
-        os.chmod(created, 0o700)   # the umask may have narrowed it; never widened
-
-
-def _fsync_folder(folder: Path) -> None:
-    descriptor = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
-    try:
-        os.fsync(descriptor)   # a new directory entry survives a power cut too
-    finally:
-        os.close(descriptor)
-
-
-def _writable_folder(path: Path) -> None:
-    """Refuse a folder SQLite cannot create the -wal and -shm in, naming it and the fix."""
-    folder = path.parent
-    if folder.is_dir() and not os.access(folder, os.W_OK | os.X_OK):
-        raise _refuse(path, f'cannot be written: its folder {folder} is read-only (SQLite '
-                      f'creates {path.name}-wal and -shm beside it); make the folder writable '
-                      f'(chmod u+w {folder}) or set journal_path to a writable folder',
-                      'journal_readonly')
-
-
-def _creation_error(path: Path, error: OSError) -> JournalError:
-    """Name a read-only folder as such, with the fix; any other failure as it is."""
-    if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
-        folder = Path(error.filename) if error.filename else path.parent
-        return _refuse(path, f'cannot be created: {folder} is read-only ({error.strerror}); '
-                       f'make it writable (chmod u+w {folder}) or set journal_path to a '
-                       'writable folder', 'journal_readonly')
-    return _refuse(path, f'cannot be created: {error}', 'journal_unavailable')
-
-
-def _install(path: Path, fill: Callable[[sqlite3.Connection], None]) -> None:
-    """
-    Create a complete journal at the absent ``path``, never a half-made one.
-
-    It is filled in a private temporary file (O_EXCL, 0600), fsynced, then linked into place,
-    which fails if anything appeared there meanwhile.
-    """
-    _make_folders(path.parent)
-    _writable_folder(path)
-    descriptor, temporary = tempfile.mkstemp(prefix=f'.{path.name}.', suffix='.new',
-                                             dir=path.parent)
-    try:
-        os.fchmod(descriptor, 0o600)
-        db = sqlite3.connect(temporary, isolation_level=None)
-        try:
-            db.execute('PRAGMA journal_mode=MEMORY')   # a half-made file is never linked
-            fill(db)
-        finally:
-            db.close()
-        os.fsync(descriptor)
-        os.link(temporary, path)
-    finally:
-        os.close(descriptor)
-        os.unlink(temporary)
-    _fsync_folder(path.parent)
-
-
 def _initialise(db: sqlite3.Connection) -> None:
     db.execute(f'PRAGMA page_size={PAGE_SIZE}')
     db.execute('BEGIN IMMEDIATE')
@@ -338,12 +220,12 @@ def _verified(path: Path, row: Sequence[Any]) -> JournalEntry:
             and isinstance(checksum, bytes)
             and checksum == event_checksum(sequence, stamp, kind, primitive, event_id,
                                            payload)):
-        raise _refuse(path, f'is damaged: {where} does not match its checksum. '
-                      + _damaged_way_out(path), 'journal_corrupt')
+        raise refuse(path, f'is damaged: {where} does not match its checksum. '
+                     + _damaged_way_out(path), 'journal_corrupt')
     data = json.loads(payload)
     if not isinstance(data, dict):
-        raise _refuse(path, f'is damaged: {where} has an unreadable payload. '
-                      + _damaged_way_out(path), 'journal_corrupt')
+        raise refuse(path, f'is damaged: {where} has an unreadable payload. '
+                     + _damaged_way_out(path), 'journal_corrupt')
     return JournalEntry(sequence, stamp, Event(kind, primitive, event_id, data))
 
 
@@ -394,9 +276,9 @@ class Journal:
         journal.errors, journal.last_error, journal.status = 0, '', OK
         journal.fingerprint, journal.created, journal._marked = '', False, False
         journal._db, journal._descriptor = None, -1
-        status = _identify(journal.path)
+        status = identify(journal.path)
         if status is None:
-            raise _refuse(journal.path, 'does not exist', 'journal_unavailable')
+            raise refuse(journal.path, 'does not exist', 'journal_unavailable')
         journal._descriptor = os.open(journal.path, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
         try:
             journal._check_header(journal._descriptor)
@@ -412,12 +294,12 @@ class Journal:
             application, version = (journal._db.execute(f'PRAGMA {name}').fetchone()[0]
                                     for name in ('application_id', 'user_version'))
             if application != APPLICATION_ID:
-                raise _refuse(journal.path, 'is an SQLite file but not an lfd_ambiguity '
-                              'journal', 'journal_foreign')
+                raise refuse(journal.path, 'is an SQLite file but not an lfd_ambiguity '
+                             'journal', 'journal_foreign')
             if version != SCHEMA_VERSION:
-                raise _refuse(journal.path, f'has schema version {version}, lfd_journal reads '
-                              f'version {SCHEMA_VERSION} (a version-1 journal is upgraded by '
-                              'the node at its next start)', 'journal_version')
+                raise refuse(journal.path, f'has schema version {version}, lfd_journal reads '
+                             f'version {SCHEMA_VERSION} (a version-1 journal is upgraded by '
+                             'the node at its next start)', 'journal_version')
             journal._events, journal._last_sequence, journal.last_commit = journal._db.execute(
                 'SELECT count(*), coalesce(max(sequence), 0), max(stamp) FROM events'
             ).fetchone()
@@ -437,8 +319,8 @@ class Journal:
         """
         target = Path(destination)
         if os.path.lexists(target):
-            raise _refuse(self.path, f'was not backed up: {target} exists already; name a new '
-                          'file', 'journal_unavailable')
+            raise refuse(self.path, f'was not backed up: {target} exists already; name a new '
+                         'file', 'journal_unavailable')
         counted: list[int] = []
 
         def copy(db: sqlite3.Connection) -> None:
@@ -447,11 +329,11 @@ class Journal:
             counted.append(db.execute('SELECT count(*) FROM events').fetchone()[0])
 
         try:
-            _install(target, copy)
+            install(target, copy)
         except OSError as error:
-            raise _creation_error(target, error) from None
+            raise creation_error(target, error) from None
         except sqlite3.Error as error:
-            raise _refuse(self.path, f'was not backed up: {error}', 'journal_unavailable') \
+            raise refuse(self.path, f'was not backed up: {error}', 'journal_unavailable') \
                 from None
         return counted[0]
 
@@ -466,21 +348,21 @@ class Journal:
         journal = cls.__new__(cls)
         journal.path = Path(path)
         journal._db, journal._descriptor, journal._left = None, -1, []
-        status = _identify(journal.path)
+        status = identify(journal.path)
         if status is None:
-            raise _refuse(journal.path, 'does not exist', 'journal_unavailable')
+            raise refuse(journal.path, 'does not exist', 'journal_unavailable')
         if os.path.lexists(f'{journal.path}-wal'):
-            raise _refuse(journal.path, 'has its -wal file: there is nothing to salvage',
-                          'journal_unavailable')
+            raise refuse(journal.path, 'has its -wal file: there is nothing to salvage',
+                         'journal_unavailable')
         journal._open_locked(status)
         try:
             journal._db = sqlite3.connect(str(journal.path), isolation_level=None)
             if journal._db.execute('PRAGMA application_id').fetchone()[0] != APPLICATION_ID:
-                raise _refuse(journal.path, 'is not an lfd_ambiguity journal',
-                              'journal_foreign')
+                raise refuse(journal.path, 'is not an lfd_ambiguity journal',
+                             'journal_foreign')
             if journal._meta('state') != RUNNING:
-                raise _refuse(journal.path, 'was closed cleanly: there is nothing to salvage',
-                              'journal_unavailable')
+                raise refuse(journal.path, 'was closed cleanly: there is nothing to salvage',
+                             'journal_unavailable')
             journal._set_meta('state', CLOSED)
             return journal._db.execute('SELECT count(*) FROM events').fetchone()[0]
         except sqlite3.Error as error:
@@ -512,12 +394,12 @@ class Journal:
     def _check_state(self) -> None:
         state = self._meta('state')
         if state not in (RUNNING, CLOSED):
-            raise _refuse(self.path, f'is damaged: its state is {state!r}', 'journal_corrupt')
+            raise refuse(self.path, f'is damaged: its state is {state!r}', 'journal_corrupt')
         if state == RUNNING and self._left and Path(f'{self.path}-wal') in self._left:
-            raise _refuse(self.path, 'was not closed cleanly and its -wal file is missing: the '
-                          'events committed after its last checkpoint are lost; lfd_journal '
-                          f'salvage {self.path} lets a node start from the rest',
-                          'journal_wal_lost')
+            raise refuse(self.path, 'was not closed cleanly and its -wal file is missing: the '
+                         'events committed after its last checkpoint are lost; lfd_journal '
+                         f'salvage {self.path} lets a node start from the rest',
+                         'journal_wal_lost')
 
     def _row_problems(self) -> Iterator[str]:
         """Check every event row: its checksum, and no sequence missing."""
@@ -555,31 +437,31 @@ class Journal:
 
     def _open_path(self) -> None:
         """Identify the path, create a journal there if absent, open and lock it, check it."""
-        if _identify(self.path) is None:
+        if identify(self.path) is None:
             try:
-                _install(self.path, _initialise)
+                install(self.path, _initialise)
             except FileExistsError:
                 pass   # another process created it meanwhile: open it as found below
             except JournalError:
                 raise
             except OSError as error:
-                raise _creation_error(self.path, error) from None
+                raise creation_error(self.path, error) from None
             except sqlite3.Error as error:
-                raise _refuse(self.path, f'cannot be created: {error}',
-                              'journal_unavailable') from None
+                raise refuse(self.path, f'cannot be created: {error}',
+                             'journal_unavailable') from None
             else:
                 self.created = True
-        status = _identify(self.path)
+        status = identify(self.path)
         if status is None:
-            raise _refuse(self.path, 'disappeared while it was being opened',
-                          'journal_unavailable')
-        _writable_folder(self.path)
+            raise refuse(self.path, 'disappeared while it was being opened',
+                         'journal_unavailable')
+        writable_folder(self.path)
         wal_present = self._sidecars()
         self._open_locked(status)
         try:
             self._db = sqlite3.connect(str(self.path), isolation_level=None, timeout=0.5)
             self._open(wal_present)
-            _private(self._descriptor, status)   # ours and a journal: tightened to 0600
+            private(self._descriptor, status)   # ours and a journal: tightened to 0600
             self._sidecars(tighten=True)   # -wal and -shm exist now: 0600 from the start
         except BaseException as error:
             self._release()
@@ -594,7 +476,7 @@ class Journal:
         present = False
         for suffix in SIDECARS:
             sidecar = Path(f'{self.path}{suffix}')
-            status = _identify(sidecar, f'(its {suffix} file {sidecar}) ')
+            status = identify(sidecar, f'(its {suffix} file {sidecar}) ')
             if status is None:
                 continue
             present = present or suffix == '-wal'
@@ -608,11 +490,11 @@ class Journal:
             descriptor = os.open(self.path, os.O_RDWR | os.O_NOFOLLOW | os.O_CLOEXEC)
         except OSError as error:
             if error.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
-                raise _refuse(self.path, f'cannot be opened for writing ({error.strerror}): '
-                              f'make it writable (chmod u+w {self.path}) or set journal_path '
-                              'to another file', 'journal_readonly') from None
-            raise _refuse(self.path, f'cannot be opened: {error.strerror}',
-                          'journal_unavailable') from None
+                raise refuse(self.path, f'cannot be opened for writing ({error.strerror}): '
+                             f'make it writable (chmod u+w {self.path}) or set journal_path '
+                             'to another file', 'journal_readonly') from None
+            raise refuse(self.path, f'cannot be opened: {error.strerror}',
+                         'journal_unavailable') from None
         try:
             self._claim(descriptor, status)
         except BaseException:
@@ -624,14 +506,14 @@ class Journal:
         """Check what was opened is what was identified, an SQLite file; lock it."""
         opened = os.fstat(descriptor)
         if (opened.st_dev, opened.st_ino) != (status.st_dev, status.st_ino):
-            raise _refuse(self.path, 'was replaced while it was being opened',
-                          'journal_unavailable')
+            raise refuse(self.path, 'was replaced while it was being opened',
+                         'journal_unavailable')
         self._check_header(descriptor)
         try:
             fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
-            raise _refuse(self.path, 'is in use by another process (locked): stop the other '
-                          'node or set journal_path to another file', 'journal_locked') from None
+            raise refuse(self.path, 'is in use by another process (locked): stop the other '
+                         'node or set journal_path to another file', 'journal_locked') from None
         self._identity = (opened.st_dev, opened.st_ino)
 
     def _check_header(self, descriptor: int) -> None:
@@ -639,22 +521,22 @@ class Journal:
         if os.pread(descriptor, len(SQLITE_MAGIC), 0) == SQLITE_MAGIC:
             return
         if os.fstat(descriptor).st_size == 0:
-            raise _refuse(self.path, 'is an empty (0-byte) file, not an lfd_ambiguity '
-                          'journal: it was left untouched. ' + _way_out(self.path),
-                          'journal_foreign')
-        raise _refuse(self.path, 'is not an SQLite file (or its header is damaged): it was '
-                      'left untouched. ' + _way_out(self.path), 'journal_corrupt')
+            raise refuse(self.path, 'is an empty (0-byte) file, not an lfd_ambiguity '
+                         'journal: it was left untouched. ' + _way_out(self.path),
+                         'journal_foreign')
+        raise refuse(self.path, 'is not an SQLite file (or its header is damaged): it was '
+                     'left untouched. ' + _way_out(self.path), 'journal_corrupt')
 
     def _open_error(self, error: BaseException) -> JournalError:
         text = str(error)
         if 'locked' in text or 'busy' in text:
-            return _refuse(self.path, f'is in use by another process ({text}): stop the other '
-                           'node or set journal_path to another file', 'journal_locked')
+            return refuse(self.path, f'is in use by another process ({text}): stop the other '
+                          'node or set journal_path to another file', 'journal_locked')
         if 'readonly' in text or 'read-only' in text:
-            return _refuse(self.path, f'cannot be written ({text}): make it and its folder '
-                           'writable or set journal_path to another file', 'journal_readonly')
-        return _refuse(self.path, f'is unreadable ({text}). ' + _damaged_way_out(self.path),
-                       'journal_corrupt')
+            return refuse(self.path, f'cannot be written ({text}): make it and its folder '
+                          'writable or set journal_path to another file', 'journal_readonly')
+        return refuse(self.path, f'is unreadable ({text}). ' + _damaged_way_out(self.path),
+                      'journal_corrupt')
 
     def _open(self, wal_present: bool) -> None:
         db = self._db
@@ -662,24 +544,24 @@ class Journal:
         application = db.execute('PRAGMA application_id').fetchone()[0]
         version = db.execute('PRAGMA user_version').fetchone()[0]
         if application != APPLICATION_ID:
-            raise _refuse(self.path, 'is an SQLite file but not an lfd_ambiguity journal: it '
-                          'was left untouched. ' + _way_out(self.path), 'journal_foreign')
+            raise refuse(self.path, 'is an SQLite file but not an lfd_ambiguity journal: it '
+                         'was left untouched. ' + _way_out(self.path), 'journal_foreign')
         if version not in (1, SCHEMA_VERSION):
-            raise _refuse(self.path, f'has schema version {version}, this node reads version '
-                          f'{SCHEMA_VERSION}. ' + _way_out(self.path), 'journal_version')
+            raise refuse(self.path, f'has schema version {version}, this node reads version '
+                         f'{SCHEMA_VERSION}. ' + _way_out(self.path), 'journal_version')
         mode = db.execute('PRAGMA journal_mode=WAL').fetchone()[0]
         if mode != 'wal':
-            raise _refuse(self.path, f': SQLite refused WAL mode ({mode})',
-                          'journal_unavailable')
+            raise refuse(self.path, f': SQLite refused WAL mode ({mode})',
+                         'journal_unavailable')
         db.execute(f'PRAGMA synchronous={SYNC_MODES[self.sync]}')
         if version == 1:
             self._upgrade()
         state = self._meta('state')
         if state not in (RUNNING, CLOSED):
-            raise _refuse(self.path, f'is damaged: its state is {state!r}. '
-                          + _damaged_way_out(self.path), 'journal_corrupt')
+            raise refuse(self.path, f'is damaged: its state is {state!r}. '
+                         + _damaged_way_out(self.path), 'journal_corrupt')
         if state == RUNNING and not wal_present:
-            raise _refuse(
+            raise refuse(
                 self.path, f'was not closed cleanly and its -wal file ({self.path}-wal) is '
                 'missing: the events committed after its last checkpoint are lost (a -wal '
                 'deleted after a crash, or a copy of the main file alone). Put the -wal back '
@@ -784,14 +666,14 @@ class Journal:
                     'SELECT primitive, fingerprint, description FROM configuration'):
                 description = json.loads(text)
                 if fingerprint(description) != print_:
-                    raise _refuse(self.path, f'is damaged: the configuration of {primitive!r} '
-                                  'does not match its fingerprint. '
-                                  + _damaged_way_out(self.path), 'journal_corrupt')
+                    raise refuse(self.path, f'is damaged: the configuration of {primitive!r} '
+                                 'does not match its fingerprint. '
+                                 + _damaged_way_out(self.path), 'journal_corrupt')
                 rows[primitive] = (print_, description)
             return rows
         except _DAMAGE as error:
-            raise _refuse(self.path, f'is damaged: unreadable configuration ({error}). '
-                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+            raise refuse(self.path, f'is damaged: unreadable configuration ({error}). '
+                         + _damaged_way_out(self.path), 'journal_corrupt') from None
 
     # -- reading ---------------------------------------------------------------------------
 
@@ -804,9 +686,9 @@ class Journal:
         """
         compacted = self._compacted_through()
         if after < compacted:
-            raise _refuse(self.path, f'holds no events up to #{compacted} any more (they '
-                          'were compacted into a snapshot): replay from its snapshot',
-                          'journal_compacted')
+            raise refuse(self.path, f'holds no events up to #{compacted} any more (they '
+                         'were compacted into a snapshot): replay from its snapshot',
+                         'journal_compacted')
         expected = after + 1
         try:
             last = self._sequence_counter()
@@ -821,15 +703,15 @@ class Journal:
         except JournalError:
             raise
         except _DAMAGE as error:
-            raise _refuse(self.path, f'is damaged after event #{expected - 1} ({error}). '
-                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+            raise refuse(self.path, f'is damaged after event #{expected - 1} ({error}). '
+                         + _damaged_way_out(self.path), 'journal_corrupt') from None
         if expected - 1 < last:
             raise self._missing(expected, last)
 
     def _missing(self, first: int, last: int) -> JournalError:
         which = f'#{first}' if first == last else f'#{first} to #{last}'
-        return _refuse(self.path, f'is damaged: event {which} is missing. '
-                       + _damaged_way_out(self.path), 'journal_corrupt')
+        return refuse(self.path, f'is damaged: event {which} is missing. '
+                      + _damaged_way_out(self.path), 'journal_corrupt')
 
     def _sequence_counter(self) -> int:
         """Return the last sequence ever given (SQLite's AUTOINCREMENT counter), 0 before any."""
@@ -844,8 +726,8 @@ class Journal:
         try:
             return int(self._meta('compacted_through', '0'))
         except _DAMAGE as error:
-            raise _refuse(self.path, f'is damaged: unreadable meta table ({error}). '
-                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+            raise refuse(self.path, f'is damaged: unreadable meta table ({error}). '
+                         + _damaged_way_out(self.path), 'journal_corrupt') from None
 
     def digest(self, kind: str, event_id: str) -> Optional[bytes]:
         """
@@ -866,13 +748,13 @@ class Journal:
         except JournalError:
             raise
         except _DAMAGE as error:
-            raise _refuse(self.path, f'is damaged: the event with id {event_id!r} is '
-                          f'unreadable ({error}). ' + _damaged_way_out(self.path),
-                          'journal_corrupt') from None
+            raise refuse(self.path, f'is damaged: the event with id {event_id!r} is '
+                         f'unreadable ({error}). ' + _damaged_way_out(self.path),
+                         'journal_corrupt') from None
         if (entry.event.kind, entry.event.event_id) != (kind, event_id):
-            raise _refuse(self.path, f'is damaged: its index of ids points {event_id!r} at '
-                          f'event #{entry.sequence}. ' + _damaged_way_out(self.path),
-                          'journal_corrupt')
+            raise refuse(self.path, f'is damaged: its index of ids points {event_id!r} at '
+                         f'event #{entry.sequence}. ' + _damaged_way_out(self.path),
+                         'journal_corrupt')
         return entry.event.digest()
 
     def latest_snapshot(self) -> Optional[tuple[int, dict]]:
@@ -886,9 +768,9 @@ class Journal:
             if not (isinstance(sequence, int) and isinstance(stamp, float)
                     and isinstance(text, str) and isinstance(checksum, bytes)
                     and checksum == snapshot_checksum(sequence, stamp, text)):
-                raise _refuse(self.path, f'is damaged: the snapshot at event #{sequence} does '
-                              'not match its checksum. ' + _damaged_way_out(self.path),
-                              'journal_corrupt')
+                raise refuse(self.path, f'is damaged: the snapshot at event #{sequence} does '
+                             'not match its checksum. ' + _damaged_way_out(self.path),
+                             'journal_corrupt')
             state = json.loads(text)
             if not isinstance(state, dict):
                 raise TypeError('the snapshot is not an object')
@@ -896,8 +778,8 @@ class Journal:
         except JournalError:
             raise
         except _DAMAGE as error:
-            raise _refuse(self.path, f'is damaged: unreadable snapshot ({error}). '
-                          + _damaged_way_out(self.path), 'journal_corrupt') from None
+            raise refuse(self.path, f'is damaged: unreadable snapshot ({error}). '
+                         + _damaged_way_out(self.path), 'journal_corrupt') from None
 
     # -- writing ---------------------------------------------------------------------------
 
@@ -929,8 +811,8 @@ class Journal:
         self.errors += 1
         self.last_error = f'{type(error).__name__}: {error}'
         self.status = FAILING
-        return _refuse(self.path, f': could not record {what} ({error}); nothing was applied',
-                       'journal_write_failed')
+        return refuse(self.path, f': could not record {what} ({error}); nothing was applied',
+                      'journal_write_failed')
 
     def _rows(self, events: Sequence[Event], stamp: float) -> list[tuple[str, tuple]]:
         rows = []
@@ -998,7 +880,7 @@ class Journal:
         nobody can find again would be lost at the next start.
         """
         if self._db is None:
-            raise _refuse(self.path, 'is closed', 'journal_lost')
+            raise refuse(self.path, 'is closed', 'journal_lost')
         how = self._moved()
         if not how:
             return False
@@ -1011,10 +893,10 @@ class Journal:
                 self._log('error', f'journal {self.path}: {self.last_error}; new events are '
                           'refused until it can be restored')
             self.status = LOST
-            raise _refuse(self.path, f'is lost: {how} while the node ran and it cannot be '
-                          f'restored there ({problem}); new events are refused until it can '
-                          'be (make the folder writable, move what took its place away)',
-                          'journal_lost')
+            raise refuse(self.path, f'is lost: {how} while the node ran and it cannot be '
+                         f'restored there ({problem}); new events are refused until it can '
+                         'be (make the folder writable, move what took its place away)',
+                         'journal_lost')
         self.errors += 1
         self.last_error = (f'journal restored: {how} while the node ran; restored at the path '
                            f'from the open journal with all {self._events} events')
@@ -1043,7 +925,7 @@ class Journal:
             target.execute('UPDATE meta SET value = ? WHERE key = ?', (CLOSED, 'state'))
 
         try:
-            _install(self.path, copy)
+            install(self.path, copy)
         except (JournalError, OSError, sqlite3.Error) as error:
             return str(error)
         # The copy holds what the counters count (a commit in flight is counted after it).
