@@ -581,8 +581,8 @@ class Journal:
         """
         if not self._marked:
             self._set_meta('state', RUNNING)
-            self._db.execute('PRAGMA wal_checkpoint(TRUNCATE)')
-            self._marked = True
+            busy = self._db.execute('PRAGMA wal_checkpoint(TRUNCATE)').fetchone()[0]
+            self._marked = not busy   # a reader held it off: again at the next commit
 
     def _upgrade(self) -> None:
         """Upgrade a version-1 journal in place, in one transaction: checksums for old rows."""

@@ -55,6 +55,10 @@ def identify(path: Path, what: str = '') -> Optional[os.stat_result]:
         status = os.lstat(path)
     except FileNotFoundError:
         return None
+    except NotADirectoryError:
+        raise refuse(path, f': cannot create it: a part of {path.parent} is a file, not a '
+                     'folder; set journal_path to a path in a folder',
+                     'journal_unavailable') from None
     except OSError as error:
         raise refuse(path, f'{what}cannot be examined ({error.strerror})',
                      'journal_unavailable') from None
