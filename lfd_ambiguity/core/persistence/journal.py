@@ -37,7 +37,7 @@ from pathlib import Path
 import sqlite3
 import stat
 import time
-from typing import Any, Callable, Iterable, Iterator, Mapping, Optional, Sequence
+from typing import Any, Callable, Iterator, Mapping, Optional, Sequence
 
 from .events import canonical_json, Event
 from .fingerprint import differences, fingerprint
@@ -132,17 +132,25 @@ def _damaged_way_out(path: Path) -> str:
             'lists every problem), or ' + _way_out(path)[0].lower() + _way_out(path)[1:])
 
 
+def _digest(text: str) -> bytes:
+    return hashlib.blake2b(text.encode('utf-8', 'surrogatepass'), digest_size=16).digest()
+
+
 def event_checksum(sequence: int, stamp: float, kind: str, primitive: str, event_id: str,
                    payload: str) -> bytes:
-    """Checksum of one journal row: every column, the payload as stored, canonically."""
-    text = canonical_json([sequence, stamp, kind, primitive, event_id, payload])
-    return hashlib.blake2b(text.encode('utf-8'), digest_size=16).digest()
+    """
+    Checksum of one journal row: every column, the payload as stored.
+
+    Canonical and unambiguous: numbers in their exact repr, each text but the last prefixed
+    by its length.
+    """
+    return _digest(f'{sequence!r}|{stamp!r}|{len(kind)}:{kind}|{len(primitive)}:{primitive}|'
+                   f'{len(event_id)}:{event_id}|{payload}')
 
 
 def snapshot_checksum(sequence: int, stamp: float, state: str) -> bytes:
     """Checksum of one snapshot row (its state as stored, canonical JSON)."""
-    text = canonical_json(['snapshot', sequence, stamp, state])
-    return hashlib.blake2b(text.encode('utf-8'), digest_size=16).digest()
+    return _digest(f'snapshot|{sequence!r}|{stamp!r}|{state}')
 
 
 def default_journal_path(environ: Optional[Mapping[str, str]] = None,
@@ -515,6 +523,7 @@ class Journal:
             raise refuse(self.path, 'is in use by another process (locked): stop the other '
                          'node or set journal_path to another file', 'journal_locked') from None
         self._identity = (opened.st_dev, opened.st_ino)
+        self._where = str(self.path)   # what the check before and after each commit stats
 
     def _check_header(self, descriptor: int) -> None:
         """Refuse, untouched, a file that is not SQLite: empty, foreign or a damaged header."""
@@ -783,16 +792,19 @@ class Journal:
 
     # -- writing ---------------------------------------------------------------------------
 
-    def _transaction(self, statements: Iterable[tuple[str, tuple]], what: str) -> None:
+    def _transaction(self, statements: Sequence[tuple[str, tuple]], what: str) -> None:
         """Run statements in ONE transaction on the journal at the path (one fsync)."""
         restored = self._ensure_present()
         db = self._db
         try:
             self._mark_running()
-            db.execute('BEGIN IMMEDIATE')
-            for sql, arguments in statements:
-                db.execute(sql, arguments)
-            db.execute('COMMIT')
+            if len(statements) == 1:   # autocommit: its own transaction, one statement less
+                db.execute(*statements[0])
+            else:
+                db.execute('BEGIN IMMEDIATE')
+                for sql, arguments in statements:
+                    db.execute(sql, arguments)
+                db.execute('COMMIT')
         except sqlite3.Error as error:
             if db.in_transaction:
                 db.execute('ROLLBACK')
@@ -863,7 +875,7 @@ class Journal:
     def _moved(self) -> str:
         """Say how the path no longer names the file the node opened ('' if it still does)."""
         try:
-            status = os.lstat(self.path)
+            status = os.lstat(self._where)
         except FileNotFoundError:
             return 'it was removed or renamed'
         except OSError as error:
