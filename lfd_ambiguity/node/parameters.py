@@ -40,7 +40,7 @@ from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
 from ..core.config import SPACE_KINDS, unlisted_bins
 from ..core.errors import ConfigError
-from ..core.persistence.journal import default_journal_path
+from ..core.persistence.journal import default_journal_path, DEFAULT_SYNC, SYNC_MODES
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
 
 
@@ -154,7 +154,7 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   'Durability of each journal commit: full (SQLite synchronous=FULL, an fsync '
                   'per commit: survives a power cut) or normal (WAL with synchronous=NORMAL: '
                   'survives a crash or SIGKILL of the node, may lose the last commits to a '
-                  'power cut).', 'full', choices=('full', 'normal')),
+                  'power cut).', DEFAULT_SYNC, choices=tuple(SYNC_MODES)),
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
                   float_range=(0.0, 3600.0)),
