@@ -557,6 +557,24 @@ def test_a_removal_during_a_commit_is_restored_with_that_commit_in_it(tmp_path):
         assert states(TeachingSession(configs(), journal)) == live
 
 
+def test_a_wal_removed_while_running_is_restored_with_the_journal(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+        Path(f'{path}-wal').unlink()            # a clean-up of 'stale' files
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'd2')
+        health = journal.health()
+        assert health.status == 'restored' and '-wal file was removed' in health.last_error
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'blue'}, 'd3')
+        crashed = tmp_path / 'crashed'         # what a crash now would leave behind
+        crashed.mkdir()
+        for suffix in ('', '-wal'):
+            shutil.copyfile(f'{path}{suffix}', crashed / f'journal.sqlite3{suffix}')
+    with Journal(crashed / 'journal.sqlite3') as journal:
+        assert [e.event.event_id for e in journal.entries()] == ['d1', 'd2', 'd3']
+
+
 def test_a_removal_while_idle_is_restored_at_the_next_check_or_at_close(tmp_path):
     path = tmp_path / 'journal.sqlite3'
     with Journal(path) as journal:

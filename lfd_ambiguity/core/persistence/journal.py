@@ -243,6 +243,8 @@ class Journal:
     #: Opened by :meth:`reader`: read-only, unlocked or share-locked, never written.
     _reading = False
     _restored_at = 0.0
+    #: (st_dev, st_ino) of the -wal the connection writes, watched like the journal's own.
+    _wal_identity: Optional[tuple[int, int]] = None
 
     def __init__(self, path: os.PathLike | str, clock: Callable[[], float] = time.time,
                  sync: str = DEFAULT_SYNC, log: Optional[Log] = None) -> None:
@@ -471,6 +473,12 @@ class Journal:
             self._open(wal_present)
             private(self._descriptor, status)   # ours and a journal: tightened to 0600
             self._sidecars(tighten=True)   # -wal and -shm exist now: 0600 from the start
+            self._wal = f'{self.path}-wal'
+            try:
+                wal = os.lstat(self._wal)   # SQLite opened it at the first read
+                self._wal_identity = (wal.st_dev, wal.st_ino)
+            except FileNotFoundError:
+                self._wal_identity = None
         except BaseException as error:
             self._release()
             if isinstance(error, JournalError):
@@ -882,6 +890,13 @@ class Journal:
             return f'it cannot be examined ({error.strerror})'
         if (status.st_dev, status.st_ino) != self._identity:
             return 'another file took its place'
+        if self._wal_identity is not None:
+            try:
+                wal = os.lstat(self._wal)
+            except OSError:
+                return 'its -wal file was removed'
+            if (wal.st_dev, wal.st_ino) != self._wal_identity:
+                return 'its -wal file was replaced'
         return ''
 
     def _ensure_present(self) -> bool:
@@ -929,7 +944,9 @@ class Journal:
         the -wal and -shm names beside the path, which belong to the old file until the new
         one is opened. Return the problem, '' once restored.
         """
-        if os.path.lexists(self.path):
+        # Only the -wal lost: the copy replaces the main file, which is still ours.
+        replace = os.path.lexists(self.path) and not self._moved().startswith('another')
+        if os.path.lexists(self.path) and not replace:
             return f'{self.path} now holds another file: move it away'
 
         def copy(target: sqlite3.Connection) -> None:
@@ -937,7 +954,7 @@ class Journal:
             target.execute('UPDATE meta SET value = ? WHERE key = ?', (CLOSED, 'state'))
 
         try:
-            install(self.path, copy)
+            install(self.path, copy, replace)
         except (JournalError, OSError, sqlite3.Error) as error:
             return str(error)
         # The copy holds what the counters count (a commit in flight is counted after it).

@@ -128,12 +128,14 @@ def creation_error(path: Path, error: OSError) -> JournalError:
     return refuse(path, f'cannot be created: {error}', 'journal_unavailable')
 
 
-def install(path: Path, fill: Callable[[sqlite3.Connection], None]) -> None:
+def install(path: Path, fill: Callable[[sqlite3.Connection], None],
+            replace: bool = False) -> None:
     """
     Create a complete journal at the absent ``path``, never a half-made one.
 
     It is filled in a private temporary file (O_EXCL, 0600), fsynced, then linked into place,
-    which fails if anything appeared there meanwhile.
+    which fails if anything appeared there meanwhile (``replace``: renamed over the journal
+    the caller holds, which the copy supersedes).
     """
     _make_folders(path.parent)
     writable_folder(path)
@@ -148,8 +150,12 @@ def install(path: Path, fill: Callable[[sqlite3.Connection], None]) -> None:
         finally:
             db.close()
         os.fsync(descriptor)
-        os.link(temporary, path)
+        if replace:
+            os.replace(temporary, path)
+        else:
+            os.link(temporary, path)
     finally:
         os.close(descriptor)
-        os.unlink(temporary)
+        if os.path.lexists(temporary):
+            os.unlink(temporary)
     _fsync_folder(path.parent)
