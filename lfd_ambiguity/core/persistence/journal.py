@@ -801,7 +801,12 @@ class Journal:
     # -- writing ---------------------------------------------------------------------------
 
     def _transaction(self, statements: Sequence[tuple[str, tuple]], what: str) -> None:
-        """Run statements in ONE transaction on the journal at the path (one fsync)."""
+        """
+        Run statements in ONE transaction on the journal at the path (one fsync).
+
+        The path is checked before the commit (restore it, or refuse the commit if it cannot
+        be) and after it (a removal during the commit: the copy then holds this commit too).
+        """
         restored = self._ensure_present()
         db = self._db
         try:
