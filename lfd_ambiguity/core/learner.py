@@ -26,6 +26,7 @@ from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
 from .bayes.preference import Preference
 from .errors import DemonstrationError, LfdError
 from .feedback.feedback_space import with_negatives
+from .persistence.snapshots import LearnerState, SnapshotError
 from .spaces.ambiguity import Ambiguity
 from .spaces.cart_sets import CartSet
 from .spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace
@@ -304,3 +305,67 @@ class IntentionLearner:
                                     isinstance(self.initial_space, CartesianSpace),
                                     posterior.most_probable, posterior.most_probable_probability,
                                     best)
+
+    # -- snapshots: the state as plain data, and back without replaying events -----------
+
+    def state(self) -> LearnerState:
+        """Return what replay would rebuild, in the order it came (see persistence.snapshots)."""
+        if isinstance(self.space, CartesianSpace):
+            space = tuple(tuple(c.demonstrated) for c in self.space.cart_sets)
+        else:
+            space = tuple(self.space.demonstrated)
+        return LearnerState(space, tuple(self.demonstrated.items()), tuple(sorted(self.confirmed)),
+                            tuple(sorted(self.negatives)), self.positive_feedback,
+                            self.negative_feedback)
+
+    def restore(self, state: LearnerState) -> None:
+        """
+        Become the learner ``state`` describes, in O(size of the state), not of its history.
+
+        The space takes one successor per distinct value (or instance) in the order it came,
+        the factors their counts at once. A state that does not fit this primitive (a value
+        outside its value set, a space its positives do not explain, a contradiction) raises
+        SnapshotError and leaves the learner as it was.
+        """
+        demonstrated = Counter(dict(state.demonstrated))
+        confirmed, negatives = frozenset(state.confirmed), frozenset(state.negatives)
+        positives = demonstrated.keys() | confirmed
+        for instance in positives | negatives:
+            self._check_restored(instance)
+        if negatives & positives or len(demonstrated) != len(state.demonstrated):
+            raise SnapshotError(f'{self.primitive.name}: an instance is both positive and '
+                                'wrong, or demonstrated twice')
+        space = self.initial_space
+        if isinstance(space, CartesianSpace):
+            rows = state.space
+            if len(rows) != len(space.cart_sets) or any(
+                    set(row) != {p[k] for p in positives} for k, row in enumerate(rows)):
+                raise SnapshotError(f'{self.primitive.name}: the cart sets do not hold '
+                                    'exactly the positive values')
+            for j in range(max(map(len, rows), default=0)):
+                space = space.successor(tuple(row[min(j, len(row) - 1)] for row in rows))
+        else:
+            if len(state.space) != len(positives) or set(state.space) != positives:
+                raise SnapshotError(f'{self.primitive.name}: the space does not hold exactly '
+                                    'the positive instances')
+            for instance in state.space:
+                space = space.successor(instance)
+        self.reset()
+        self.space = space
+        self.demonstrated = demonstrated
+        self.demonstrations = state.demonstrations
+        self.confirmed, self.negatives = confirmed, negatives
+        self.positive_feedback = state.positive_feedback
+        self.negative_feedback = state.negative_feedback
+        if self._factors is not None:
+            for instance, times in demonstrated.items():
+                self._factors.demonstrate(instance, times)
+            for instance in state.confirmed:
+                self._factors.confirm(instance)
+        self._changed()
+
+    def _check_restored(self, instance: Instance) -> None:
+        value_sets = self.primitive.value_sets
+        if len(instance) != len(value_sets) or not all(
+                value in value_set for value, value_set in zip(instance, value_sets)):
+            raise SnapshotError(f'{self.primitive.name}: {instance!r} is not an instance of it')
