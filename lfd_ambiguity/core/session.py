@@ -24,9 +24,10 @@ kind of event (e.g. teacher feedback) adds a (check, apply) pair to ``_kinds`` a
 method that builds its Event; journaling, replay and idempotence then come with it.
 """
 
-from collections import Counter
+from collections import Counter, OrderedDict
 from collections.abc import Mapping   # typing.Mapping's isinstance is much slower
-from typing import Any, Callable, Iterator, NamedTuple, Optional, Sequence
+import time
+from typing import Any, Callable, Iterable, Iterator, NamedTuple, Optional, Sequence
 import uuid
 
 from .acting.candidates import Candidates, validated
@@ -39,15 +40,25 @@ from .config import PrimitiveConfig
 from .errors import ConfigError, DemonstrationError, JournalError, LfdError
 from .learner import IntentionLearner, SpaceReport
 from .limits import check_choice, check_known, check_pairs, check_text, MAX_TOP_N
+from .persistence import snapshots
 from .persistence.events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
-from .persistence.fingerprint import describe
-from .persistence.journal import Journal, JournalHealth
+from .persistence.fingerprint import describe, fingerprint
+from .persistence.journal import Journal, JournalEntry, JournalHealth
 
 Pairs = Sequence[tuple[str, str]]
 #: What happens to an input, as tallied per event kind (``<kind>.<outcome>``).
 OUTCOMES = ('received', 'accepted', 'duplicate', 'refused')
 #: Records the admitted events of one pipeline run (one journal commit); returns their sequences.
 Recorder = Callable[[list[Event]], Sequence[Optional[int]]]
+#: Journaled events between two snapshots of the learning state, at least (docs/journal.md):
+#: start-up restores the latest and replays at most this many events after it.
+SNAPSHOT_EVERY = 10_000
+#: With a journal, the ids the session keeps in memory; older ones are asked of the journal.
+RECENT_IDS = 4096
+
+
+class ReplayInterrupted(KeyboardInterrupt):
+    """A stop (SIGINT, SIGTERM) asked for while the journal was being replayed."""
 
 
 class _Taken(NamedTuple):
@@ -64,7 +75,9 @@ class TeachingSession:
 
     def __init__(self, configs: Mapping[str, PrimitiveConfig],
                  journal: Optional[Journal] = None,
-                 choose_strategy: str = DEFAULT_STRATEGY) -> None:
+                 choose_strategy: str = DEFAULT_STRATEGY,
+                 snapshot_every: int = SNAPSHOT_EVERY,
+                 interrupted: Callable[[], bool] = bool) -> None:
         self.configs = dict(configs)
         try:
             self.choose_strategy = check_choice(choose_strategy, STRATEGIES, 'strategy',
@@ -80,7 +93,22 @@ class TeachingSession:
         self.refused: Counter[str] = Counter()
         #: Events rebuilt from the journal at start.
         self.replayed = 0
-        self._seen: dict[tuple[str, str], bytes] = {}
+        #: Journal sequence of the snapshot the start-up restored (0: none), and the events
+        #: replayed after it; a note when a snapshot could not be used.
+        self.restored_from = 0
+        self.tail = 0
+        self.snapshot_note = ''
+        #: Seconds the start-up took to restore and replay (0 without a journal).
+        self.start_seconds = 0.0
+        self.snapshot_every = snapshot_every
+        #: Digest per (kind, id): every id without a journal; with one, the recent ids only
+        #: (older ones are asked of the journal's unique index).
+        self._seen: OrderedDict[tuple[str, str], bytes] = OrderedDict()
+        self._lookup = False         # ask the journal for ids not in _seen
+        self._events = 0             # journaled events the state holds
+        self._sequence = 0           # journal sequence of the last of them
+        self._snapshot_at = 0        # events held at the last snapshot
+        self._consistent = True      # false while an event is between journal and state
         #: Per event kind: validate (return the normalised event), then apply (return the
         #: demonstrations it forgot).
         self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], int]]] = {
@@ -89,8 +117,7 @@ class TeachingSession:
             RESET: (self._check_reset, self._apply_reset),
         }
         if journal is not None:
-            for _ in self.replay(journal):
-                pass
+            self._start(journal, interrupted)
 
     @property
     def primitives(self) -> tuple[str, ...]:
@@ -151,22 +178,22 @@ class TeachingSession:
         for event in events:
             tally[f'{event.kind}.received'] += 1
             try:
-                event = self._admit(event, pending)
+                event, known = self._admit(event, pending)
             except LfdError as error:
                 tally[f'{event.kind}.refused'] += 1
                 taken.append(refuse(error))
                 continue
-            key = (event.kind, event.event_id)
-            duplicate = key in self._seen or key in pending
-            if duplicate:
+            if known is not None:
                 tally[f'{event.kind}.duplicate'] += 1
             else:
-                pending[key] = event.digest()
+                pending[(event.kind, event.event_id)] = event.digest()
                 admitted.append((len(taken), event))
-            taken.append(_Taken(event, duplicate))
+            taken.append(_Taken(event, known is not None))
+        self._consistent = False   # until every recorded event is applied
         try:
             sequences = record([event for _, event in admitted])
         except LfdError as error:
+            self._consistent = True
             for index, event in admitted:
                 tally[f'{event.kind}.refused'] += 1
                 taken[index] = refuse(error)
@@ -174,24 +201,54 @@ class TeachingSession:
         for (index, event), sequence in zip(admitted, sequences):
             key = (event.kind, event.event_id)
             cleared = self._kinds[event.kind][1](event)
-            self._seen[key] = pending[key]
+            self._remember(key, pending[key])
+            if sequence is not None:
+                self._events += 1
+                self._sequence = sequence
             tally[f'{event.kind}.accepted'] += 1
             taken[index] = _Taken(event, False, sequence, cleared)
+        self._consistent = True
+        if live and self._snapshot_due():
+            self._write_snapshot()
         return taken
 
-    def _admit(self, event: Event, pending: Mapping[tuple[str, str], bytes]) -> Event:
-        """Validate and normalise an event; refuse an id already used for other content."""
+    def _admit(self, event: Event, pending: Mapping[tuple[str, str], bytes]
+               ) -> tuple[Event, Optional[bytes]]:
+        """
+        Validate and normalise an event; return it with the digest its id already has, if any.
+
+        The same id already used for other content is refused (``id_conflict``).
+        """
         handlers = self._kinds.get(event.kind)
         if handlers is None:
             raise LfdError(f'unknown event kind {event.kind!r}', 'unknown_event_kind')
         event = handlers[0](event)
         key = (event.kind, event.event_id)
-        seen = self._seen.get(key, pending.get(key))
+        seen = pending.get(key) or self._known(key)
         if seen is not None and seen != event.digest():
             raise LfdError(f'{event.kind} id {event.event_id!r} was already used with other '
                            f'content; a re-sent {event.kind} must repeat it exactly',
                            'id_conflict')
-        return event
+        return event, seen
+
+    def _known(self, key: tuple[str, str]) -> Optional[bytes]:
+        """Return the digest of the event journaled or applied under ``key``, or None."""
+        digest = self._seen.get(key)
+        if not self._lookup:
+            return digest
+        if digest is not None:
+            self._seen.move_to_end(key)
+            return digest
+        digest = self.journal.digest(*key)   # the unique index: ids of earlier runs
+        if digest is not None:
+            self._remember(key, digest)
+        return digest
+
+    def _remember(self, key: tuple[str, str], digest: bytes) -> None:
+        """Keep an id's digest: all of them without a journal, the most recent with one."""
+        self._seen[key] = digest
+        if self._lookup and len(self._seen) > RECENT_IDS:
+            self._seen.popitem(last=False)
 
     def _applied(self, taken: _Taken | LfdError) -> Applied | LfdError:
         """Hand an outcome out with its primitive's state as it is now."""
@@ -248,9 +305,17 @@ class TeachingSession:
         Every journaled event takes the live pipeline, already recorded and counted only in
         ``replayed``; one it refuses, or an id journaled twice, means the journal is corrupt.
         Yields each event once applied, for a reader of the state after each (lfd_plot).
+        Snapshots are not used: this is the whole history (start-up uses :meth:`_start`).
         """
-        journal.bind({name: describe(c) for name, c in self.configs.items()})
-        for entry in journal.entries():
+        journal.bind(self._descriptions())
+        return self._replay(journal, journal.entries(), bool)
+
+    def _replay(self, journal: Journal, entries: Iterable[JournalEntry],
+                interrupted: Callable[[], bool]) -> Iterator[Event]:
+        """Replay journaled entries through the pipeline; stop at once when ``interrupted``."""
+        for entry in entries:
+            if interrupted():
+                raise ReplayInterrupted(f'interrupted after replaying {self.tail} events')
             (outcome,) = self._pipeline([entry.event], _recorded(entry.sequence), live=False)
             if not isinstance(outcome, LfdError) and outcome.duplicate:
                 outcome = LfdError('its id was journaled twice', 'duplicate_id')
@@ -260,7 +325,114 @@ class TeachingSession:
                     f'{entry.event.event_id!r}) cannot be replayed: {outcome}',
                     'journal_corrupt')
             self.replayed += 1
+            self.tail += 1
             yield outcome.event
+
+    def _start(self, journal: Journal, interrupted: Callable[[], bool]) -> None:
+        """
+        Bind the journal, restore its latest snapshot and replay only the events after it.
+
+        A snapshot that cannot be used is set aside with a note (``snapshot_note``) and every
+        event is replayed instead, which verifies each; a new snapshot is then written. Ids
+        are from then on asked of the journal, so the session holds only recent ones.
+        """
+        started = time.perf_counter()
+        self._consistent = False
+        journal.bind(self._descriptions())
+        after = self._restore(journal, interrupted)
+        for _ in self._replay(journal, journal.entries(after=after), interrupted):
+            pass
+        self._consistent = True
+        self._lookup = True
+        while len(self._seen) > RECENT_IDS:
+            self._seen.popitem(last=False)
+        if self._snapshot_due() or (self.snapshot_note and self._events):
+            self._write_snapshot()
+        self.start_seconds = time.perf_counter() - started
+
+    def _descriptions(self) -> dict[str, Any]:
+        return {name: describe(c) for name, c in self.configs.items()}
+
+    def _fingerprints(self) -> dict[str, str]:
+        return {name: fingerprint(d) for name, d in self._descriptions().items()}
+
+    def _restore(self, journal: Journal, interrupted: Callable[[], bool]) -> int:
+        """Restore the latest usable snapshot; return its sequence (0: replay everything)."""
+        try:
+            latest = journal.latest_snapshot()
+        except JournalError as error:
+            if error.reason != 'journal_corrupt':
+                raise
+            self.snapshot_note = f'the latest snapshot is unusable ({error})'
+            return 0
+        if latest is None:
+            return 0
+        try:
+            return self.restore(*latest, interrupted=interrupted)
+        except snapshots.SnapshotError as error:
+            self.snapshot_note = f'the snapshot at event #{latest[0]} is unusable ({error})'
+            return 0
+
+    def restore(self, sequence: int, data: Mapping[str, Any],
+                interrupted: Callable[[], bool] = bool) -> int:
+        """
+        Become the state of a snapshot taken after journal event ``sequence``; return it.
+
+        A snapshot that does not fit this configuration raises SnapshotError and leaves every
+        primitive fresh.
+        """
+        try:
+            events, states = snapshots.decode(data, self._fingerprints())
+            for name, state in states.items():
+                if interrupted():
+                    raise ReplayInterrupted('interrupted while restoring the snapshot')
+                self.learners[name].restore(state)
+        except snapshots.SnapshotError:
+            for learner in self.learners.values():
+                learner.reset()
+            raise
+        self.restored_from = self._sequence = sequence
+        self.replayed = self._events = self._snapshot_at = events
+        return sequence
+
+    # -- snapshots -------------------------------------------------------------------------
+
+    def snapshot_state(self) -> dict[str, Any]:
+        """Return the learning state of every primitive as a snapshot (plain JSON values)."""
+        return snapshots.encode({name: learner.state() for name, learner in
+                                 self.learners.items()}, self._fingerprints(), self._events)
+
+    def _snapshot_due(self) -> bool:
+        """
+        Tell whether a snapshot is due: every ``snapshot_every`` journaled events at least.
+
+        Never more often than the state has entries, so writing snapshots costs O(1) per
+        event however large the state grows (and start-up replays at most that many).
+        """
+        held = self._events - self._snapshot_at
+        if self.journal is None or self.snapshot_every <= 0 or held <= 0:
+            return False
+        return held >= max(self.snapshot_every, self._state_size())
+
+    def _state_size(self) -> int:
+        return sum(len(learner.demonstrated) + len(learner.confirmed) + len(learner.negatives)
+                   for learner in self.learners.values())
+
+    def _write_snapshot(self) -> Optional[int]:
+        """Write the state as the journal's latest snapshot; a failure only leaves a note."""
+        try:
+            self.journal.write_snapshot(self._sequence, self.snapshot_state())
+        except JournalError as error:   # every event is journaled: the next start replays
+            self.snapshot_note = f'could not write a snapshot: {error}'
+            return None
+        self._snapshot_at = self._events
+        return self._sequence
+
+    def snapshot(self) -> Optional[int]:
+        """Write a snapshot now (if anything changed since the last); return its sequence."""
+        if self.journal is None or not self._consistent or self._events == self._snapshot_at:
+            return None
+        return self._write_snapshot()
 
     # -- event kinds -----------------------------------------------------------------------
 
@@ -437,9 +609,12 @@ class TeachingSession:
         return self.journal.health() if self.journal is not None else None
 
     def close(self) -> None:
-        """Close the journal, if any, releasing its lock."""
+        """Write a snapshot of a clean stop, then close the journal, releasing its lock."""
         if self.journal is not None:
-            self.journal.close()
+            try:
+                self.snapshot()
+            finally:
+                self.journal.close()
 
 
 def _anonymous(event_id: Optional[str]) -> str:

@@ -45,7 +45,7 @@ from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic
                          intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
 from .message_handlers import Outcome
 from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
-from .spinning import spin_until_shutdown
+from .spinning import spin_until_shutdown, STOP
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
 from ..core.session import OUTCOMES
@@ -144,7 +144,8 @@ class AmbiguityParts:
         try:
             # Replays the journal: the state every subscriber saw before a crash.
             self.session = TeachingSession(configs, journal,
-                                           choose_strategy=settings['choose_strategy'])
+                                           choose_strategy=settings['choose_strategy'],
+                                           interrupted=STOP)
         except BaseException:
             if journal is not None:
                 journal.close()
@@ -161,12 +162,23 @@ class AmbiguityParts:
             self.get_logger().warning('journal disabled (journal_path is empty): what is '
                                       'learned is lost when the node stops')
         else:
-            self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
-                                   'events')
+            self._log_start(self.session)
         self.get_logger().info('learning ' + ', '.join(
             f'{r.primitive} ({r.space_kind}, demonstrations {r.demonstrations}, '
             f'ambiguity {r.ambiguity})'
             for r in map(self.session.report, self.session.primitives)))
+
+    def _log_start(self, session: TeachingSession) -> None:
+        """Say what the start-up rebuilt: from a snapshot and the events after it, or all."""
+        path, logger = session.journal.path, self.get_logger()
+        if session.snapshot_note:
+            logger.warning(f'journal {path}: {session.snapshot_note}; every event was '
+                           'replayed instead')
+        source = (f' ({session.replayed - session.tail} from the snapshot at event '
+                  f'#{session.restored_from}, {session.tail} after it)'
+                  if session.restored_from else '')
+        logger.info(f'journal {path}: replayed {session.replayed} events{source} in '
+                    f'{session.start_seconds:.3f} s')
 
     def activate(self) -> None:
         """Publish the latched states, take what the subscriptions hold, answer requests."""
@@ -386,7 +398,19 @@ class AmbiguityNode(AmbiguityParts, Node):
 
 
 def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] = None) -> int:
-    """Run a node until shut down; a configuration or journal error exits 2, clearly."""
+    """
+    Run a node until shut down; a configuration or journal error exits 2, clearly.
+
+    SIGINT and SIGTERM exit 0 at any moment, a long replay included (see spinning.STOP).
+    """
+    STOP.install()   # before rclpy.init: its handlers call ours
+    try:
+        return _run(make_node, program, args)
+    finally:
+        STOP.ignore()
+
+
+def _run(make_node: Callable[[], Node], program: str, args: Optional[list[str]]) -> int:
     try:
         rclpy.init(args=args)
     except RuntimeError as error:   # rcl's RCLError, e.g. a params file that is not YAML
@@ -399,9 +423,14 @@ def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] =
         print(f'{program}: {what}: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
-    except KeyboardInterrupt:      # Ctrl-C while starting (e.g. during a long replay)
+    except KeyboardInterrupt:      # a stop while starting (e.g. during a long replay)
         rclpy.try_shutdown()
         return 0
+    except Exception:
+        rclpy.try_shutdown()
+        if STOP():                 # rclpy shut the context down under the start-up
+            return 0
+        raise
     return spin_until_shutdown(node, node.executor_kind)
 
 

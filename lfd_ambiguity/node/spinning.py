@@ -22,8 +22,16 @@ and ignores Ctrl-C. Its queue then waits on a condition variable until
 system_clock, which overflows, so the wait fails at once, over and over, and the events the
 DDS threads enqueue are never run: a timeout works only while now plus it stays below 2^63 ns
 (docs/benchmarks.md has the measured bound). So we only spin it in finite slices.
+
+SIGINT and SIGTERM (what a terminal, systemd and docker send) are a request to stop, answered
+between events: :data:`STOP` records the signal and never raises, so no state change is cut
+in half and a second signal cannot interrupt the shutdown; rclpy's own handler, which calls
+ours, shuts the context down and wakes the executor. A replay asks :data:`STOP` before each
+event, so a long start-up stops at once too.
 """
 
+import signal
+from types import FrameType
 from typing import Optional
 
 import rclpy
@@ -34,6 +42,41 @@ from rclpy.node import Node
 EXECUTOR_KINDS = ('single_threaded', 'events')
 #: Seconds per EventsExecutor slice; anything finite avoids the defect above.
 EVENTS_SLICE = 1.0
+
+
+class StopRequest:
+    """The first SIGINT or SIGTERM received, as a request to stop; call it to ask."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        self.signal = 0
+
+    def __call__(self) -> bool:
+        """Tell whether a stop was asked for (a replay polls this before each event)."""
+        return self.signal != 0
+
+    def install(self) -> None:
+        """Take SIGINT and SIGTERM; before rclpy.init, whose handlers then call this one."""
+        for number in self.SIGNALS:
+            signal.signal(number, self._received)
+
+    def ignore(self) -> None:
+        """
+        Ignore both from now on: the process is leaving.
+
+        Python's finalisation resets a signal with a Python handler to its default action,
+        which would let a second Ctrl-C kill the exiting process (exit -2) instead of exit 0.
+        """
+        for number in self.SIGNALS:
+            signal.signal(number, signal.SIG_IGN)
+
+    def _received(self, number: int, frame: Optional[FrameType]) -> None:
+        self.signal = self.signal or number
+
+
+#: The stop request of this process (installed by the executables' ``run``).
+STOP = StopRequest()
 
 
 def make_executor(kind: str, context: Optional[rclpy.Context] = None) -> Executor:
@@ -52,10 +95,10 @@ def spin(node: Node, kind: str) -> None:
     executor.add_node(node)
     try:
         if kind == 'events':
-            while node.context.ok():
+            while node.context.ok() and not STOP():
                 executor.spin_once(timeout_sec=EVENTS_SLICE)
         else:
-            while node.context.ok():
+            while node.context.ok() and not STOP():
                 executor.spin_once()
     except ExternalShutdownException:
         pass
@@ -70,6 +113,10 @@ def spin_until_shutdown(node: Node, kind: str) -> int:
         spin(node, kind)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # rclpy refuses to make or run an executor on a context a signal just shut down.
+        if node.context.ok() and not STOP():
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
