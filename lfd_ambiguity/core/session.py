@@ -397,6 +397,11 @@ class TeachingSession:
 
     # -- snapshots -------------------------------------------------------------------------
 
+    @property
+    def last_sequence(self) -> int:
+        """Journal sequence of the last event the state holds (0: none)."""
+        return self._sequence
+
     def snapshot_state(self) -> dict[str, Any]:
         """Return the learning state of every primitive as a snapshot (plain JSON values)."""
         return snapshots.encode({name: learner.state() for name, learner in

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import json
 from pathlib import Path
 import sys
-from typing import Callable, Optional, Sequence, TextIO
+from typing import Any, Callable, Mapping, Optional, Sequence, TextIO
 
 from ..core.errors import ConfigError, JournalError
 from ..core.persistence.journal import Journal
@@ -137,6 +137,70 @@ def salvage(args: argparse.Namespace, out: TextIO) -> int:
     return 0
 
 
+def journaled_configuration(descriptions: Mapping[str, Any]) -> dict[str, Any]:
+    """
+    Rebuild the primitives a journal was written under from its configuration table.
+
+    The table describes every space, value set and cart set (what replay depends on); bins
+    and the preference bias are not in it (replay needs neither), so they take defaults.
+    The journal's bind then checks every fingerprint against the rebuilt configuration.
+    """
+    from ..core import primitives_config
+    mapping: dict[str, Any] = {'primitives': list(descriptions)}
+    for name, description in descriptions.items():
+        unrestricted = description.get('space') == 'unrestricted'
+        section: dict[str, Any] = {'space': 'unrestricted' if unrestricted else 'power_set',
+                                   'parameters': []}
+        for entry in description.get('parameters', []):
+            parameter = {'values': list(entry['values'])}
+            if not unrestricted:
+                parameter['cart_set'] = entry['cart_set']
+                if 'members' in entry:
+                    parameter['members'] = [', '.join(m) for m in entry['members']]
+            section['parameters'].append(entry['name'])
+            section[entry['name']] = parameter
+        mapping[name] = section
+    return primitives_config(mapping)
+
+
+def compact(args: argparse.Namespace, out: TextIO) -> int:
+    """
+    Fold the whole history into a snapshot at its last event, verified by a full replay.
+
+    The next start then restores it and replays nothing. Events stay: their ids remain
+    known (a re-sent one is still a duplicate) and ``export`` still has the history.
+    """
+    from ..core import load_params_file, primitives_config, TeachingSession
+    if not Path(args.path).exists():
+        return _fail([f'journal {args.path} does not exist'])
+    try:
+        with Journal(args.path) as journal:
+            configs = (primitives_config(load_params_file(args.params_file))
+                       if args.params_file else journaled_configuration(
+                           {name: d for name, (_, d) in journal.configuration().items()}))
+            whole = TeachingSession(configs)
+            for _ in whole.replay(journal):
+                pass
+            started = TeachingSession(configs, journal, snapshot_every=0)
+            if _states(started) != _states(whole):
+                return _fail([f'journal {args.path}: its snapshot at event '
+                              f'#{started.restored_from} and the events after it do not '
+                              'replay to the state of the whole history; nothing written'])
+            if whole.last_sequence and started.restored_from != whole.last_sequence:
+                journal.write_snapshot(whole.last_sequence, whole.snapshot_state())
+    except (ConfigError, JournalError, KeyError, TypeError) as error:
+        return _fail([f'journal {args.path}: cannot compact it: {error}'])
+    print(f'journal {args.path}: compacted: the snapshot at event #{whole.last_sequence} '
+          f'holds the state of its {whole.replayed} events (verified against a replay of '
+          'every event); the next start replays none of them', file=out)
+    return 0
+
+
+def _states(session: Any) -> dict[str, Any]:
+    return {name: (session.report(name), session.learners[name].state())
+            for name in session.primitives}
+
+
 def _path(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('path', help='the journal (journal_path of the node)')
 
@@ -157,6 +221,13 @@ def _backup_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('dest', help='the copy to create (must not exist)')
 
 
+def _compact_arguments(parser: argparse.ArgumentParser) -> None:
+    _path(parser)
+    parser.add_argument('--params-file', default='',
+                        help="replay under this params file (default: the journal's own "
+                             'configuration table)')
+
+
 #: The subcommands in the order of --help; a new one is a new row.
 SUBCOMMANDS: list[Subcommand] = [
     Subcommand('check', 'verify every checksum, snapshot and the configuration (exit 0/2)',
@@ -166,6 +237,9 @@ SUBCOMMANDS: list[Subcommand] = [
                _backup_arguments, backup),
     Subcommand('salvage', 'open a journal whose -wal was lost with the events it holds',
                _path, salvage),
+    Subcommand('compact', 'fold the history into a snapshot at its last event, so the next '
+               'start replays nothing (the node must be stopped)', _compact_arguments,
+               compact),
 ]
 
 

@@ -15,6 +15,7 @@
 """Snapshots: a snapshot at any point plus the events after it is the whole replay."""
 
 from contextlib import closing
+import io
 import json
 import sqlite3
 
@@ -22,7 +23,9 @@ from hypothesis import given, HealthCheck, settings, strategies as st
 from lfd_ambiguity.core import (DEMONSTRATION, Event, FEEDBACK, Journal, LfdError,
                                 primitives_config, RESET, TeachingSession)
 from lfd_ambiguity.core.persistence.snapshots import LearnerState, SnapshotError
+from lfd_ambiguity.tools import journal as journal_tool
 import pytest
+import yaml
 
 CONFIG = {
     'primitives': ['grip', 'place', 'point', 'size'],
@@ -231,3 +234,71 @@ def test_a_clean_stop_writes_one_snapshot_of_the_applied_state(tmp_path):
         assert db.execute('SELECT count(*) FROM snapshots').fetchone()[0] == 1
     with fast(Journal(path)) as journal:
         assert states(TeachingSession(configs(), journal)) == expected
+
+
+# -- lfd_journal compact -------------------------------------------------------------------
+
+def _stream() -> list[Event]:
+    """Every kind of event on every primitive, with repeats, refusals and a reset."""
+    events = []
+    for k in range(60):
+        events.append(Event(DEMONSTRATION, 'grip', f'g{k}', {'parameters': {
+            'type': ('cube', 'ball')[k % 2], 'colour': ('red', 'green')[k % 2]}}))
+        events.append(Event(DEMONSTRATION, 'size', f's{k}', {'parameters': {
+            'size': ('0.02', 'm', '0.07')[k % 3], 'colour': 'blue'}}))
+        events.append(Event(DEMONSTRATION, 'place', f'p{k}', {'parameters': {
+            'where': ('box', 'shelf')[k % 2], 'side': 'left'}}))
+    wrong = {'parameters': {'type': 'cube', 'colour': 'blue'}, 'correct': False}
+    right = {'parameters': {'where': 'table', 'side': 'left'}, 'correct': True}
+    events += [Event(FEEDBACK, 'grip', 'v1', wrong), Event(FEEDBACK, 'place', 'v2', right),
+               Event(DEMONSTRATION, 'point', 'a1', {'parameters': {'at': 'b'}}),
+               Event(RESET, 'point', 'r1'),
+               Event(DEMONSTRATION, 'point', 'a2', {'parameters': {'at': 'a'}}),
+               Event(DEMONSTRATION, 'grip', 'g0', {'parameters': {'type': 'cube',
+                                                                  'colour': 'red'}})]
+    return events
+
+
+def _compact(*arguments: str) -> tuple[int, str]:
+    out = io.StringIO()
+    return journal_tool.main(['compact', *arguments], out), out.getvalue()
+
+
+def test_lfd_journal_compact_folds_the_history_into_a_snapshot_that_knows_every_id(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    memory = TeachingSession(configs())
+    with fast(Journal(path)) as journal:
+        live = TeachingSession(configs(), journal)
+        for event in _stream():
+            assert outcome(live, event) == outcome(memory, event)
+        expected, last = states(live), journal.health().last_sequence
+    code, printed = _compact(str(path))
+    assert code == 0, printed
+    assert f'the snapshot at event #{last} holds the state of its {last} events' in printed
+    with fast(Journal(path)) as journal:
+        again = TeachingSession(configs(), journal)
+        assert (again.restored_from, again.replayed, again.tail) == (last, last, 0)
+        assert states(again) == expected
+        for event in _stream():      # every old id still known: duplicates and conflicts
+            assert outcome(again, event) == outcome(memory, event)
+        assert states(again) == expected
+    params = tmp_path / 'params.yaml'
+    params.write_text(yaml.safe_dump({'/**': {'ros__parameters': CONFIG}}))
+    assert _compact(str(path), '--params-file', str(params))[0] == 0   # twice: harmless
+    with fast(Journal(path)) as journal:
+        assert states(TeachingSession(configs(), journal)) == expected
+
+
+def test_lfd_journal_compact_refuses_what_it_cannot_compact(tmp_path):
+    code, _ = _compact(str(tmp_path / 'missing.sqlite3'))
+    assert code == 2 and not (tmp_path / 'missing.sqlite3').exists()
+    path = tmp_path / 'journal.sqlite3'
+    with fast(Journal(path)) as journal:
+        TeachingSession(configs(), journal).demonstrate('point', {'at': 'a'}, 'a1')
+    other = dict(CONFIG, point={'space': 'power_set', 'parameters': ['at'],
+                                'at': {'values': ['a', 'b']}})
+    params = tmp_path / 'params.yaml'
+    params.write_text(yaml.safe_dump({'/**': {'ros__parameters': other}}))
+    assert _compact(str(path), '--params-file', str(params))[0] == 2
+    with Journal(path) as journal:
+        assert journal.latest_snapshot() is None   # nothing written

@@ -137,7 +137,7 @@ def _signalled(process: subprocess.Popen, signals: list[int], gap: float = 0.05
 
 
 def _state(journal: Path):
-    """The state a journal replays to, in this process."""
+    """Replay a journal in this process; return grip's state and the events journaled."""
     configs = primitives_config(load_params_file(GRIP))
     with Journal(journal) as opened:
         session = TeachingSession(configs, opened, snapshot_every=0)
