@@ -82,10 +82,13 @@ $(MSGS_STAMP): $(VENV_STAMP) $(MSG_SOURCES)
 	$(PY) -c "import lfd_ambiguity_msgs.msg, lfd_ambiguity_msgs.srv"
 	touch $@
 
-# What journaling costs per event in the core (prints events/s and ratios; not part of test).
+# What journaling costs per event in the core (prints events/s and ratios; not part of test),
+# then the node's start-up at 10^4, 10^5 and 10^6 journaled events, with and without a
+# snapshot side by side (benchmarks/bench_journal.py).
 .PHONY: bench-journal
-bench-journal: venv
+bench-journal: interfaces
 	$(PY) tools/journal_throughput.py
+	$(PY) benchmarks/bench_journal.py
 
 # ament_xmllint calls the xmllint program (Debian: libxml2-utils).
 xmllint:

@@ -17,10 +17,10 @@ Start-up against the length of the history: ``make bench-journal``.
 
 Builds journals of 10^4, 10^5 and 10^6 demonstrations of config/grip.yaml (batch inserts
 through the Journal API, not a running node) and starts the node on each, without a
-snapshot (every event replayed) and with one (the latest snapshot and at most
-SNAPSHOT_EVERY - 1 events after it: a crash just before the next snapshot was due, the worst
-case). Prints, side by side, the node's process start to ready (its 'learning ...' line) and
-the replay part alone (what the node logs), and the same replay measured in this process.
+snapshot (every event replayed) and with one (the latest snapshot and SNAPSHOT_EVERY - 1
+events after it: a crash just before the next snapshot was due, the worst case). Prints,
+side by side, the node's process start to ready (its 'learning ...' line) and the replay part
+alone (restore and replay, as the node logs it).
 """
 
 import argparse
@@ -77,29 +77,14 @@ def write_journal(path: Path, count: int, config: Path = GRIP) -> None:
         append(journal, demonstrations(count))
 
 
-def add_snapshot(path: Path, count: int, tail: int) -> float:
-    """Replay every event once (timed), snapshot, then append ``tail`` events after it."""
+def add_snapshot(path: Path, count: int, tail: int) -> None:
+    """Replay the ``count`` events once, snapshot, then append ``tail`` events after it."""
     with Journal(path) as journal:
-        started = time.perf_counter()
         session = TeachingSession(primitives_config(load_params_file(str(GRIP))), journal,
                                   snapshot_every=0)
-        seconds = time.perf_counter() - started
         session.snapshot()
         journal._db.execute('PRAGMA synchronous=OFF')
         append(journal, demonstrations(tail, count))
-    return seconds
-
-
-def replay_in_process(path: Path) -> tuple[float, int, int]:
-    """Start a session on a copy of the journal; return seconds, events, events replayed."""
-    with tempfile.TemporaryDirectory() as folder:
-        copy = Path(folder) / 'journal.sqlite3'
-        shutil.copy(path, copy)
-        with Journal(copy) as journal:
-            started = time.perf_counter()
-            session = TeachingSession(primitives_config(load_params_file(str(GRIP))), journal,
-                                      snapshot_every=0)
-            return time.perf_counter() - started, session.replayed, session.tail
 
 
 def node_start(path: Path, env: dict, timeout: float) -> tuple[float, float]:
@@ -135,29 +120,26 @@ def main() -> int:
     print(f'node on config/grip.yaml, journals in {tempfile.gettempdir()}; with a snapshot: '
           f'the latest snapshot and {tail} events after it (the most before the next); '
           f'median of {args.rounds} rounds')
-    print(f'{"events":>9} | {"process start to ready (s)":^28} | {"replay, as logged (s)":^23}'
-          f' | {"replay in this process (s)":^27}')
+    print(f'{"events":>9} | {"process start to ready (s)":^28} | {"replay, as logged (s)":^24}')
     print(f'{"":>9} | {"without":>8} {"with":>8} {"ratio":>9} | {"without":>7} {"with":>7} '
-          f'{"ratio":>7} | {"without":>8} {"with":>8} {"ratio":>9}')
+          f'{"ratio":>8}')
     for size in args.sizes:
         with tempfile.TemporaryDirectory() as folder:
             plain, snapped = Path(folder) / 'plain.sqlite3', Path(folder) / 'snapped.sqlite3'
-            write_journal(plain, size + tail)
-            write_journal(snapped, size)
-            add_snapshot(snapped, size, tail)
-            rows: dict[str, list[float]] = {key: [] for key in
-                                            ('ready0', 'ready1', 'log0', 'log1', 'in0', 'in1')}
+            write_journal(plain, size)
+            write_journal(snapped, size - tail)
+            add_snapshot(snapped, size - tail, tail)
+            times: dict[str, list[float]] = {key: [] for key in ('ready0', 'ready1', 'log0',
+                                                                 'log1')}
             for _ in range(args.rounds):       # interleaved: load changes hit both alike
                 for mark, path in (('0', plain), ('1', snapped)):
                     ready, logged = node_start(path, env, args.timeout)
-                    rows['ready' + mark].append(ready)
-                    rows['log' + mark].append(logged)
-                    rows['in' + mark].append(replay_in_process(path)[0])
-            m = {key: statistics.median(values) for key, values in rows.items()}
-            print(f'{size + tail:>9} | {m["ready0"]:8.2f} {m["ready1"]:8.2f} '
+                    times['ready' + mark].append(ready)
+                    times['log' + mark].append(logged)
+            m = {key: statistics.median(values) for key, values in times.items()}
+            print(f'{size:>9} | {m["ready0"]:8.2f} {m["ready1"]:8.2f} '
                   f'{m["ready0"] / m["ready1"]:8.1f}x | {m["log0"]:7.2f} {m["log1"]:7.2f} '
-                  f'{m["log0"] / m["log1"]:6.1f}x | {m["in0"]:8.3f} {m["in1"]:8.3f} '
-                  f'{m["in0"] / m["in1"]:8.1f}x', flush=True)
+                  f'{m["log0"] / m["log1"]:7.1f}x', flush=True)
     return 0
 
 

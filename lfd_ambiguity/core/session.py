@@ -52,7 +52,9 @@ OUTCOMES = ('received', 'accepted', 'duplicate', 'refused')
 Recorder = Callable[[list[Event]], Sequence[Optional[int]]]
 #: Journaled events between two snapshots of the learning state, at least (docs/journal.md):
 #: start-up restores the latest and replays at most this many events after it.
-SNAPSHOT_EVERY = 10_000
+SNAPSHOT_EVERY = 5_000
+#: A snapshot waits for at least this share (1/SNAPSHOT_SHARE) of the state's entries in events.
+SNAPSHOT_SHARE = 10
 #: With a journal, the ids the session keeps in memory; older ones are asked of the journal.
 RECENT_IDS = 4096
 
@@ -109,6 +111,7 @@ class TeachingSession:
         self._sequence = 0           # journal sequence of the last of them
         self._snapshot_at = 0        # events held at the last snapshot
         self._consistent = True      # false while an event is between journal and state
+        self._uncounted: Counter[str] = Counter()   # what replay would tally: nothing kept
         #: Per event kind: validate (return the normalised event), then apply (return the
         #: demonstrations it forgot).
         self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], int]]] = {
@@ -170,7 +173,7 @@ class TeachingSession:
         (same kind and id, same content) is a duplicate and changes nothing; the same id with
         other content is refused (``id_conflict``). Replay (``live`` false) counts nothing.
         """
-        tally = self.tally if live else Counter()
+        tally = self.tally if live else self._uncounted
         refuse = self.refuse if live else _same
         taken: list[_Taken | LfdError] = []
         admitted: list[tuple[int, Event]] = []   # (index in taken, event) awaiting the record
@@ -411,13 +414,14 @@ class TeachingSession:
         """
         Tell whether a snapshot is due: every ``snapshot_every`` journaled events at least.
 
-        Never more often than the state has entries, so writing snapshots costs O(1) per
-        event however large the state grows (and start-up replays at most that many).
+        Never more often than every tenth of the state's entries: writing snapshots then
+        costs at most about ten entries per event however large the state grows, and the
+        events replayed after one (a tenth of the state) cost about what restoring it does.
         """
         held = self._events - self._snapshot_at
         if self.journal is None or self.snapshot_every <= 0 or held <= 0:
             return False
-        return held >= max(self.snapshot_every, self._state_size())
+        return held >= max(self.snapshot_every, self._state_size() // SNAPSHOT_SHARE)
 
     def _state_size(self) -> int:
         return sum(len(learner.demonstrated) + len(learner.confirmed) + len(learner.negatives)
