@@ -100,6 +100,8 @@ class TeachingSession:
         self.restored_from = 0
         self.tail = 0
         self.snapshot_note = ''
+        #: Why the last snapshot could not be written ('' if it was; the events are safe).
+        self.snapshot_error = ''
         #: Seconds the start-up took to restore and replay (0 without a journal).
         self.start_seconds = 0.0
         self.snapshot_every = snapshot_every
@@ -432,9 +434,9 @@ class TeachingSession:
         try:
             self.journal.write_snapshot(self._sequence, self.snapshot_state())
         except JournalError as error:   # every event is journaled: the next start replays
-            self.snapshot_note = f'could not write a snapshot: {error}'
+            self.snapshot_error = str(error)
             return None
-        self._snapshot_at = self._events
+        self._snapshot_at, self.snapshot_error = self._events, ''
         return self._sequence
 
     def snapshot(self) -> Optional[int]:

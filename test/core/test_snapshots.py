@@ -236,6 +236,27 @@ def test_a_clean_stop_writes_one_snapshot_of_the_applied_state(tmp_path):
         assert states(TeachingSession(configs(), journal)) == expected
 
 
+def test_an_event_cut_between_its_commit_and_its_apply_is_never_snapshotted(
+        tmp_path, monkeypatch):
+    path = tmp_path / 'journal.sqlite3'
+    with fast(Journal(path)) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+
+        def interrupted(*args):
+            raise KeyboardInterrupt   # as an old-style Ctrl-C could, after the commit
+
+        monkeypatch.setattr(session.learners['grip'], 'demonstrate', interrupted)
+        with pytest.raises(KeyboardInterrupt):
+            session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'd2')
+        assert session.snapshot() is None   # the state lacks a journaled event
+        session.close()
+    with fast(Journal(path)) as journal:
+        assert journal.latest_snapshot() is None
+        again = TeachingSession(configs(), journal)
+        assert again.report('grip').demonstrations == 2 and again.tail == 2
+
+
 # -- lfd_journal compact -------------------------------------------------------------------
 
 def _stream() -> list[Event]:

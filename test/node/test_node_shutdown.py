@@ -15,6 +15,10 @@
 
 """A callback still running when Ctrl-C shuts rclpy down must not crash the node."""
 
+import signal
+
+from lfd_ambiguity.core import Journal
+from lfd_ambiguity.node import spinning
 from lfd_ambiguity.node.ambiguity_node import AmbiguityNode
 from lfd_ambiguity.tools.launching import PACKAGE_ROOT
 import pytest
@@ -56,3 +60,20 @@ def test_a_publish_failure_while_running_is_not_hidden(own_node):
     node, _ = own_node
     with pytest.raises(RuntimeError, match='something else'):
         node._send(_Failing(), None)
+
+
+def test_a_stop_request_ends_the_spin_and_the_clean_stop_snapshots(tmp_path, monkeypatch):
+    context = Context()
+    journal = tmp_path / 'journal.sqlite3'
+    rclpy.init(context=context, args=[
+        '--ros-args', '--params-file', str(PACKAGE_ROOT / 'config' / 'grip.yaml'),
+        '-p', f'journal_path:={journal}'])
+    node = AmbiguityNode(context=context)
+    node.session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+    monkeypatch.setattr(spinning.STOP, 'signal', signal.SIGTERM)   # as the handler records
+    try:
+        assert spinning.spin_until_shutdown(node, 'single_threaded') == 0
+    finally:
+        context.try_shutdown()
+    with Journal(journal) as opened:
+        assert opened.latest_snapshot()[0] == 1   # written by the clean stop

@@ -58,7 +58,8 @@ def _commands(tmp_path: Path) -> dict[str, list[str]]:
     }
 
 
-def _interrupted(command: list[str], log: Path, after: float = 4.0) -> int:
+def _interrupted(command: list[str], log: Path, after: float = 4.0,
+                 number: int = signal.SIGINT) -> int:
     """Start ``python command``, Ctrl-C it after ``after`` seconds; return its exit code."""
     env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
     with open(log, 'wb') as out:
@@ -67,7 +68,7 @@ def _interrupted(command: list[str], log: Path, after: float = 4.0) -> int:
                                    start_new_session=True)
         time.sleep(after)   # past start-up: imports, rclpy.init, the first spin
         assert process.poll() is None, log.read_text()
-        os.killpg(process.pid, signal.SIGINT)   # what a terminal's Ctrl-C sends
+        os.killpg(process.pid, number)   # SIGINT: what a terminal's Ctrl-C sends
         try:
             return process.wait(30)
         finally:
@@ -83,6 +84,17 @@ def test_ctrl_c_ends_each_executable_with_exit_code_0(tmp_path, name):
     assert 'Traceback' not in log.read_text(), log.read_text()
     if name.startswith('lfd_demo'):   # it stopped the node and the teacher it started
         assert not our_processes(os.environ['ROS_DOMAIN_ID']), 'left processes behind'
+
+
+@pytest.mark.parametrize('module', ['lfd_ambiguity.node.ambiguity_node',
+                                    'lfd_ambiguity.node.lifecycle_node'])
+def test_sigterm_ends_the_node_and_the_managed_node_with_exit_code_0(tmp_path, module):
+    log = tmp_path / 'out.log'
+    code = _interrupted(['-m', module, '--ros-args', '--params-file', GRIP, '-p',
+                         f'journal_path:={tmp_path / "journal.sqlite3"}'], log,
+                        number=signal.SIGTERM)
+    assert code == 0, f'{module} exited {code} on SIGTERM:\n{log.read_text()}'
+    assert 'Traceback' not in log.read_text(), log.read_text()
 
 
 def test_ctrl_c_ends_a_live_plot_with_the_points_it_saw(tmp_path):
