@@ -32,6 +32,7 @@ from rclpy.publisher import Publisher
 from .ambiguity_node import AmbiguityParts, run
 from .interfaces import Interface
 from ..core import ConfigError, JournalError
+from ..core.session import ReplayInterrupted
 
 #: Seconds between the shutdown transition's answer and the process leaving its spin.
 EXIT_DELAY = 0.2
@@ -58,6 +59,9 @@ class AmbiguityLifecycleNode(AmbiguityParts, LifecycleNode):
         except (ConfigError, JournalError) as error:
             what = 'journal error' if isinstance(error, JournalError) else 'configuration error'
             self.get_logger().error(f'configure failed: {what}: {error}')
+            return TransitionCallbackReturn.FAILURE
+        except ReplayInterrupted:   # SIGINT or SIGTERM: the spin ends next, exit 0
+            self.get_logger().info('configure stopped: the node is stopping')
             return TransitionCallbackReturn.FAILURE
         return TransitionCallbackReturn.SUCCESS
 
