@@ -44,7 +44,7 @@ from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic
                          intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
 from .message_handlers import Outcome
 from .parameters import check_params_files, declare_primitives, NODE_PARAMETERS, ParameterGuard
-from .spinning import spin_until_shutdown, STOP
+from .spinning import spin_until_shutdown, STOP, stoppable
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
 from ..core.persistence.journal import resolve_journal_path
@@ -406,20 +406,9 @@ class AmbiguityNode(AmbiguityParts, Node):
         self.activate()
 
 
+@stoppable   # SIGINT and SIGTERM exit 0 at any moment, a long replay included
 def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] = None) -> int:
-    """
-    Run a node until shut down; a configuration or journal error exits 2, clearly.
-
-    SIGINT and SIGTERM exit 0 at any moment, a long replay included (see spinning.STOP).
-    """
-    STOP.install()   # before rclpy.init: its handlers call ours
-    try:
-        return _run(make_node, program, args)
-    finally:
-        STOP.ignore()
-
-
-def _run(make_node: Callable[[], Node], program: str, args: Optional[list[str]]) -> int:
+    """Run a node until shut down; a configuration or journal error exits 2, clearly."""
     try:
         rclpy.init(args=args)
     except RuntimeError as error:   # rcl's RCLError, e.g. a params file that is not YAML
@@ -432,7 +421,7 @@ def _run(make_node: Callable[[], Node], program: str, args: Optional[list[str]])
         print(f'{program}: {what}: {error}', file=sys.stderr)
         rclpy.try_shutdown()
         return 2
-    except KeyboardInterrupt:      # a stop while starting (e.g. during a long replay)
+    except KeyboardInterrupt:      # Ctrl-C while starting (e.g. during a long replay)
         rclpy.try_shutdown()
         return 0
     except Exception:

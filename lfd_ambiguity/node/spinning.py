@@ -30,9 +30,10 @@ ours, shuts the context down and wakes the executor. A replay asks :data:`STOP` 
 event, so a long start-up stops at once too.
 """
 
+import functools
 import signal
 from types import FrameType
-from typing import Optional
+from typing import Any, Callable, Optional
 
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
@@ -77,6 +78,18 @@ class StopRequest:
 
 #: The stop request of this process (installed by the executables' ``run``).
 STOP = StopRequest()
+
+
+def stoppable(run: Callable[..., int]) -> Callable[..., int]:
+    """Wrap an executable's ``run``: take SIGINT and SIGTERM as :data:`STOP` while it runs."""
+    @functools.wraps(run)
+    def stopping(*args: Any, **kwargs: Any) -> int:
+        STOP.install()   # before rclpy.init: its handlers call ours
+        try:
+            return run(*args, **kwargs)
+        finally:
+            STOP.ignore()
+    return stopping
 
 
 def make_executor(kind: str, context: Optional[rclpy.Context] = None) -> Executor:
