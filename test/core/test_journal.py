@@ -18,8 +18,8 @@ from contextlib import closing
 import logging
 import os
 from pathlib import Path
-import sqlite3
 import shutil
+import sqlite3
 import stat
 import subprocess
 import sys
@@ -374,8 +374,8 @@ def refused_untouched(path: Path, reason: str, fragment: str) -> JournalError:
     assert refused.value.reason == reason and fragment in str(refused.value), refused.value
     assert (after.st_mode, after.st_size, after.st_mtime_ns) == \
         (before.st_mode, before.st_size, before.st_mtime_ns)
-    assert not any(os.path.lexists(f'{path}{suffix}') for suffix in ('-wal', '-shm',
-                                                                      '-journal'))
+    sidecars = ('-wal', '-shm', '-journal')
+    assert not any(os.path.lexists(f'{path}{suffix}') for suffix in sidecars)
     return refused.value
 
 
@@ -497,7 +497,9 @@ def test_a_read_only_folder_is_named_as_such_with_the_fix(tmp_path, existing):
 
 # -- removal while running, clean stop, sync modes, a lost -wal ----------------------------
 
-def test_a_journal_removed_while_running_is_restored_at_its_path(tmp_path, caplog):
+def test_a_journal_removed_while_running_is_restored_at_its_path(
+        tmp_path, caplog, monkeypatch):
+    from lfd_ambiguity.core.persistence import journal as module
     path = tmp_path / 'ros' / 'lfd' / 'journal.sqlite3'
     with Journal(path) as journal:
         session = TeachingSession(configs(), journal)
@@ -515,7 +517,11 @@ def test_a_journal_removed_while_running_is_restored_at_its_path(tmp_path, caplo
                        for r in caplog.records if r.levelno == logging.ERROR), caplog.text
             caplog.clear()
             session.demonstrate('place', {'where': 'table'}, f'q{health.events}')
+            # ERROR for a while, so a monitor sees it, then OK; the error count stays.
+            assert journal.health().status == 'restored'
+            monkeypatch.setattr(module, 'RESTORED_ERROR_SECONDS', 0.0)
             assert journal.health().status == 'ok' and journal.health().errors == health.errors
+            monkeypatch.undo()
         assert journal.health().errors == 3
         live = states(session)
         assert live != before
@@ -524,6 +530,49 @@ def test_a_journal_removed_while_running_is_restored_at_its_path(tmp_path, caplo
         assert again.replayed == 11 and states(again) == live
     assert stat.S_IMODE(path.stat().st_mode) == 0o600
     assert stat.S_IMODE(path.parent.stat().st_mode) == 0o700
+
+
+def test_a_removal_during_a_commit_is_restored_with_that_commit_in_it(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+        removals = []
+
+        def remove_at_commit(statement: str) -> None:
+            if statement == 'COMMIT' and not removals:
+                removals.append(statement)
+                path.unlink()
+
+        journal._db.set_trace_callback(remove_at_commit)
+        applied = session.apply_many([Event(DEMONSTRATION, 'grip', f'b{index}', {
+            'parameters': {'type': 'cube', 'colour': 'red'}}) for index in range(3)])
+        assert removals and [a.sequence for a in applied] == [2, 3, 4]
+        assert journal.health().status == 'restored' and journal.health().events == 4
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'blue'}, 'd5')
+        assert journal.health().last_sequence == 5 and journal.health().events == 5
+        live = states(session)
+    with Journal(path) as journal:
+        assert [e.sequence for e in journal.entries()] == [1, 2, 3, 4, 5]
+        assert states(TeachingSession(configs(), journal)) == live
+
+
+def test_a_wal_removed_while_running_is_restored_with_the_journal(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    with Journal(path) as journal:
+        session = TeachingSession(configs(), journal)
+        session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
+        Path(f'{path}-wal').unlink()            # a clean-up of 'stale' files
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'd2')
+        health = journal.health()
+        assert health.status == 'restored' and '-wal file was removed' in health.last_error
+        session.demonstrate('grip', {'type': 'cube', 'colour': 'blue'}, 'd3')
+        crashed = tmp_path / 'crashed'         # what a crash now would leave behind
+        crashed.mkdir()
+        for suffix in ('', '-wal'):
+            shutil.copyfile(f'{path}{suffix}', crashed / f'journal.sqlite3{suffix}')
+    with Journal(crashed / 'journal.sqlite3') as journal:
+        assert [e.event.event_id for e in journal.entries()] == ['d1', 'd2', 'd3']
 
 
 def test_a_removal_while_idle_is_restored_at_the_next_check_or_at_close(tmp_path):
