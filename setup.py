@@ -37,8 +37,8 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'ambiguity_node = lfd_ambiguity.node.ambiguity_node:main',
-            'ambiguity_lifecycle_node = lfd_ambiguity.node.lifecycle_node:main',
+            'ambiguity_node = lfd_ambiguity.node.executables:ambiguity_node',
+            'ambiguity_lifecycle_node = lfd_ambiguity.node.executables:ambiguity_lifecycle_node',
             'teacher_node = lfd_ambiguity.tools.teacher:main',
             'lfd_demo = lfd_ambiguity.tools.demo:main',
             'lfd_figure2 = lfd_ambiguity.tools.figure2:main',

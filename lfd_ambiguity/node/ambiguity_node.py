@@ -44,7 +44,8 @@ from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic
                          intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
 from .message_handlers import Outcome
 from .parameters import check_params_files, declare_primitives, NODE_PARAMETERS, ParameterGuard
-from .spinning import spin_until_shutdown, STOP, stoppable
+from .spinning import spin_until_shutdown
+from .stopping import STOP, stoppable
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
 from ..core.persistence.journal import resolve_journal_path

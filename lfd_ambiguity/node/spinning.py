@@ -24,72 +24,21 @@ DDS threads enqueue are never run: a timeout works only while now plus it stays 
 (docs/benchmarks.md has the measured bound). So we only spin it in finite slices.
 
 SIGINT and SIGTERM (what a terminal, systemd and docker send) are a request to stop, answered
-between events: :data:`STOP` records the signal and never raises, so no state change is cut
-in half and a second signal cannot interrupt the shutdown; rclpy's own handler, which calls
-ours, shuts the context down and wakes the executor. A replay asks :data:`STOP` before each
-event, so a long start-up stops at once too.
+between events (:mod:`.stopping`): the spin ends at the next one.
 """
 
-import functools
-import signal
-from types import FrameType
-from typing import Any, Callable, Optional
+from typing import Optional
 
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
+from .stopping import STOP
+
 #: Executor kinds a node can run on (the ``executor`` parameter).
 EXECUTOR_KINDS = ('single_threaded', 'events')
 #: Seconds per EventsExecutor slice; anything finite avoids the defect above.
 EVENTS_SLICE = 1.0
-
-
-class StopRequest:
-    """The first SIGINT or SIGTERM received, as a request to stop; call it to ask."""
-
-    SIGNALS = (signal.SIGINT, signal.SIGTERM)
-
-    def __init__(self) -> None:
-        self.signal = 0
-
-    def __call__(self) -> bool:
-        """Tell whether a stop was asked for (a replay polls this before each event)."""
-        return self.signal != 0
-
-    def install(self) -> None:
-        """Take SIGINT and SIGTERM; before rclpy.init, whose handlers then call this one."""
-        for number in self.SIGNALS:
-            signal.signal(number, self._received)
-
-    def ignore(self) -> None:
-        """
-        Ignore both from now on: the process is leaving.
-
-        Python's finalisation resets a signal with a Python handler to its default action,
-        which would let a second Ctrl-C kill the exiting process (exit -2) instead of exit 0.
-        """
-        for number in self.SIGNALS:
-            signal.signal(number, signal.SIG_IGN)
-
-    def _received(self, number: int, frame: Optional[FrameType]) -> None:
-        self.signal = self.signal or number
-
-
-#: The stop request of this process (installed by the executables' ``run``).
-STOP = StopRequest()
-
-
-def stoppable(run: Callable[..., int]) -> Callable[..., int]:
-    """Wrap an executable's ``run``: take SIGINT and SIGTERM as :data:`STOP` while it runs."""
-    @functools.wraps(run)
-    def stopping(*args: Any, **kwargs: Any) -> int:
-        STOP.install()   # before rclpy.init: its handlers call ours
-        try:
-            return run(*args, **kwargs)
-        finally:
-            STOP.ignore()
-    return stopping
 
 
 def make_executor(kind: str, context: Optional[rclpy.Context] = None) -> Executor:

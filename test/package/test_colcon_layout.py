@@ -39,7 +39,7 @@ LAUNCH = PACKAGE_ROOT / 'launch' / 'lfd_ambiguity.launch.py'
 def console_scripts() -> set[str]:
     """Return the console script names setup.py declares."""
     text = (PACKAGE_ROOT / 'setup.py').read_text()
-    return set(re.findall(r"'(\w+) = lfd_ambiguity\.[\w.]+:main'", text))
+    return set(re.findall(r"'(\w+) = lfd_ambiguity\.[\w.]+:\w+'", text))
 
 
 def test_colcon_installs_executables_share_files_and_the_launch_file(tmp_path):

@@ -97,6 +97,24 @@ def test_sigterm_ends_the_node_and_the_managed_node_with_exit_code_0(tmp_path, m
     assert 'Traceback' not in log.read_text(), log.read_text()
 
 
+@pytest.mark.parametrize('number', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+@pytest.mark.parametrize('after', [0.3, 0.8])   # past the interpreter's own start
+def test_a_signal_while_the_console_script_still_loads_rclpy_exits_0(tmp_path, number, after):
+    log = tmp_path / 'out.log'
+    env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
+    script = ('import sys; from lfd_ambiguity.node.executables import ambiguity_node; '
+              'sys.exit(ambiguity_node())')   # what the ambiguity_node console script runs
+    with open(log, 'wb') as out:
+        process = subprocess.Popen(
+            [sys.executable, '-c', script, '--ros-args', '--params-file', GRIP, '-p',
+             f'journal_path:={tmp_path / "journal.sqlite3"}'], env=env, stdout=out,
+            stderr=subprocess.STDOUT, cwd=tmp_path, start_new_session=True)
+        time.sleep(after)   # imports (rclpy and more) take longer than this
+        code, seconds = _signalled(process, [number])
+    assert code == 0, f'exit {code} after {seconds:.2f} s:\n{log.read_text()}'
+    assert 'Traceback' not in log.read_text(), log.read_text()
+
+
 def test_ctrl_c_ends_a_live_plot_with_the_points_it_saw(tmp_path):
     node = NodeProcess(Path(GRIP), tmp_path / 'node.log')
     try:
