@@ -15,11 +15,12 @@
 """
 The baseline of the benchmark: a bare rclpy relay with our node's names, types, QoS and executor.
 
-It subscribes to ``demonstrations`` and, for each one, publishes a message exactly as large as
-our node's steady-state Ambiguity on the latched ``ambiguity/<primitive>``, counting in
-``demonstrations``, and our node's steady-state Intent on the latched ``intent/<primitive>``;
-``trigger`` is a bare std_srvs Trigger service. It learns nothing: the
-difference to our node is what learning, validation and conversion cost.
+It subscribes to ``demonstrations`` and, for each one, publishes on the latched
+``ambiguity/<primitive>`` a message as large as our node's at the same point, counting in
+``demonstrations`` (it starts as our node's first message and lists each value the first time
+a demonstration shows it, as our cart sets do), and our node's steady-state Intent on the
+latched ``intent/<primitive>``; ``trigger`` is a bare std_srvs Trigger service. It learns
+nothing: the difference to our node is what learning, validation and conversion cost.
 With ``entities_like_ours`` it also holds idle twins of our node's other interfaces (what
 rclpy's single-threaded executor scans on every wake-up), to tell that cost apart.
 """
@@ -27,7 +28,7 @@ rclpy's single-threaded executor scans on every wake-up), to tell that cost apar
 import sys
 from typing import Optional
 
-from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core import DEMONSTRATION, Event, primitives_config, TeachingSession
 from lfd_ambiguity.node.conversion import ambiguity_msg, intent_msg
 from lfd_ambiguity.node.interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS,
                                            DIAGNOSTICS, FEEDBACK, intent_topic, SERVICES)
@@ -37,16 +38,28 @@ import rclpy
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
+from .large_config import read_params
 
-def saturated_messages(params_file: str) -> tuple[AmbiguityMsg, Intent]:
-    """Return our node's messages for the first primitive after every instance was shown."""
-    configs = primitives_config(load_params_file(params_file))
+#: The relay's intent is our node's after this many steps of the steady cycle at most (the
+#: whole cycle of a small configuration; the large one's intent keeps its size from the start).
+INTENT_STEPS = 100
+
+
+def relay_messages(params_file: str) -> tuple[AmbiguityMsg, Intent]:
+    """
+    Return our node's first ambiguity message and its intent in steady state (first primitive).
+
+    The intent is the one after the steady cycle (at most ``INTENT_STEPS`` of its steps, taken
+    as one burst so a large configuration starts in seconds).
+    """
+    configs = primitives_config(read_params(params_file))
     name, config = next(iter(configs.items()))
     session = TeachingSession(configs)
-    for instance in steady_cycle(config.primitive.value_sets):
-        session.demonstrate(name, instance)
-    return (ambiguity_msg(session.report(name), rclpy.clock.Clock().now().to_msg()),
-            intent_msg(session.intent(name), Intent))
+    first = ambiguity_msg(session.report(name), rclpy.clock.Clock().now().to_msg())
+    cycle = steady_cycle(config.primitive.value_sets)[:INTENT_STEPS]
+    session.apply_many([Event(DEMONSTRATION, name, f'relay-{k}', {'parameters': step})
+                        for k, step in enumerate(cycle)])
+    return first, intent_msg(session.intent(name), Intent)
 
 
 def steady_cycle(value_sets) -> list[list[tuple[str, str]]]:
@@ -62,8 +75,10 @@ class BareRelay(Node):
     def __init__(self, **kwargs) -> None:
         super().__init__('bare_relay', **kwargs)
         self.executor_kind = self.declare_parameter('executor', 'single_threaded').value
-        self.message, self.intent = saturated_messages(self.declare_parameter('config', '').value)
-        self.message.demonstrations = 0
+        self.message, self.intent = relay_messages(self.declare_parameter('config', '').value)
+        #: Per parameter: the values listed so far and the list the message carries.
+        self.listed = {c.parameter: (set(c.demonstrated_values), c.demonstrated_values)
+                       for c in self.message.cart_sets}
         latched = ambiguity_topic(self.message.primitive)
         self.publisher = self.create_publisher(latched.type_, latched.name, latched.qos)
         intent = intent_topic(self.message.primitive)
@@ -87,6 +102,11 @@ class BareRelay(Node):
         self.create_timer(1.0, lambda: None)   # our /diagnostics timer's default period
 
     def _on_demonstration(self, msg: Demonstration) -> None:
+        for pair in msg.parameters:   # grow as our cart sets' demonstrated values do
+            listed = self.listed.get(pair.name)
+            if listed is not None and pair.value not in listed[0]:
+                listed[0].add(pair.value)
+                listed[1].append(pair.value)
         self.message.demonstrations += 1
         self.publisher.publish(self.message)
         self.intent_publisher.publish(self.intent)

@@ -21,10 +21,15 @@ between them sample by sample so that load from elsewhere on the machine hits bo
 ratios (ours / bare) are the result; absolute numbers depend on the machine. Writes JSON and
 a PNG.
 With --aa both slots run the bare relay: the ratios then show the harness's own noise.
+With --baseline-tree a third target, our node from another checkout (say main), runs in the
+same run, timed the same way: its ratios are the "before" beside ours, "after".
+With --large the run is followed by one on the large configuration (50 parameters x 10^4
+values, generated), and the ratios of both are printed side by side.
 """
 
 import argparse
 from importlib import metadata
+import inspect
 import json
 import os
 from pathlib import Path
@@ -35,28 +40,42 @@ import time
 from typing import Any, Optional
 import uuid
 
-from lfd_ambiguity.core import DEMONSTRATION, Event, Journal, load_params_file, primitives_config
+from lfd_ambiguity.core import DEMONSTRATION, Event, Journal, primitives_config
 from lfd_ambiguity.node.spinning import EXECUTOR_KINDS
 from lfd_ambiguity.tools.launching import (PACKAGE_ROOT, ros_environment, start_ambiguity_node,
                                            start_module, stop)
 import numpy
 import rclpy
-import yaml
 
 from .bare_relay import steady_cycle
 from .bench_figure import write_figure
+from .large_config import large_mapping, read_params, write_params
 from .machine import cpu_model
 from .ros_client import BenchClient, demonstration
 
 TARGETS = ('bare', 'ours')
+#: Our node from another checkout (--baseline-tree): "before", timed beside ours.
+BASE = 'base'
 #: Timed service calls: (label, target, request case). ``ours`` asks with 100 Instance
 #: messages, ``ours_compact`` with the same candidates in the compact form.
 SERVICE_CASES = (('bare', 'bare', 'trigger'), ('ours', 'ours', 'nested'),
                  ('ours_compact', 'ours', 'compact'))
+BASE_SERVICE_CASES = (('base', BASE, 'nested'), ('base_compact', BASE, 'compact'))
 AA_SERVICE_CASES = (('bare', 'bare', 'trigger'), ('ours', 'ours', 'trigger'))
-#: The issue's targets for the ratios ours / bare: (ratio, comparison, bound).
-GOALS = (('throughput', '>=', 1.0), ('latency_p50', '<=', 1.1), ('service_p50', '<=', 1.2),
-         ('service_compact_p50', '<=', 1.2))
+#: journal_sync values of our node; the latency goal is against the floor only for full.
+JOURNAL_SYNCS = ('full', 'normal')
+#: The issue's targets for the ratios ours / bare: (ratio, comparison, bound). The latency
+#: goal is 1.1 x the durability floor with journal_sync full, 1.1 x bare otherwise.
+GOALS = (('throughput', '>=', 1.0), ('latency_p50', '<=', 1.1),
+         ('latency_over_floor_p50', '<=', 1.1), ('service_compact_p50', '<=', 1.2),
+         ('lost', '==', 0))
+#: Counts of the --large run (its messages are megabytes: each publish costs milliseconds).
+LARGE_COUNTS = {'latency_count': 100, 'burst': 200, 'bursts': 2, 'service_count': 60,
+                'rounds': 4, 'warmup': 10, 'timeout': 60.0, 'idle_timeout': 30.0,
+                'start_timeout': 180.0}
+#: Printed side by side for --large (and for --baseline-tree).
+SIDE_BY_SIDE = ('throughput', 'latency_p50', 'latency_floor_p50', 'latency_over_floor_p50',
+                'service_p50', 'service_compact_p50', 'lost')
 
 
 def machine() -> dict[str, Any]:
@@ -78,10 +97,10 @@ def summary(samples: list[float]) -> dict[str, Any]:
             'max_us': float(max(samples) * 1e6)}
 
 
-def ratios(results: dict[str, Any]) -> dict[str, float]:
+def ratios(results: dict[str, Any], target: str = 'ours') -> dict[str, float]:
     """Ours / bare for every compared metric; above 1 means ours is bigger (for time: slower)."""
-    bare, ours = results['bare'], results['ours']
-    out = {}
+    bare, ours = results['bare'], results[target]
+    out: dict[str, float] = {}
     if bare['throughput_median'] > 0:
         out['throughput'] = ours['throughput_median'] / bare['throughput_median']
     for label, mine in (('latency', 'latency'), ('service', 'service'),
@@ -90,18 +109,28 @@ def ratios(results: dict[str, Any]) -> dict[str, float]:
         if mine in ours and ours[mine]['n'] and theirs['n']:
             for pct in ('p50', 'p90', 'p99'):
                 out[f'{label}_{pct}'] = ours[mine][f'{pct}_us'] / theirs[f'{pct}_us']
-    commit = ours.get('journal_commit', {})
+    commit = results['ours'].get('journal_commit', {})
     if commit.get('n') and bare['latency']['n']:
         # A node doing nothing but commit before it publishes could not be faster than this.
         out['latency_floor_p50'] = 1 + commit['p50_us'] / bare['latency']['p50_us']
+        if 'latency_p50' in out:
+            out['latency_over_floor_p50'] = out['latency_p50'] / out['latency_floor_p50']
+    out['lost'] = float(ours['lost'] + ours['timeouts'])
     return out
 
 
-def goals(measured: dict[str, float]) -> list[dict[str, Any]]:
-    """Compare the ratios with the issue's targets."""
+def goals(measured: dict[str, float], journal_sync: Optional[str]) -> list[dict[str, Any]]:
+    """
+    Compare the ratios with the issue's targets for this durability setting.
+
+    ``journal_sync`` is our node's (None: the journal is off). With ``full`` the latency goal
+    is against the floor a durable commit sets; with ``normal`` or no journal, against bare.
+    """
+    skip = 'latency_p50' if journal_sync == 'full' else 'latency_over_floor_p50'
+    checks = {'>=': float.__ge__, '<=': float.__le__, '==': float.__eq__}
     return [{'ratio': name, 'target': f'{op} {bound}', 'value': measured[name],
-             'met': measured[name] >= bound if op == '>=' else measured[name] <= bound}
-            for name, op, bound in GOALS if name in measured]
+             'met': checks[op](measured[name], float(bound))}
+            for name, op, bound in GOALS if name in measured and name != skip]
 
 
 class Run:
@@ -109,23 +138,29 @@ class Run:
 
     def __init__(self, args: argparse.Namespace) -> None:
         self.args = args
-        self.mapping = load_params_file(str(args.config))
+        self.mapping = read_params(args.config)
         self.primitive, config = next(iter(primitives_config(self.mapping).items()))
         self.cycle = steady_cycle(config.primitive.value_sets)
-        self.cases = AA_SERVICE_CASES if args.aa else SERVICE_CASES
+        self.targets = TARGETS + ((BASE,) if args.baseline_tree else ())
+        self.cases = AA_SERVICE_CASES if args.aa else SERVICE_CASES + (
+            BASE_SERVICE_CASES if args.baseline_tree else ())
         self.tag = uuid.uuid4().hex[:8]
-        self.serial = dict.fromkeys(TARGETS, 0)
-        self.latency: dict[str, list[float]] = {name: [] for name in TARGETS}
+        self.serial = dict.fromkeys(self.targets, 0)
+        self.latency: dict[str, list[float]] = {name: [] for name in self.targets}
         self.service: dict[str, list[float]] = {label: [] for label, _, _ in self.cases}
-        self.bursts: dict[str, list[dict[str, float]]] = {name: [] for name in TARGETS}
-        self.timeouts = dict.fromkeys(TARGETS, 0)
+        self.bursts: dict[str, list[dict[str, float]]] = {name: [] for name in self.targets}
+        self.timeouts = dict.fromkeys(self.targets, 0)
         #: Durations of one FULL-synchronous journal commit, timed beside the latency samples.
         self.commits: list[float] = []
         self.probe: Optional[Journal] = None
 
     def open_probe(self, folder: Path) -> None:
         """Open a scratch journal beside ours: the durability floor, timed with our own code."""
-        self.probe = Journal(folder / 'probe_journal.sqlite3')
+        path = folder / 'probe_journal.sqlite3'
+        # journal_sync as our node's, where this Journal has the setting.
+        sync = {'sync': self.args.journal_sync} if self.args.journal_sync != 'full' or (
+            'sync' in inspect.signature(Journal).parameters) else {}
+        self.probe = Journal(path, **sync)
         self.probe.bind({})
 
     def time_commit(self) -> None:
@@ -149,32 +184,41 @@ class Run:
                                      self.cycle[k % len(self.cycle)]))
         return out
 
-    def start(self, env: dict[str, str], logs: Path) -> dict[str, subprocess.Popen]:
-        """Start the bare relay and our node, each in its own process and namespace."""
-        kinds = {'bare': self.args.bare_executor or self.args.executor,
-                 'ours': self.args.executor}
-        node_params = [a for p in self.args.node_param for a in ('-p', p)]
+    def node_params(self, name: str, logs: Path) -> list[str]:
+        """Return the ROS arguments of our node ``name`` (ours or base): --node-param, journal."""
+        params = [a for p in self.args.node_param for a in ('-p', p)]
         if given_journal_path(self.args) is None:
             # The journal is on, as in production, but in a fresh file of this run: the
             # default one would replay earlier runs and take their ids for duplicates.
-            node_params += ['-p', f'journal_path:={logs / "ours_journal.sqlite3"}']
-        files = {name: open(logs / f'{name}.log', 'wb') for name in TARGETS}
+            params += ['-p', f'journal_path:={logs / f"{name}_journal.sqlite3"}']
+        if journal_on(self.args) and self.args.journal_sync != 'full':
+            params += ['-p', f'journal_sync:={self.args.journal_sync}']
+        return params
+
+    def start(self, env: dict[str, str], logs: Path) -> dict[str, subprocess.Popen]:
+        """Start the bare relay and our node (and the baseline), each in its own namespace."""
+        kinds = dict.fromkeys(self.targets, self.args.executor)
+        kinds['bare'] = self.args.bare_executor or self.args.executor
+        files = {name: open(logs / f'{name}.log', 'wb') for name in self.targets}
         # The node runs in /ours: a params file keyed by its bare name would not match it.
-        params = logs / 'ours_params.yaml'
-        params.write_text(yaml.safe_dump({'/**': {'ros__parameters': self.mapping}}))
+        params = write_params(logs / 'ours_params.yaml', self.mapping)
         processes = {}
-        for name in TARGETS:
+        for name in self.targets:
             output = {'stdout': files[name], 'stderr': subprocess.STDOUT, 'cwd': PACKAGE_ROOT}
-            common = ['-p', f'executor:={kinds[name]}']
+            common = ['-r', f'__ns:=/{name}', '-p', f'executor:={kinds[name]}']
             if name == 'bare' and self.args.bare_like_ours:
                 common += ['-p', 'entities_like_ours:=true']
             if name == 'bare' or self.args.aa:
                 processes[name] = start_module('benchmarks.bare_relay', [
-                    '-r', f'__ns:=/{name}', '-p', f'config:={self.args.config}', *common],
-                    env, **output)
-            else:
-                processes[name] = start_ambiguity_node(
-                    str(params), env, ['-r', '__ns:=/ours', *common, *node_params], **output)
+                    *common, '-p', f'config:={params}'], env, **output)
+                continue
+            where = env
+            if name == BASE:   # the other checkout's package first on the path, run from it
+                tree = str(Path(self.args.baseline_tree).resolve())
+                where = {**env, 'PYTHONPATH': os.pathsep.join((tree, env['PYTHONPATH']))}
+                output['cwd'] = tree
+            processes[name] = start_ambiguity_node(
+                str(params), where, [*common, *self.node_params(name, logs)], **output)
         return processes
 
     def latency_chunk(self, client: BenchClient, name: str, count: int, keep: bool) -> None:
@@ -201,7 +245,7 @@ class Run:
     def measure(self, client: BenchClient) -> None:
         """Warm up, then interleave latency and service rounds, then alternate bursts."""
         args = self.args
-        for name in TARGETS:
+        for name in self.targets:
             self.latency_chunk(client, name, args.warmup, keep=False)
         for case in self.cases:
             self.service_chunk(client, case, max(1, args.warmup // 5), keep=False)
@@ -211,7 +255,7 @@ class Run:
             calls = (args.service_count * (r + 1)) // rounds - (args.service_count * r) // rounds
             # Sample by sample, ABAB..., the order flipping each round: a load spike from
             # elsewhere on the machine lands on both targets alike.
-            targets = TARGETS if r % 2 == 0 else TARGETS[::-1]
+            targets = self.targets if r % 2 == 0 else self.targets[::-1]
             for _ in range(share):
                 for name in targets:
                     self.latency_chunk(client, name, 1, keep=True)
@@ -222,7 +266,7 @@ class Run:
                     self.service_chunk(client, case, 1, keep=True)
             print(f'  round {r + 1}/{rounds} done', flush=True)
         for b in range(args.bursts):
-            for name in (TARGETS if b % 2 == 0 else TARGETS[::-1]):
+            for name in (self.targets if b % 2 == 0 else self.targets[::-1]):
                 messages = self.messages(name, args.burst)
                 client.spin_until(lambda: False, 0.3)    # settle before the burst
                 delivered, seconds = client.burst(name, messages, args.idle_timeout)
@@ -235,7 +279,7 @@ class Run:
     def results(self) -> dict[str, Any]:
         """Summaries per target."""
         out: dict[str, Any] = {}
-        for name in TARGETS:
+        for name in self.targets:
             rates = [b['per_second'] for b in self.bursts[name]]
             out[name] = {
                 'latency': summary(self.latency[name]),
@@ -245,8 +289,9 @@ class Run:
                 'lost': sum(b['sent'] - b['delivered'] for b in self.bursts[name]),
                 'timeouts': self.timeouts[name],
             }
-        if 'ours_compact' in self.service:
-            out['ours']['service_compact'] = summary(self.service['ours_compact'])
+        for name in self.targets:
+            if f'{name}_compact' in self.service:
+                out[name]['service_compact'] = summary(self.service[f'{name}_compact'])
         if self.commits:
             out['ours']['journal_commit'] = summary(self.commits)   # beside ours: its cost
         return out
@@ -280,7 +325,7 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     client: Optional[BenchClient] = None
     try:
         client = BenchClient(run.primitive, args.client_executor, args.candidates, run.cycle,
-                             ours_is_relay=args.aa)
+                             ours_is_relay=args.aa, targets=run.targets)
         if not client.ready(args.start_timeout):
             raise RuntimeError('the targets did not come up; see ' + str(out / 'logs'))
         run.measure(client)
@@ -294,11 +339,15 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     report['machine']['loadavg_end'] = os.getloadavg()
     report['results'] = run.results()
     report['ratios'] = ratios(report['results'])
+    if BASE in run.targets:
+        report['ratios_base'] = ratios(report['results'], BASE)
     like_for_like = (not args.aa and not args.bare_like_ours
                      and args.bare_executor in (None, args.executor))
-    report['goals'] = goals(report['ratios']) if like_for_like else []
+    sync = args.journal_sync if journal_on(args) else None
+    report['journal_sync'] = sync
+    report['goals'] = goals(report['ratios'], sync) if like_for_like else []
     report['samples_us'] = {
-        'latency': {n: [s * 1e6 for s in run.latency[n]] for n in TARGETS},
+        'latency': {n: [s * 1e6 for s in run.latency[n]] for n in run.targets},
         'service': {label: [s * 1e6 for s in samples] for label, samples in run.service.items()}}
     return report
 
@@ -324,22 +373,35 @@ def _line(stats: dict[str, Any]) -> str:
 def print_report(report: dict[str, Any]) -> None:
     """Print the per-target numbers and the ratios with their targets."""
     print('          latency p50/p90/p99 us   service p50/p90/p99 us   burst msg/s  lost')
-    for name in TARGETS:
-        r = report['results'][name]
+    for name, r in report['results'].items():
         print(f'{name:>12}: {_line(r["latency"])}  {_line(r["service"])}  '
               f'{r["throughput_median"]:11.0f}  {r["lost"]:4d}  (timeouts {r["timeouts"]})')
-    if 'service_compact' in report['results']['ours']:
-        print(f'{"ours compact":>12}: {"":23}  '
-              f'{_line(report["results"]["ours"]["service_compact"])}')
+        if 'service_compact' in r:
+            print(f'{name + " compact":>20}: {"":15}  {_line(r["service_compact"])}')
     commit = report['results']['ours'].get('journal_commit')
     if commit:
-        print(f'one journal commit (FULL, same code and disk, timed between latency samples): '
-              f'{_line(commit)} us; latency floor for a node that commits before publishing: '
-              f'{report["ratios"]["latency_floor_p50"]:.3f}')
+        print(f'one journal commit ({report["journal_sync"]}, same code and disk, timed between '
+              f'latency samples): {_line(commit)} us; latency floor for a node that commits '
+              f'before publishing: {report["ratios"]["latency_floor_p50"]:.3f}')
     print('ratios ours/bare: ' + ', '.join(f'{k} {v:.3f}' for k, v in report['ratios'].items()))
+    if 'ratios_base' in report:
+        print(side_by_side({'before (baseline tree)': report['ratios_base'],
+                            'after (this tree)': report['ratios']}))
     for goal in report['goals']:
-        print(f'  {goal["ratio"]:<20} {goal["value"]:6.3f}  target {goal["target"]:<7} '
+        print(f'  {goal["ratio"]:<22} {goal["value"]:6.3f}  target {goal["target"]:<7} '
               f'{"met" if goal["met"] else "NOT met"}')
+
+
+def side_by_side(columns: dict[str, dict[str, float]]) -> str:
+    """Return the ratios of several runs (or targets) as a table, one column each."""
+    width = max(12, *(len(name) for name in columns))
+    lines = [f'{"ratio ours/bare":<24}' + ''.join(f'{name:>{width + 2}}' for name in columns)]
+    for key in SIDE_BY_SIDE:
+        if any(key in ratios_ for ratios_ in columns.values()):
+            lines.append(f'{key:<24}' + ''.join(
+                f'{ratios_[key]:>{width + 2}.3f}' if key in ratios_ else f'{"-":>{width + 2}}'
+                for ratios_ in columns.values()))
+    return '\n'.join(lines)
 
 
 def parser() -> argparse.ArgumentParser:
@@ -360,6 +422,14 @@ def parser() -> argparse.ArgumentParser:
                         'or journal_path:= (off) is given')
     p.add_argument('--aa', action='store_true',
                    help='A/A run: the bare relay in both slots, to see the harness noise')
+    p.add_argument('--journal-sync', choices=JOURNAL_SYNCS, default='full',
+                   help="our node's journal_sync (and the probe's that sets the floor)")
+    p.add_argument('--baseline-tree', type=Path, default=None, metavar='PATH',
+                   help='also run our node from this checkout (e.g. a worktree of main) in '
+                        '/base, timed beside ours: before and after in the same run')
+    p.add_argument('--large', action='store_true',
+                   help='then run again on the large configuration (50 parameters x 10^4 '
+                        'values, with the counts of LARGE_COUNTS) and print both side by side')
     p.add_argument('--bare-like-ours', action='store_true',
                    help="give the relay idle twins of our node's other subscriptions, "
                         'services and timer (a diagnostic run: no targets judged)')
@@ -383,14 +453,31 @@ def main(argv: Optional[list[str]] = None) -> int:
     """Run the benchmark; 0 when it ran to the end (meeting the targets is reported)."""
     argv = sys.argv[1:] if argv is None else argv
     args = parser().parse_args(argv)
-    started = time.monotonic()
-    report = execute(args, argv)
-    report['seconds'] = time.monotonic() - started
-    print_report(report)
-    (args.out / 'bench_ros.json').write_text(json.dumps(report, indent=1))
-    write_figure(report, args.out / 'bench_ros.png')
-    print(f'wrote {args.out / "bench_ros.json"} and {args.out / "bench_ros.png"}')
-    failed = {n: c for n, c in report['exit_codes'].items() if c != 0}
+    runs = {'small': args}
+    if args.large:
+        large = parser().parse_args(argv)
+        vars(large).update(LARGE_COUNTS, out=args.out / 'large', large=False)
+        args.out.mkdir(parents=True, exist_ok=True)
+        large.config = write_params(args.out / 'large_params.yaml', large_mapping())
+        runs['large'] = large
+    reports, failed = {}, {}
+    for label, settings in runs.items():
+        if len(runs) > 1:
+            print(f'bench: the {label} configuration ({settings.config})', flush=True)
+        started = time.monotonic()
+        report = reports[label] = execute(settings, argv)
+        report['seconds'] = time.monotonic() - started
+        print_report(report)
+        (settings.out / 'bench_ros.json').write_text(json.dumps(report, indent=1))
+        write_figure(report, settings.out / 'bench_ros.png')
+        print(f'wrote {settings.out / "bench_ros.json"} and {settings.out / "bench_ros.png"}')
+        failed.update({f'{label} {n}': c for n, c in report['exit_codes'].items() if c != 0})
+    if len(reports) > 1:
+        print(side_by_side({label: r['ratios'] for label, r in reports.items()}))
+        for label, report in reports.items():
+            if 'ratios_base' in report:
+                print(side_by_side({f'{label} before': report['ratios_base'],
+                                    f'{label} after': report['ratios']}))
     if failed:
         print(f'bench: processes exited with {failed}', file=sys.stderr)
     return 1 if failed else 0

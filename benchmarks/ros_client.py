@@ -22,7 +22,7 @@ one demonstration until its ambiguity arrives, a burst until the count stops, a 
 
 from dataclasses import dataclass
 import time
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Optional, Sequence
 
 from lfd_ambiguity.client import AmbiguityClient, choose_request, parameter_values
 from lfd_ambiguity.node.interfaces import CHOOSE_PARAMETERS, DEMONSTRATIONS
@@ -68,7 +68,8 @@ class BenchClient:
     """
 
     def __init__(self, primitive: str, executor_kind: str, candidates: int,
-                 cycle: list[Pairs], ours_is_relay: bool = False) -> None:
+                 cycle: list[Pairs], ours_is_relay: bool = False,
+                 targets: Sequence[str] = ('bare', 'ours')) -> None:
         self.node = Node('bench_client')
         self.primitive = primitive
         self.executor_kind = executor_kind
@@ -79,7 +80,8 @@ class BenchClient:
         relay = {'trigger': Trigger.Request()}
         node = {'nested': candidates_request(primitive, cycle, candidates),
                 'compact': candidates_request(primitive, cycle, candidates, True)}
-        for name, is_relay in (('bare', True), ('ours', ours_is_relay)):
+        for name in targets:   # the relay, our node and any baseline of our node
+            is_relay = name == 'bare' or ours_is_relay
             client = AmbiguityClient(node=self.node, namespace=f'/{name}')
             service = (self.node.create_client(Trigger, f'/{name}/trigger') if is_relay
                        else client.service(CHOOSE_PARAMETERS))

@@ -1,0 +1,124 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Where one accepted demonstration's callback CPU goes, in-process (a side run, not a test).
+
+Drives the node's own code for each demonstration of the bench's steady cycle, as the
+demonstration callback does: the handler (validation, journal, Algorithm 1, the report with
+the posterior, the outcome text), the ambiguity message fill, the intent message and rclpy's
+serialisation of both (what ``publish`` spends before DDS). Prints the median of each part
+(perf counters) and, with ``--profile``, cProfile's top functions of the whole callback.
+Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``.
+"""
+
+import argparse
+import cProfile
+from pathlib import Path
+import pstats
+import statistics
+import sys
+import tempfile
+import time
+from typing import Any, Optional
+
+from builtin_interfaces.msg import Time
+from lfd_ambiguity.core import Journal, load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.node import message_handlers
+from lfd_ambiguity.node.conversion import AmbiguityMessages, intent_msg
+from lfd_ambiguity_msgs.msg import Intent
+from rclpy.serialization import serialize_message
+
+from .bare_relay import steady_cycle
+from .large_config import large_mapping
+from .ros_client import demonstration
+
+CONFIG = Path(__file__).resolve().parent.parent / 'config' / 'grip.yaml'
+PARTS = ('handler', 'ambiguity fill', 'intent fill', 'serialise both')
+
+
+class CallbackPath:
+    """One primitive's callback path, timed part by part (the node's code, no rclpy node)."""
+
+    def __init__(self, mapping: dict[str, Any], journal: Optional[Journal]) -> None:
+        configs = primitives_config(mapping)
+        self.primitive, config = next(iter(configs.items()))
+        self.cycle = steady_cycle(config.primitive.value_sets)
+        self.session = TeachingSession(configs, journal)
+        self.messages = AmbiguityMessages()
+        self.serial = 0
+        self.samples: dict[str, list[float]] = {part: [] for part in PARTS}
+
+    def one(self, keep: bool = True) -> None:
+        """Run one demonstration of the next step of the cycle through the callback's parts."""
+        k = self.serial
+        self.serial += 1
+        msg = demonstration(self.primitive, f'profile-{k}', self.cycle[k % len(self.cycle)])
+        clock = time.perf_counter
+        t0 = clock()
+        (outcome,) = message_handlers.on_demonstrations(self.session, [msg])
+        t1 = clock()
+        ambiguity = self.messages.message(outcome.report, Time(sec=k))
+        t2 = clock()
+        intent = intent_msg(self.session.intent(self.primitive), Intent)
+        t3 = clock()
+        serialize_message(ambiguity)
+        serialize_message(intent)
+        t4 = clock()
+        if keep:
+            for part, seconds in zip(PARTS, (t1 - t0, t2 - t1, t3 - t2, t4 - t3)):
+                self.samples[part].append(seconds)
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Time the parts, print their medians; profile the whole callback with --profile."""
+    p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0].strip())
+    p.add_argument('--config', type=Path, default=CONFIG)
+    p.add_argument('--large', action='store_true',
+                   help='the large configuration of make bench-large instead of --config')
+    p.add_argument('--count', type=int, default=300, help='timed demonstrations')
+    p.add_argument('--warmup', type=int, default=30)
+    p.add_argument('--journal', type=Path, default=None,
+                   help='journal in a fresh file in this folder (default: no journal)')
+    p.add_argument('--profile', action='store_true', help='print cProfile top 25 (cumulative)')
+    args = p.parse_args(argv)
+    mapping = large_mapping() if args.large else load_params_file(str(args.config))
+    with tempfile.TemporaryDirectory(dir=args.journal) as folder:
+        journal = Journal(Path(folder) / 'j.sqlite3') if args.journal else None
+        path = CallbackPath(mapping, journal)
+        for _ in range(args.warmup):
+            path.one(keep=False)
+        profiler = cProfile.Profile() if args.profile else None
+        if profiler is not None:
+            profiler.enable()
+        for _ in range(args.count):
+            path.one()
+        if profiler is not None:
+            profiler.disable()
+        path.session.close()
+    total = 0.0
+    print(f'{path.primitive}: {args.count} demonstrations of the steady cycle '
+          f'({len(path.cycle)} steps), journal {"on" if args.journal else "off"}; medians:')
+    for part in PARTS:
+        median = statistics.median(path.samples[part])
+        total += median
+        print(f'  {part:<16} {median * 1e6:10.1f} us')
+    print(f'  {"sum":<16} {total * 1e6:10.1f} us')
+    if profiler is not None:
+        pstats.Stats(profiler, stream=sys.stdout).sort_stats('cumulative').print_stats(25)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
