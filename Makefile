@@ -40,6 +40,12 @@ BENCH_ARGS ?=
 bench: interfaces
 	$(PY) -m benchmarks.bench_ros $(BENCH_ARGS)
 
+# make bench, then the same on the large configuration (50 parameters x 10^4 values, generated
+# into artifacts/bench/large_params.yaml), the ratios of both printed side by side.
+.PHONY: bench-large
+bench-large: interfaces
+	$(PY) -m benchmarks.bench_ros --large $(BENCH_ARGS)
+
 # The ROS developer's path: colcon builds and tests both packages (the repository root is an
 # ament_python package, msg_defs/ the interfaces; colcon does not descend into a package, so
 # both are named) into colcon/ with the venv as the underlay.

@@ -49,7 +49,7 @@ import rclpy
 
 from .bare_relay import steady_cycle
 from .bench_figure import write_figure
-from .large_config import large_mapping, read_params, write_params
+from .large_config import large_mapping, PARAMETERS, read_params, VALUES, write_params
 from .machine import cpu_model
 from .ros_client import BenchClient, demonstration
 
@@ -69,10 +69,11 @@ JOURNAL_SYNCS = ('full', 'normal')
 GOALS = (('throughput', '>=', 1.0), ('latency_p50', '<=', 1.1),
          ('latency_over_floor_p50', '<=', 1.1), ('service_compact_p50', '<=', 1.2),
          ('lost', '==', 0))
-#: Counts of the --large run (its messages are megabytes: each publish costs milliseconds).
+#: Counts of the --large run, at most (its messages are megabytes: each publish costs
+#: milliseconds), and its waits, at least.
 LARGE_COUNTS = {'latency_count': 100, 'burst': 200, 'bursts': 2, 'service_count': 60,
-                'rounds': 4, 'warmup': 10, 'timeout': 60.0, 'idle_timeout': 30.0,
-                'start_timeout': 180.0}
+                'rounds': 4, 'warmup': 10}
+LARGE_WAITS = {'timeout': 60.0, 'idle_timeout': 30.0, 'start_timeout': 180.0}
 #: Printed side by side for --large (and for --baseline-tree).
 SIDE_BY_SIDE = ('throughput', 'latency_p50', 'latency_floor_p50', 'latency_over_floor_p50',
                 'service_p50', 'service_compact_p50', 'lost')
@@ -430,6 +431,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument('--large', action='store_true',
                    help='then run again on the large configuration (50 parameters x 10^4 '
                         'values, with the counts of LARGE_COUNTS) and print both side by side')
+    p.add_argument('--large-parameters', type=int, default=PARAMETERS, help=argparse.SUPPRESS)
+    p.add_argument('--large-values', type=int, default=VALUES, help=argparse.SUPPRESS)
     p.add_argument('--bare-like-ours', action='store_true',
                    help="give the relay idle twins of our node's other subscriptions, "
                         'services and timer (a diagnostic run: no targets judged)')
@@ -456,9 +459,13 @@ def main(argv: Optional[list[str]] = None) -> int:
     runs = {'small': args}
     if args.large:
         large = parser().parse_args(argv)
-        vars(large).update(LARGE_COUNTS, out=args.out / 'large', large=False)
+        given = vars(large)
+        given.update({k: min(given[k], v) for k, v in LARGE_COUNTS.items()})
+        given.update({k: max(given[k], v) for k, v in LARGE_WAITS.items()})
         args.out.mkdir(parents=True, exist_ok=True)
-        large.config = write_params(args.out / 'large_params.yaml', large_mapping())
+        large.out, large.large = args.out / 'large', False
+        large.config = write_params(args.out / 'large_params.yaml', large_mapping(
+            args.large_parameters, args.large_values))
         runs['large'] = large
     reports, failed = {}, {}
     for label, settings in runs.items():

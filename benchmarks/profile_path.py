@@ -17,8 +17,8 @@ Where one accepted demonstration's callback CPU goes, in-process (a side run, no
 
 Drives the node's own code for each demonstration of the bench's steady cycle, as the
 demonstration callback does: the handler (validation, journal, Algorithm 1, the report with
-the posterior, the outcome text), the ambiguity message fill, the intent message and rclpy's
-serialisation of both (what ``publish`` spends before DDS). Prints the median of each part
+the posterior, the outcome text), the ambiguity message fill, the intent (the core's, then
+its message) and rclpy's serialisation of both (what ``publish`` spends before DDS). Prints the median of each part
 (perf counters) and, with ``--profile``, cProfile's top functions of the whole callback.
 Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``.
 """
@@ -36,7 +36,7 @@ from typing import Any, Optional
 from builtin_interfaces.msg import Time
 from lfd_ambiguity.core import Journal, load_params_file, primitives_config, TeachingSession
 from lfd_ambiguity.node import message_handlers
-from lfd_ambiguity.node.conversion import AmbiguityMessages, intent_msg
+from lfd_ambiguity.node.conversion import AmbiguityMessages, IntentMessages
 from lfd_ambiguity_msgs.msg import Intent
 from rclpy.serialization import serialize_message
 
@@ -45,7 +45,7 @@ from .large_config import large_mapping
 from .ros_client import demonstration
 
 CONFIG = Path(__file__).resolve().parent.parent / 'config' / 'grip.yaml'
-PARTS = ('handler', 'ambiguity fill', 'intent fill', 'serialise both')
+PARTS = ('handler', 'ambiguity fill', 'intent (core)', 'intent fill', 'serialise both')
 
 
 class CallbackPath:
@@ -57,6 +57,7 @@ class CallbackPath:
         self.cycle = steady_cycle(config.primitive.value_sets)
         self.session = TeachingSession(configs, journal)
         self.messages = AmbiguityMessages()
+        self.intents = IntentMessages()
         self.serial = 0
         self.samples: dict[str, list[float]] = {part: [] for part in PARTS}
 
@@ -71,13 +72,15 @@ class CallbackPath:
         t1 = clock()
         ambiguity = self.messages.message(outcome.report, Time(sec=k))
         t2 = clock()
-        intent = intent_msg(self.session.intent(self.primitive), Intent)
+        intent = self.session.intent(self.primitive)
         t3 = clock()
-        serialize_message(ambiguity)
-        serialize_message(intent)
+        intent_msg = self.intents.message(intent, Intent)
         t4 = clock()
+        serialize_message(ambiguity)
+        serialize_message(intent_msg)
+        t5 = clock()
         if keep:
-            for part, seconds in zip(PARTS, (t1 - t0, t2 - t1, t3 - t2, t4 - t3)):
+            for part, seconds in zip(PARTS, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4)):
                 self.samples[part].append(seconds)
 
 

@@ -38,7 +38,7 @@ from rclpy.publisher import Publisher
 from rclpy.validate_topic_name import validate_topic_name
 
 from . import message_handlers
-from .conversion import AmbiguityMessages, intent_msg
+from .conversion import AmbiguityMessages, IntentMessages
 from .diagnostics import diagnostic_array
 from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic, DIAGNOSTICS,
                          EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, intent_message_type,
@@ -150,6 +150,7 @@ class AmbiguityParts:
                 journal.close()
             raise
         self._messages = AmbiguityMessages()
+        self._intents = IntentMessages()
         self.topic_counts = {topic: dict.fromkeys(OUTCOMES, 0) for topic in self._topics}
         try:
             for entity in self.entities(settings['diagnostics_period']):
@@ -285,7 +286,7 @@ class AmbiguityParts:
         self._send(self._entity(ambiguity_topic(name).name), self._messages.message(
             report, self.get_clock().now().to_msg(), self._max_decimal_digits))
         self._send(self._entity(intent_topic(name).name),
-                   intent_msg(self.session.intent(name), self._intent_type))
+                   self._intents.message(self.session.intent(name), self._intent_type))
 
     def _send(self, publisher: Publisher, msg: Any) -> None:
         """

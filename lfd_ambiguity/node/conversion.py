@@ -26,7 +26,7 @@ from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Dem
                                     ParameterValue, SuggestedDemonstration)
 from lfd_ambiguity_msgs.srv import ChooseParameters, ExplainHypotheses, SuggestDemonstration
 
-from ..core import Choice, DEMONSTRATION, Event, FEEDBACK, SpaceReport
+from ..core import CartSetReport, Choice, DEMONSTRATION, Event, FEEDBACK, SpaceReport
 from ..core.acting.explanations import Explanations
 from ..core.acting.intents import Intent
 from ..core.acting.suggestions import Suggestions
@@ -54,16 +54,20 @@ def instance_msg(named: dict[str, str]) -> InstanceMsg:
     return InstanceMsg(parameters=[ParameterValue(name=k, value=v) for k, v in named.items()])
 
 
+def cart_set_state(cart_set: CartSetReport, max_digits: int = MAX_DECIMAL_DIGITS
+                   ) -> CartSetState:
+    """Build the message of one parameter's cart set (its size as a decimal up to max_digits)."""
+    return CartSetState(parameter=cart_set.parameter, family=cart_set.family,
+                        size=cart_set.size.decimal(max_digits) or '',
+                        log2_size=cart_set.size.log2,
+                        demonstrated_values=list(cart_set.demonstrated_values))
+
+
 def ambiguity_msg(report: SpaceReport, stamp: Time,
                   max_digits: int = MAX_DECIMAL_DIGITS) -> AmbiguityMsg:
     """Build the latched ambiguity message of one primitive (decimals up to ``max_digits``)."""
-    msg = AmbiguityMsg(
-        primitive=report.primitive,
-        space_kind=report.space_kind,
-        cart_sets=[CartSetState(parameter=c.parameter, family=c.family,
-                                size=c.size.decimal(max_digits) or '', log2_size=c.size.log2,
-                                demonstrated_values=list(c.demonstrated_values))
-                   for c in report.cart_sets])
+    msg = AmbiguityMsg(primitive=report.primitive, space_kind=report.space_kind,
+                       cart_sets=[cart_set_state(c, max_digits) for c in report.cart_sets])
     _fill_state(msg, report, stamp, max_digits)
     return msg
 
@@ -93,24 +97,34 @@ class AmbiguityMessages:
     """
     The latched message of each primitive, kept and updated in place for the next publish.
 
-    Rebuilding the nested cart-set states costs more than the rest of the message, and they
-    change only when the space does; a published message is already serialised, so reusing
-    the object is safe. Every message equals what :func:`ambiguity_msg` would build.
+    Rebuilding the nested cart-set states costs more than the rest of the message, and each
+    changes only when its parameter's cart set does: the learner hands out the same
+    :class:`CartSetReport` object for an unchanged cart set, so a new message takes the kept
+    states of those and builds only the others (one pass, nothing re-derived: sizes, decimals
+    and values are the report's). A published message is already serialised, so reusing an
+    object is safe. Every message equals what :func:`ambiguity_msg` would build.
     """
 
     def __init__(self) -> None:
-        self._last: dict[str, tuple[tuple, int, AmbiguityMsg]] = {}
+        self._last: dict[str, tuple[tuple[CartSetReport, ...], int, AmbiguityMsg]] = {}
 
     def message(self, report: SpaceReport, stamp: Time,
                 max_digits: int = MAX_DECIMAL_DIGITS) -> AmbiguityMsg:
         """Return the message of ``report``: the kept one updated, or a new one."""
         kept = self._last.get(report.primitive)
-        if kept is None or kept[1] != max_digits or kept[0] != report.cart_sets:
+        if kept is None or kept[1] != max_digits or len(kept[0]) != len(report.cart_sets):
             msg = ambiguity_msg(report, stamp, max_digits)
-            self._last[report.primitive] = (report.cart_sets, max_digits, msg)
-            return msg
-        _fill_state(kept[2], report, stamp, max_digits)
-        return kept[2]
+        else:
+            before, _, msg = kept
+            if any(old is not new for old, new in zip(before, report.cart_sets)):
+                msg = AmbiguityMsg(
+                    primitive=report.primitive, space_kind=report.space_kind,
+                    cart_sets=[state if old is new else cart_set_state(new, max_digits)
+                               for state, old, new in zip(msg.cart_sets, before,
+                                                          report.cart_sets)])
+            _fill_state(msg, report, stamp, max_digits)
+        self._last[report.primitive] = (report.cart_sets, max_digits, msg)
+        return msg
 
 
 def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
@@ -193,9 +207,57 @@ def intent_msg(intent: Intent, msg_type: Any) -> Any:
     ``data`` holds ``hypothesis``, ``acceptable`` (the values each parameter of that hypothesis
     accepts), ``chosen`` (the value to use per parameter) and ``note`` (why there is none).
     """
+    return _intent_msg(intent, msg_type, intent_data(intent))
+
+
+def intent_data(intent: Intent) -> str:
+    """Return the intent's ``data``: its JSON with sorted keys."""
     data = {'hypothesis': intent.hypothesis, 'chosen': dict(intent.chosen),
             'acceptable': {name: list(values) for name, values in intent.acceptable.items()},
             'note': intent.note}
-    return msg_type(action=intent.primitive, data=json.dumps(data, sort_keys=True),
-                    source=INTENT_SOURCE, modality=INTENT_MODALITY, priority=INTENT_PRIORITY,
+    return json.dumps(data, sort_keys=True)
+
+
+def _intent_msg(intent: Intent, msg_type: Any, data: str) -> Any:
+    return msg_type(action=intent.primitive, data=data, source=INTENT_SOURCE,
+                    modality=INTENT_MODALITY, priority=INTENT_PRIORITY,
                     confidence=intent.confidence)
+
+
+class IntentMessages:
+    """
+    The latched intent message of each primitive, rebuilt only where its intent changed.
+
+    The same intent (the learner keeps one until the state changes, and most states keep the
+    most probable hypothesis) gives the kept message; otherwise each parameter's JSON list of
+    acceptable values is reused while its values are the same (a large value set's lists are
+    nearly all of ``data``). Every message equals what :func:`intent_msg` would build.
+    """
+
+    def __init__(self) -> None:
+        self._last: dict[tuple[str, Any], tuple[Intent, Any]] = {}
+        self._lists: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {}
+
+    def message(self, intent: Intent, msg_type: Any) -> Any:
+        """Return the message of ``intent``: the kept one, or one built from kept parts."""
+        key = (intent.primitive, msg_type)
+        kept = self._last.get(key)
+        if kept is not None and (kept[0] is intent or kept[0] == intent):
+            return kept[1]
+        msg = _intent_msg(intent, msg_type, self._data(intent))
+        self._last[key] = (intent, msg)
+        return msg
+
+    def _data(self, intent: Intent) -> str:
+        """Return what :func:`intent_data` returns, each unchanged acceptable list reused."""
+        parts = []
+        for name in sorted(intent.acceptable):
+            values = tuple(intent.acceptable[name])
+            kept = self._lists.get((intent.primitive, name))
+            if kept is None or kept[0] != values:
+                kept = self._lists[(intent.primitive, name)] = (values, json.dumps(list(values)))
+            parts.append(f'{json.dumps(name)}: {kept[1]}')
+        return (f'{{"acceptable": {{{", ".join(parts)}}}, '
+                f'"chosen": {json.dumps(dict(intent.chosen), sort_keys=True)}, '
+                f'"hypothesis": {json.dumps(intent.hypothesis)}, '
+                f'"note": {json.dumps(intent.note)}}}')

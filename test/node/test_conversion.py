@@ -15,10 +15,16 @@
 
 """The node's kept latched messages equal messages built afresh, state after state."""
 
+from dataclasses import replace
+import json
+
 from builtin_interfaces.msg import Time
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import LfdError, primitives_config, TeachingSession
-from lfd_ambiguity.node.conversion import ambiguity_msg, AmbiguityMessages
+from lfd_ambiguity.core.acting.intents import Intent
+from lfd_ambiguity.node.conversion import (ambiguity_msg, AmbiguityMessages, intent_msg,
+                                           IntentMessages)
+from lfd_ambiguity_msgs.msg import Intent as IntentMsg
 from rclpy.serialization import serialize_message
 
 CONFIG = {
@@ -48,7 +54,7 @@ def steps():
 @given(steps())
 def test_kept_messages_equal_fresh_ones_after_every_change(history):
     session = TeachingSession(primitives_config(CONFIG))
-    messages = AmbiguityMessages()
+    messages, intents = AmbiguityMessages(), IntentMessages()
     for k, (primitive, action, instance, digits) in enumerate(history):
         try:
             if action == 'demonstrate':
@@ -65,6 +71,9 @@ def test_kept_messages_equal_fresh_ones_after_every_change(history):
         # Byte for byte as sent (an unavailable posterior's NaN fields never compare equal).
         assert serialize_message(kept) == serialize_message(ambiguity_msg(report, stamp, digits))
         assert kept.demonstrations == report.demonstrations and kept.stamp == stamp
+        intent = session.intent(primitive)
+        # Field by field (repr: a NaN equals itself; the wire form holds undefined padding).
+        assert repr(intents.message(intent, IntentMsg)) == repr(intent_msg(intent, IntentMsg))
 
 
 def test_the_kept_message_is_reused_until_the_cart_sets_change():
@@ -83,3 +92,52 @@ def test_the_kept_message_is_reused_until_the_cart_sets_change():
                                               'f'), Time())
     assert wrong is changed and (wrong.negatives, wrong.negative_feedback) == (1, 1)
     assert wrong.ambiguity == str(session.report('grip').ambiguity)
+
+
+def test_only_the_cart_set_a_demonstration_changed_is_rebuilt():
+    session = TeachingSession(primitives_config(CONFIG))
+    messages = AmbiguityMessages()
+    first = messages.message(session.demonstrate('grip', {'type': 'ball', 'colour': 'red'},
+                                                 'a'), Time())
+    type_state, colour_state = first.cart_sets
+    again = messages.message(session.demonstrate('grip', {'type': 'ball', 'colour': 'blue'},
+                                                 'b'), Time())
+    assert again is not first
+    assert again.cart_sets[0] is type_state and again.cart_sets[1] is not colour_state
+    assert again.cart_sets[1].demonstrated_values == ['red', 'blue']
+    assert again.cart_sets[0].demonstrated_values == ['ball']
+
+
+def test_an_unchanged_intent_gives_the_kept_message_and_a_changed_one_a_new_message():
+    session = TeachingSession(primitives_config(CONFIG))
+    intents = IntentMessages()
+    session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'a')
+    intent = session.intent('grip')
+    first = intents.message(intent, IntentMsg)
+    assert intents.message(intent, IntentMsg) is first
+    assert intents.message(replace(intent), IntentMsg) is first   # equal, another object
+    session.demonstrate('grip', {'type': 'cube', 'colour': 'green'}, 'c')
+    changed = intents.message(session.intent('grip'), IntentMsg)
+    assert changed is not first
+    assert changed.data == intent_msg(session.intent('grip'), IntentMsg).data
+
+
+TEXT = st.text(max_size=6)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.builds(Intent, st.sampled_from(['grip', 'place']), TEXT,
+                          st.dictionaries(TEXT, st.lists(TEXT, max_size=4).map(tuple),
+                                          max_size=3),
+                          st.dictionaries(TEXT, TEXT, max_size=3),
+                          st.floats(0, 1), TEXT), min_size=1, max_size=6))
+def test_intent_data_from_kept_lists_is_the_json_of_the_intent_with_sorted_keys(history):
+    intents = IntentMessages()
+    for intent in history:
+        msg = intents.message(intent, IntentMsg)
+        assert msg.data == json.dumps({'hypothesis': intent.hypothesis,
+                                       'chosen': dict(intent.chosen),
+                                       'acceptable': {k: list(v) for k, v
+                                                      in intent.acceptable.items()},
+                                       'note': intent.note}, sort_keys=True)
+        assert msg == intent_msg(intent, IntentMsg)

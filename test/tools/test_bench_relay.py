@@ -16,6 +16,7 @@
 """The bench relay's idle twins give its executor as many entities to scan as our node has."""
 
 from benchmarks.bare_relay import BareRelay
+from benchmarks.ros_client import demonstration
 from lfd_ambiguity.node.ambiguity_node import AmbiguityNode
 from lfd_ambiguity.tools.launching import PACKAGE_ROOT
 from rclpy.parameter import Parameter
@@ -48,3 +49,18 @@ def test_twins_match_our_node_entity_for_entity(ros, tmp_path):
     finally:
         for node in (ours, plain, twins):
             node.destroy_node()
+
+
+def test_the_relay_lists_each_value_once_when_first_shown_as_our_cart_sets_do(ros):
+    relay = BareRelay(parameter_overrides=[Parameter('config', value=CONFIG)])
+    try:
+        assert [c.demonstrated_values for c in relay.message.cart_sets] == [[], []]
+        for k, pairs in enumerate([[('type', 'ball'), ('colour', 'red')],
+                                   [('type', 'ball'), ('colour', 'blue')],
+                                   [('type', 'cube'), ('colour', 'red')]]):
+            relay._on_demonstration(demonstration('grip', f'd{k}', pairs))
+        assert [c.demonstrated_values for c in relay.message.cart_sets] == \
+            [['ball', 'cube'], ['red', 'blue']]
+        assert relay.message.demonstrations == 3
+    finally:
+        relay.destroy_node()

@@ -46,8 +46,12 @@ def test_bench_runs_both_targets_and_writes_its_report(tmp_path):
         results['ours']['latency']['p50_us'] / results['bare']['latency']['p50_us']
     assert ratios['throughput'] == \
         results['ours']['throughput_median'] / results['bare']['throughput_median']
+    # journal_sync full (the default): latency is judged against the durability floor.
+    assert report['journal_sync'] == 'full'
     assert [g['ratio'] for g in report['goals']] == \
-        ['throughput', 'latency_p50', 'service_p50', 'service_compact_p50']
+        ['throughput', 'latency_over_floor_p50', 'service_compact_p50', 'lost']
+    assert ratios['latency_over_floor_p50'] == ratios['latency_p50'] / ratios['latency_floor_p50']
+    assert ratios['lost'] == 0
     # The durability floor: one commit timed per latency pair, with our journal code.
     assert results['ours']['journal_commit']['n'] == 20
     assert ratios['latency_floor_p50'] == \
@@ -60,3 +64,40 @@ def test_bench_runs_both_targets_and_writes_its_report(tmp_path):
     # --node-param reached our node only: it logged every accepted demonstration.
     assert "accepted demonstration 'bench-" in (out / 'logs' / 'ours.log').read_text()
     assert 'accepted demonstration' not in (out / 'logs' / 'bare.log').read_text()
+
+
+def test_bench_large_prints_both_configurations_and_the_baseline_side_by_side(tmp_path):
+    env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
+    out = tmp_path / 'bench'
+    # This very tree as the baseline; a tiny "large" configuration (3 x 40) to keep it short.
+    command = [sys.executable, '-m', 'benchmarks.bench_ros', '--latency-count', '8',
+               '--burst', '40', '--bursts', '1', '--service-count', '3', '--rounds', '2',
+               '--warmup', '2', '--candidates', '5', '--domain-id', env['ROS_DOMAIN_ID'],
+               '--node-param', "journal_path:=''", '--baseline-tree', str(PACKAGE_ROOT),
+               '--large', '--large-parameters', '3', '--large-values', '40', '--out', str(out)]
+    result = subprocess.run(command, env=env, cwd=PACKAGE_ROOT, capture_output=True,
+                            text=True, timeout=400)
+    assert result.returncode == 0, result.stdout + result.stderr
+    small = json.loads((out / 'bench_ros.json').read_text())
+    large = json.loads((out / 'large' / 'bench_ros.json').read_text())
+    for report in (small, large):
+        assert report['exit_codes'] == {'bare': 0, 'ours': 0, 'base': 0}
+        assert report['results']['base']['latency']['n'] == 8
+        assert report['results']['base']['service_compact']['n'] == 3
+        assert report['ratios_base']['latency_p50'] == (
+            report['results']['base']['latency']['p50_us']
+            / report['results']['bare']['latency']['p50_us'])
+        # The journal is off: latency is judged against bare, and there is no floor.
+        assert report['journal_sync'] is None and 'latency_floor_p50' not in report['ratios']
+        assert [g['ratio'] for g in report['goals']] == \
+            ['throughput', 'latency_p50', 'service_compact_p50', 'lost']
+    assert small['settings']['config'].endswith('grip.yaml')
+    assert large['settings']['config'] == str(out / 'large_params.yaml')
+    assert large['settings']['latency_count'] == 8   # the large counts are upper bounds
+    assert large['settings']['timeout'] == 60.0      # and its waits lower bounds
+    # Three tables: small against large, then before against after for each.
+    assert 'ratio ours/bare                  small         large' in result.stdout
+    assert result.stdout.count('before (baseline tree)') == 1
+    assert 'small before' in result.stdout and 'large after' in result.stdout
+    # The base node ran from the baseline tree's own folder.
+    assert 'learning large' in (out / 'large' / 'logs' / 'base.log').read_text()
