@@ -19,11 +19,13 @@ Drives the node's own code for each demonstration of the bench's steady cycle, a
 demonstration callback does: the handler (validation, journal, Algorithm 1, the report with
 the posterior, the outcome text), the ambiguity message fill, the intent (the core's, then
 its message) and rclpy's serialisation of both (what ``publish`` spends before DDS). Prints the median of each part
-(perf counters) and, with ``--profile``, cProfile's top functions of the whole callback.
+(perf counters), with ``--inside`` the share of named core steps inside the handler (each
+wrapped in a timer for this run only), and with ``--profile`` cProfile's top functions.
 Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``.
 """
 
 import argparse
+from collections import defaultdict
 import cProfile
 from pathlib import Path
 import pstats
@@ -31,10 +33,11 @@ import statistics
 import sys
 import tempfile
 import time
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 from builtin_interfaces.msg import Time
-from lfd_ambiguity.core import Journal, load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core import (Event, IntentionLearner, Journal, load_params_file,
+                                primitives_config, TeachingSession)
 from lfd_ambiguity.node import message_handlers
 from lfd_ambiguity.node.conversion import AmbiguityMessages, IntentMessages
 from lfd_ambiguity_msgs.msg import Intent
@@ -46,6 +49,30 @@ from .ros_client import demonstration
 
 CONFIG = Path(__file__).resolve().parent.parent / 'config' / 'grip.yaml'
 PARTS = ('handler', 'ambiguity fill', 'intent (core)', 'intent fill', 'serialise both')
+#: Steps inside the handler, timed with --inside: (label, owner, method name).
+INSIDE = (('admit: validate + digest', TeachingSession, '_admit'),
+          ('  of it the digest', Event, 'digest'),
+          ('journal record', TeachingSession, '_record_burst'),
+          ('apply: demonstrate', IntentionLearner, 'demonstrate'),
+          ('  of it validation again', IntentionLearner, 'check_demonstration'),
+          ('report with posterior', IntentionLearner, 'report'),
+          ('outcome and its text', message_handlers, '_demonstrated'))
+
+
+def timed_inside() -> dict[str, list[float]]:
+    """Wrap the INSIDE steps in timers (this process only); return their per-call totals."""
+    totals: dict[str, list[float]] = defaultdict(list)
+    for label, owner, name in INSIDE:
+        def wrap(inner: Callable, label: str = label) -> Callable:
+            def timed(*args: Any, **kwargs: Any) -> Any:
+                started = time.perf_counter()
+                try:
+                    return inner(*args, **kwargs)
+                finally:
+                    totals[label].append(time.perf_counter() - started)
+            return timed
+        setattr(owner, name, wrap(getattr(owner, name)))
+    return totals
 
 
 class CallbackPath:
@@ -95,7 +122,10 @@ def main(argv: Optional[list[str]] = None) -> int:
     p.add_argument('--journal', type=Path, default=None,
                    help='journal in a fresh file in this folder (default: no journal)')
     p.add_argument('--profile', action='store_true', help='print cProfile top 25 (cumulative)')
+    p.add_argument('--inside', action='store_true',
+                   help="time named steps inside the handler (adds each wrapper's cost)")
     args = p.parse_args(argv)
+    inside = timed_inside() if args.inside else None
     mapping = large_mapping() if args.large else load_params_file(str(args.config))
     with tempfile.TemporaryDirectory(dir=args.journal) as folder:
         journal = Journal(Path(folder) / 'j.sqlite3') if args.journal else None
@@ -118,6 +148,15 @@ def main(argv: Optional[list[str]] = None) -> int:
         total += median
         print(f'  {part:<16} {median * 1e6:10.1f} us')
     print(f'  {"sum":<16} {total * 1e6:10.1f} us')
+    if inside is not None:
+        print('inside the handler, per demonstration (sum of calls / demonstrations, median '
+              'call in brackets; warm-up included):')
+        runs = args.count + args.warmup
+        for label, _, _ in INSIDE:
+            calls = inside.get(label, [])
+            print(f'  {label:<28} {sum(calls) / runs * 1e6:8.1f} us'
+                  f'  ({statistics.median(calls) * 1e6 if calls else 0:.1f} us x '
+                  f'{len(calls) / runs:.1f})')
     if profiler is not None:
         pstats.Stats(profiler, stream=sys.stdout).sort_stats('cumulative').print_stats(25)
     return 0
