@@ -14,6 +14,7 @@
 
 """Draw the benchmark's figure: latency and service CDFs and burst rates, ours beside bare."""
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,8 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402  (after choosing the headless backend)
 import numpy  # noqa: E402
 
-COLOURS = {'bare': 'tab:grey', 'ours': 'tab:blue', 'ours_compact': 'tab:cyan'}
+COLOURS = {'bare': 'tab:grey', 'ours': 'tab:blue', 'ours_compact': 'tab:cyan',
+           'base': 'tab:orange', 'base_compact': 'tab:red'}
 
 
 def _cdf(axis, samples: dict[str, list[float]], title: str) -> None:
@@ -49,7 +51,8 @@ def write_figure(report: dict[str, Any], path: Path) -> None:
     compact = ratio.get('service_compact_p50')
     _cdf(axes[1], report['samples_us']['service'],
          f'round trip, {settings["candidates"]} candidates vs Trigger (p50 ratio '
-         f'{ratio["service_p50"]:.2f}' + (f', compact {compact:.2f})' if compact else ')'))
+         f'{ratio.get("service_p50", math.nan):.2f}'
+         + (f', compact {compact:.2f})' if compact else ')'))
     names = list(report['results'])
     for offset, name in enumerate(names):
         rates = [b['per_second'] for b in report['results'][name]['bursts']]

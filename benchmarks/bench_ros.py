@@ -218,8 +218,15 @@ class Run:
                 tree = str(Path(self.args.baseline_tree).resolve())
                 where = {**env, 'PYTHONPATH': os.pathsep.join((tree, env['PYTHONPATH']))}
                 output['cwd'] = tree
-            processes[name] = start_ambiguity_node(
-                str(params), where, [*common, *self.node_params(name, logs)], **output)
+            ros_args = [*common, *self.node_params(name, logs)]
+            if name == 'ours' and self.args.profile_ours:
+                # CPU time per function, written when the node exits on the bench's Ctrl-C.
+                processes[name] = subprocess.Popen(
+                    [sys.executable, '-m', 'benchmarks.profiled', str(self.args.profile_ours),
+                     'lfd_ambiguity.node.ambiguity_node', '--ros-args', '--params-file',
+                     str(params), *ros_args], env=dict(where), start_new_session=True, **output)
+                continue
+            processes[name] = start_ambiguity_node(str(params), where, ros_args, **output)
         return processes
 
     def latency_chunk(self, client: BenchClient, name: str, count: int, keep: bool) -> None:
@@ -309,6 +316,9 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
         'machine': machine(), 'domain_id': int(env['ROS_DOMAIN_ID']),
         'settings': {k: (str(v) if isinstance(v, Path) else v) for k, v in vars(args).items()},
     }
+    if args.profile_ours:
+        print(f'bench: our node runs under cProfile (stats to {args.profile_ours}; read them '
+              'with python -m pstats): a diagnostic run, no targets judged', flush=True)
     if args.bare_like_ours:
         print('bench: the relay also holds idle twins of our other interfaces: this isolates '
               "our per-message work from rclpy's per-entity executor cost; not the issue's "
@@ -342,7 +352,7 @@ def execute(args: argparse.Namespace, argv: list[str]) -> dict[str, Any]:
     report['ratios'] = ratios(report['results'])
     if BASE in run.targets:
         report['ratios_base'] = ratios(report['results'], BASE)
-    like_for_like = (not args.aa and not args.bare_like_ours
+    like_for_like = (not args.aa and not args.bare_like_ours and not args.profile_ours
                      and args.bare_executor in (None, args.executor))
     sync = args.journal_sync if journal_on(args) else None
     report['journal_sync'] = sync
@@ -433,6 +443,9 @@ def parser() -> argparse.ArgumentParser:
                         'values, with the counts of LARGE_COUNTS) and print both side by side')
     p.add_argument('--large-parameters', type=int, default=PARAMETERS, help=argparse.SUPPRESS)
     p.add_argument('--large-values', type=int, default=VALUES, help=argparse.SUPPRESS)
+    p.add_argument('--profile-ours', type=Path, default=None, metavar='FILE',
+                   help='run our node under cProfile, its stats written to FILE at the end '
+                        '(a diagnostic run: the profiler slows ours, no targets judged)')
     p.add_argument('--bare-like-ours', action='store_true',
                    help="give the relay idle twins of our node's other subscriptions, "
                         'services and timer (a diagnostic run: no targets judged)')

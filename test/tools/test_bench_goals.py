@@ -15,9 +15,14 @@
 
 """make bench judges the issue's goals for its durability setting; the large configuration."""
 
+import pstats
+import subprocess
+import sys
+
 from benchmarks.bench_ros import goals, side_by_side
 from benchmarks.large_config import large_mapping, read_params, write_params
 from lfd_ambiguity.core import primitives_config
+from lfd_ambiguity.tools.launching import PACKAGE_ROOT
 
 MEASURED = {'throughput': 2.0, 'latency_p50': 1.5, 'latency_floor_p50': 1.4,
             'latency_over_floor_p50': 1.5 / 1.4, 'service_p50': 2.5,
@@ -57,3 +62,14 @@ def test_the_large_configuration_is_50_parameters_of_10_4_values_written_without
     path = write_params(tmp_path / 'large.yaml', large_mapping(3, 5))
     assert '&id' not in path.read_text() and '*id' not in path.read_text()
     assert read_params(path) == large_mapping(3, 5)
+
+
+def test_profiled_writes_cpu_time_stats_even_when_the_module_exits_with_an_error(tmp_path):
+    stats = tmp_path / 'large_config.prof'
+    result = subprocess.run([sys.executable, '-m', 'benchmarks.profiled', str(stats),
+                             'benchmarks.large_config'], cwd=PACKAGE_ROOT, capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 2   # the module's own exit status
+    assert 'usage: python -m benchmarks.large_config' in result.stderr
+    functions = {name for _, _, name in pstats.Stats(str(stats)).stats}
+    assert 'main' in functions and 'large_mapping' not in functions
