@@ -18,7 +18,8 @@ Run a module under cProfile timed in CPU time of its thread: ``bench_ros --profi
 Wall-clock profiles on a shared machine charge a function for the time its process waited
 for a core; ``time.thread_time`` charges only what it ran. Usage:
 ``python -m benchmarks.profiled STATS_FILE MODULE [ARGS...]``; the stats are written when
-the module exits (also on SystemExit, whose status it keeps), read them with ``python -m pstats STATS_FILE``.
+the module exits (also on SystemExit, whose status it keeps); read them with
+``python -m pstats STATS_FILE``.
 """
 
 import cProfile
