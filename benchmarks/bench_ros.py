@@ -261,16 +261,20 @@ class Run:
         for r in range(rounds):
             share = (args.latency_count * (r + 1)) // rounds - (args.latency_count * r) // rounds
             calls = (args.service_count * (r + 1)) // rounds - (args.service_count * r) // rounds
-            # Sample by sample, ABAB..., the order flipping each round: a load spike from
-            # elsewhere on the machine lands on both targets alike.
+            # Sample by sample, each target in turn, the order flipping each round: a load
+            # spike from elsewhere on the machine lands on every target alike. The first
+            # target rotates sample by sample, so each one follows each other equally often
+            # (a target's work after its answer, e.g. the intent it publishes, slows the next).
             targets = self.targets if r % 2 == 0 else self.targets[::-1]
-            for _ in range(share):
-                for name in targets:
+            for k in range(share):
+                turn = k % len(targets)
+                for name in targets[turn:] + targets[:turn]:
                     self.latency_chunk(client, name, 1, keep=True)
                 self.time_commit()
             cases = self.cases if r % 2 == 0 else self.cases[::-1]
-            for _ in range(calls):
-                for case in cases:
+            for k in range(calls):
+                turn = k % len(cases)
+                for case in cases[turn:] + cases[:turn]:
                     self.service_chunk(client, case, 1, keep=True)
             print(f'  round {r + 1}/{rounds} done', flush=True)
         for b in range(args.bursts):
