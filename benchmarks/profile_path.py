@@ -21,7 +21,9 @@ the posterior, the outcome text), the ambiguity message fill, the intent (the co
 its message) and rclpy's serialisation of both (what ``publish`` spends before DDS). Prints the median of each part
 (perf counters), with ``--inside`` the share of named core steps inside the handler (each
 wrapped in a timer for this run only), and with ``--profile`` cProfile's top functions.
-Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``.
+Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``;
+another checkout's ``lfd_ambiguity`` first on PYTHONPATH (a folder holding only a link to it)
+times that tree with this script (run it from another folder: the current one comes first).
 """
 
 import argparse
@@ -39,7 +41,7 @@ from builtin_interfaces.msg import Time
 from lfd_ambiguity.core import (Event, IntentionLearner, Journal, load_params_file,
                                 primitives_config, TeachingSession)
 from lfd_ambiguity.node import message_handlers
-from lfd_ambiguity.node.conversion import AmbiguityMessages, IntentMessages
+from lfd_ambiguity.node import conversion
 from lfd_ambiguity_msgs.msg import Intent
 from rclpy.serialization import serialize_message
 
@@ -57,6 +59,17 @@ INSIDE = (('admit: validate + digest', TeachingSession, '_admit'),
           ('  of it validation again', IntentionLearner, 'check_demonstration'),
           ('report with posterior', IntentionLearner, 'report'),
           ('outcome and its text', message_handlers, '_demonstrated'))
+
+
+def kept_intents() -> Any:
+    """Return the node's intent messages (a tree before IntentMessages: built each time)."""
+    kept = getattr(conversion, 'IntentMessages', None)
+    if kept is not None:
+        return kept()
+
+    class Fresh:   # what the node did before it kept them
+        message = staticmethod(conversion.intent_msg)
+    return Fresh()
 
 
 def timed_inside() -> dict[str, list[float]]:
@@ -83,8 +96,8 @@ class CallbackPath:
         self.primitive, config = next(iter(configs.items()))
         self.cycle = steady_cycle(config.primitive.value_sets)
         self.session = TeachingSession(configs, journal)
-        self.messages = AmbiguityMessages()
-        self.intents = IntentMessages()
+        self.messages = conversion.AmbiguityMessages()
+        self.intents = kept_intents()
         self.serial = 0
         self.samples: dict[str, list[float]] = {part: [] for part in PARTS}
 

@@ -95,9 +95,10 @@ def test_bench_large_prints_both_configurations_and_the_baseline_side_by_side(tm
     assert large['settings']['config'] == str(out / 'large_params.yaml')
     assert large['settings']['latency_count'] == 8   # the large counts are upper bounds
     assert large['settings']['timeout'] == 60.0      # and its waits lower bounds
-    # Three tables: small against large, then before against after for each.
+    # Before against after in each run's report; at the end small against large, then
+    # before against after for each.
+    assert result.stdout.count('before (baseline tree)       after (this tree)') == 2
     assert 'ratio ours/bare                  small         large' in result.stdout
-    assert result.stdout.count('before (baseline tree)') == 1
     assert 'small before' in result.stdout and 'large after' in result.stdout
     # The base node ran from the baseline tree's own folder.
     assert 'learning large' in (out / 'large' / 'logs' / 'base.log').read_text()
