@@ -114,14 +114,15 @@ class AmbiguityMessages:
         kept = self._last.get(report.primitive)
         if kept is None or kept[1] != max_digits or len(kept[0]) != len(report.cart_sets):
             msg = ambiguity_msg(report, stamp, max_digits)
+        elif kept[0] == report.cart_sets:   # C-level, identical reports compare at once
+            msg = kept[2]
+            _fill_state(msg, report, stamp, max_digits)
         else:
-            before, _, msg = kept
-            if any(old is not new for old, new in zip(before, report.cart_sets)):
-                msg = AmbiguityMsg(
-                    primitive=report.primitive, space_kind=report.space_kind,
-                    cart_sets=[state if old is new else cart_set_state(new, max_digits)
-                               for state, old, new in zip(msg.cart_sets, before,
-                                                          report.cart_sets)])
+            msg = AmbiguityMsg(
+                primitive=report.primitive, space_kind=report.space_kind,
+                cart_sets=[state if old is new else cart_set_state(new, max_digits)
+                           for state, old, new in zip(kept[2].cart_sets, kept[0],
+                                                      report.cart_sets)])
             _fill_state(msg, report, stamp, max_digits)
         self._last[report.primitive] = (report.cart_sets, max_digits, msg)
         return msg
