@@ -251,14 +251,17 @@ class IntentMessages:
 
     def _data(self, intent: Intent) -> str:
         """Return what :func:`intent_data` returns, each unchanged acceptable list reused."""
-        parts = []
+        parts = ['{"acceptable": {']
         for name in sorted(intent.acceptable):
             values = tuple(intent.acceptable[name])
             kept = self._lists.get((intent.primitive, name))
-            if kept is None or kept[0] != values:
-                kept = self._lists[(intent.primitive, name)] = (values, json.dumps(list(values)))
-            parts.append(f'{json.dumps(name)}: {kept[1]}')
-        return (f'{{"acceptable": {{{", ".join(parts)}}}, '
-                f'"chosen": {json.dumps(dict(intent.chosen), sort_keys=True)}, '
-                f'"hypothesis": {json.dumps(intent.hypothesis)}, '
-                f'"note": {json.dumps(intent.note)}}}')
+            if kept is None or kept[0] != values:   # the entry '"name": [...]', kept whole
+                kept = self._lists[(intent.primitive, name)] = (
+                    values, f'{json.dumps(name)}: {json.dumps(list(values))}')
+            parts += (kept[1], ', ')
+        if len(parts) > 1:
+            parts.pop()   # no comma after the last entry
+        parts.append(f'}}, "chosen": {json.dumps(dict(intent.chosen), sort_keys=True)}, '
+                     f'"hypothesis": {json.dumps(intent.hypothesis)}, '
+                     f'"note": {json.dumps(intent.note)}}}')
+        return ''.join(parts)   # one copy of a large value set's lists, not one per step
