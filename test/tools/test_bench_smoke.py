@@ -22,15 +22,21 @@ import sys
 from lfd_ambiguity.tools.launching import PACKAGE_ROOT, ros_environment
 
 
-def test_bench_runs_both_targets_and_writes_its_report(tmp_path):
+def bench(out, counts: dict[str, int], *options: str,
+          timeout: float = 300) -> subprocess.CompletedProcess:
+    """Run make bench's module on tiny counts (one burst, two rounds) on this test's domain."""
     env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
+    command = [sys.executable, '-m', 'benchmarks.bench_ros', '--bursts', '1', '--rounds', '2',
+               *(a for name, count in counts.items() for a in (f'--{name}', str(count))),
+               '--domain-id', env['ROS_DOMAIN_ID'], *options, '--out', str(out)]
+    return subprocess.run(command, env=env, cwd=PACKAGE_ROOT, capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_bench_runs_both_targets_and_writes_its_report(tmp_path):
     out = tmp_path / 'bench'
-    command = [sys.executable, '-m', 'benchmarks.bench_ros', '--latency-count', '20',
-               '--burst', '150', '--bursts', '1', '--service-count', '6', '--rounds', '2',
-               '--warmup', '3', '--candidates', '10', '--domain-id', env['ROS_DOMAIN_ID'],
-               '--node-param', 'demonstration_log:=all', '--out', str(out)]
-    result = subprocess.run(command, env=env, cwd=PACKAGE_ROOT, capture_output=True,
-                            text=True, timeout=300)
+    result = bench(out, {'latency-count': 20, 'burst': 150, 'service-count': 6, 'warmup': 3,
+                         'candidates': 10}, '--node-param', 'demonstration_log:=all')
     assert result.returncode == 0, result.stdout + result.stderr
     report = json.loads((out / 'bench_ros.json').read_text())
     assert report['exit_codes'] == {'bare': 0, 'ours': 0}
@@ -67,16 +73,12 @@ def test_bench_runs_both_targets_and_writes_its_report(tmp_path):
 
 
 def test_bench_large_prints_both_configurations_and_the_baseline_side_by_side(tmp_path):
-    env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
     out = tmp_path / 'bench'
     # This very tree as the baseline; a tiny "large" configuration (3 x 40) to keep it short.
-    command = [sys.executable, '-m', 'benchmarks.bench_ros', '--latency-count', '8',
-               '--burst', '40', '--bursts', '1', '--service-count', '3', '--rounds', '2',
-               '--warmup', '2', '--candidates', '5', '--domain-id', env['ROS_DOMAIN_ID'],
-               '--node-param', "journal_path:=''", '--baseline-tree', str(PACKAGE_ROOT),
-               '--large', '--large-parameters', '3', '--large-values', '40', '--out', str(out)]
-    result = subprocess.run(command, env=env, cwd=PACKAGE_ROOT, capture_output=True,
-                            text=True, timeout=400)
+    result = bench(out, {'latency-count': 8, 'burst': 40, 'service-count': 3, 'warmup': 2,
+                         'candidates': 5}, '--node-param', "journal_path:=''", '--baseline-tree',
+                   str(PACKAGE_ROOT), '--large', '--large-parameters', '3', '--large-values',
+                   '40', timeout=400)
     assert result.returncode == 0, result.stdout + result.stderr
     small = json.loads((out / 'bench_ros.json').read_text())
     large = json.loads((out / 'large' / 'bench_ros.json').read_text())
