@@ -18,8 +18,8 @@ Where one accepted demonstration's callback CPU goes, in-process (a side run, no
 Drives the node's own code for each demonstration of the bench's steady cycle, as the
 demonstration callback does: the handler (validation, journal, Algorithm 1, the report with
 the posterior, the outcome text), the ambiguity message fill, the intent (the core's, then
-its message) and rclpy's serialisation of both (what ``publish`` spends before DDS). Prints the median of each part
-(perf counters), with ``--inside`` the share of named core steps inside the handler (each
+its message) and rclpy's serialisation of both (what ``publish`` spends before DDS). Prints
+the median of each part (perf counters), with ``--inside`` the share of named core steps inside the handler (each
 wrapped in a timer for this run only), and with ``--profile`` cProfile's top functions.
 Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``;
 another checkout's ``lfd_ambiguity`` first on PYTHONPATH (a folder holding only a link to it)
@@ -40,8 +40,7 @@ from typing import Any, Callable, Optional
 from builtin_interfaces.msg import Time
 from lfd_ambiguity.core import (Event, IntentionLearner, Journal, load_params_file,
                                 primitives_config, TeachingSession)
-from lfd_ambiguity.node import message_handlers
-from lfd_ambiguity.node import conversion
+from lfd_ambiguity.node import conversion, message_handlers
 from lfd_ambiguity_msgs.msg import Intent
 from rclpy.serialization import serialize_message
 
