@@ -19,8 +19,9 @@ Drives the node's own code for each demonstration of the bench's steady cycle, a
 demonstration callback does: the handler (validation, journal, Algorithm 1, the report with
 the posterior, the outcome text), the ambiguity message fill, the intent (the core's, then
 its message) and rclpy's serialisation of both (what ``publish`` spends before DDS). Prints
-the median of each part (perf counters), with ``--inside`` the share of named core steps inside the handler (each
-wrapped in a timer for this run only), and with ``--profile`` cProfile's top functions.
+the median of each part (perf counters), with ``--inside`` the share of named core steps
+inside the handler (each wrapped in a timer for this run only), and with ``--profile``
+cProfile's top functions.
 Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``;
 another checkout's ``lfd_ambiguity`` first on PYTHONPATH (a folder holding only a link to it)
 times that tree with this script (run it from another folder: the current one comes first).
