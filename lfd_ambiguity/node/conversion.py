@@ -231,13 +231,16 @@ class IntentMessages:
 
     The same intent (the learner keeps one until the state changes, and most states keep the
     most probable hypothesis) gives the kept message; otherwise each parameter's JSON list of
-    acceptable values is reused while its values are the same (a large value set's lists are
-    nearly all of ``data``). Every message equals what :func:`intent_msg` would build.
+    acceptable values is reused while its values are the same, and the whole ``data`` while
+    every list and the rest are (a large value set's lists are nearly all of it: a new
+    confidence then costs no copy). Every message equals what :func:`intent_msg` would build.
     """
 
     def __init__(self) -> None:
         self._last: dict[tuple[str, Any], tuple[Intent, Any]] = {}
         self._lists: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {}
+        #: Per primitive: the entries and the rest ``data`` was joined from, and ``data``.
+        self._data_of: dict[str, tuple[list[str], str, str]] = {}
 
     def message(self, intent: Intent, msg_type: Any) -> Any:
         """Return the message of ``intent``: the kept one, or one built from kept parts."""
@@ -251,17 +254,27 @@ class IntentMessages:
 
     def _data(self, intent: Intent) -> str:
         """Return what :func:`intent_data` returns, each unchanged acceptable list reused."""
-        parts = ['{"acceptable": {']
+        entries = []
         for name in sorted(intent.acceptable):
             values = tuple(intent.acceptable[name])
             kept = self._lists.get((intent.primitive, name))
             if kept is None or kept[0] != values:   # the entry '"name": [...]', kept whole
                 kept = self._lists[(intent.primitive, name)] = (
                     values, f'{json.dumps(name)}: {json.dumps(list(values))}')
-            parts += (kept[1], ', ')
-        if len(parts) > 1:
+            entries.append(kept[1])
+        rest = (f'}}, "chosen": {json.dumps(dict(intent.chosen), sort_keys=True)}, '
+                f'"hypothesis": {json.dumps(intent.hypothesis)}, '
+                f'"note": {json.dumps(intent.note)}}}')
+        joined = self._data_of.get(intent.primitive)
+        if joined is not None and joined[1] == rest and len(joined[0]) == len(entries) and all(
+                old is new for old, new in zip(joined[0], entries)):
+            return joined[2]
+        parts = ['{"acceptable": {']
+        for entry in entries:
+            parts += (entry, ', ')
+        if entries:
             parts.pop()   # no comma after the last entry
-        parts.append(f'}}, "chosen": {json.dumps(dict(intent.chosen), sort_keys=True)}, '
-                     f'"hypothesis": {json.dumps(intent.hypothesis)}, '
-                     f'"note": {json.dumps(intent.note)}}}')
-        return ''.join(parts)   # one copy of a large value set's lists, not one per step
+        parts.append(rest)
+        data = ''.join(parts)   # one copy of a large value set's lists, not one per entry
+        self._data_of[intent.primitive] = (entries, rest, data)
+        return data

@@ -122,6 +122,21 @@ def test_an_unchanged_intent_gives_the_kept_message_and_a_changed_one_a_new_mess
     assert changed.data == intent_msg(session.intent('grip'), IntentMsg).data
 
 
+def test_a_new_confidence_over_the_same_acceptable_values_reuses_the_whole_data_text():
+    values = tuple(f'v{k}' for k in range(1000))
+    first = Intent('grip', 'grip anything', {'type': values, 'colour': ('red',)},
+                   {'type': 'v0', 'colour': 'red'}, 0.25)
+    intents = IntentMessages()
+    before = intents.message(first, IntentMsg)
+    after = intents.message(replace(first, confidence=0.5), IntentMsg)
+    assert after is not before and after.confidence == 0.5
+    assert after.data is before.data   # no copy of the lists
+    assert after == intent_msg(replace(first, confidence=0.5), IntentMsg)
+    moved = intents.message(replace(first, chosen={'type': 'v1', 'colour': 'red'}), IntentMsg)
+    assert moved.data == intent_msg(replace(first, chosen={'type': 'v1', 'colour': 'red'}),
+                                    IntentMsg).data
+
+
 TEXT = st.text(max_size=6)
 
 
