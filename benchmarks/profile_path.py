@@ -72,20 +72,32 @@ def kept_intents() -> Any:
     return Fresh()
 
 
-def timed_inside() -> dict[str, list[float]]:
-    """Wrap the INSIDE steps in timers (this process only); return their per-call totals."""
-    totals: dict[str, list[float]] = defaultdict(list)
-    for label, owner, name in INSIDE:
-        def wrap(inner: Callable, label: str = label) -> Callable:
-            def timed(*args: Any, **kwargs: Any) -> Any:
-                started = time.perf_counter()
-                try:
-                    return inner(*args, **kwargs)
-                finally:
-                    totals[label].append(time.perf_counter() - started)
-            return timed
-        setattr(owner, name, wrap(getattr(owner, name)))
-    return totals
+class Inside:
+    """The INSIDE steps wrapped in timers (this process only), summed per demonstration."""
+
+    def __init__(self) -> None:
+        self.running: dict[str, float] = defaultdict(float)
+        self.calls: dict[str, int] = defaultdict(int)
+        self.samples: dict[str, list[float]] = defaultdict(list)
+        for label, owner, name in INSIDE:
+            setattr(owner, name, self._timed(label, getattr(owner, name)))
+
+    def _timed(self, label: str, inner: Callable) -> Callable:
+        def timed(*args: Any, **kwargs: Any) -> Any:
+            started = time.perf_counter()
+            try:
+                return inner(*args, **kwargs)
+            finally:
+                self.running[label] += time.perf_counter() - started
+                self.calls[label] += 1
+        return timed
+
+    def close_demonstration(self, keep: bool) -> None:
+        """End one demonstration: keep each step's sum over its calls in it."""
+        for label, _, _ in INSIDE:
+            if keep:
+                self.samples[label].append(self.running[label])
+            self.running[label] = 0.0
 
 
 class CallbackPath:
@@ -101,7 +113,7 @@ class CallbackPath:
         self.serial = 0
         self.samples: dict[str, list[float]] = {part: [] for part in PARTS}
 
-    def one(self, keep: bool = True) -> None:
+    def one(self, keep: bool = True, inside: Optional[Inside] = None) -> None:
         """Run one demonstration of the next step of the cycle through the callback's parts."""
         k = self.serial
         self.serial += 1
@@ -122,6 +134,8 @@ class CallbackPath:
         if keep:
             for part, seconds in zip(PARTS, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4)):
                 self.samples[part].append(seconds)
+        if inside is not None:
+            inside.close_demonstration(keep)
 
 
 def main(argv: Optional[list[str]] = None) -> int:
@@ -138,18 +152,18 @@ def main(argv: Optional[list[str]] = None) -> int:
     p.add_argument('--inside', action='store_true',
                    help="time named steps inside the handler (adds each wrapper's cost)")
     args = p.parse_args(argv)
-    inside = timed_inside() if args.inside else None
+    inside = Inside() if args.inside else None
     mapping = large_mapping() if args.large else load_params_file(str(args.config))
     with tempfile.TemporaryDirectory(dir=args.journal) as folder:
         journal = Journal(Path(folder) / 'j.sqlite3') if args.journal else None
         path = CallbackPath(mapping, journal)
         for _ in range(args.warmup):
-            path.one(keep=False)
+            path.one(keep=False, inside=inside)
         profiler = cProfile.Profile() if args.profile else None
         if profiler is not None:
             profiler.enable()
         for _ in range(args.count):
-            path.one()
+            path.one(inside=inside)
         if profiler is not None:
             profiler.disable()
         path.session.close()
@@ -162,14 +176,12 @@ def main(argv: Optional[list[str]] = None) -> int:
         print(f'  {part:<16} {median * 1e6:10.1f} us')
     print(f'  {"sum":<16} {total * 1e6:10.1f} us')
     if inside is not None:
-        print('inside the handler, per demonstration (sum of calls / demonstrations, median '
-              'call in brackets; warm-up included):')
+        print('inside the handler, per demonstration (median of its calls\' sum; nested steps '
+              'are part of the step above):')
         runs = args.count + args.warmup
         for label, _, _ in INSIDE:
-            calls = inside.get(label, [])
-            print(f'  {label:<28} {sum(calls) / runs * 1e6:8.1f} us'
-                  f'  ({statistics.median(calls) * 1e6 if calls else 0:.1f} us x '
-                  f'{len(calls) / runs:.1f})')
+            print(f'  {label:<28} {statistics.median(inside.samples[label]) * 1e6:8.1f} us'
+                  f'  ({inside.calls[label] / runs:.1f} calls)')
     if profiler is not None:
         pstats.Stats(profiler, stream=sys.stdout).sort_stats('cumulative').print_stats(25)
     return 0
