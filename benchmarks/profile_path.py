@@ -176,8 +176,8 @@ def main(argv: Optional[list[str]] = None) -> int:
         print(f'  {part:<16} {median * 1e6:10.1f} us')
     print(f'  {"sum":<16} {total * 1e6:10.1f} us')
     if inside is not None:
-        print('inside the handler, per demonstration (median of its calls\' sum; nested steps '
-              'are part of the step above):')
+        print('inside the handler, per demonstration (median of the sum of its calls; nested '
+              'steps are part of the step above):')
         runs = args.count + args.warmup
         for label, _, _ in INSIDE:
             print(f'  {label:<28} {statistics.median(inside.samples[label]) * 1e6:8.1f} us'
