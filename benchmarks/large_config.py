@@ -15,7 +15,7 @@
 """
 The large configuration of ``make bench-large``: one primitive of 50 parameters x 10^4 values.
 
-Generated rather than shipped (the params file is about 5 MB): power-set cart sets, values
+Generated rather than shipped (the params file is megabytes): power-set cart sets, values
 ``v0`` ... ``v9999`` for parameters ``p0`` ... ``p49``. Write it with
 ``python -m benchmarks.large_config PATH``.
 """
