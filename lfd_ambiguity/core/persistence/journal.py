@@ -37,7 +37,7 @@ from pathlib import Path
 import sqlite3
 import stat
 import time
-from typing import Any, Callable, Iterable, Iterator, Mapping, Optional, Sequence
+from typing import Any, Callable, Iterator, Mapping, Optional, Sequence
 
 from .events import canonical_json, Event
 from .fingerprint import differences, fingerprint
@@ -132,17 +132,25 @@ def _damaged_way_out(path: Path) -> str:
             'lists every problem), or ' + _way_out(path)[0].lower() + _way_out(path)[1:])
 
 
+def _digest(text: str) -> bytes:
+    return hashlib.blake2b(text.encode('utf-8', 'surrogatepass'), digest_size=16).digest()
+
+
 def event_checksum(sequence: int, stamp: float, kind: str, primitive: str, event_id: str,
                    payload: str) -> bytes:
-    """Checksum of one journal row: every column, the payload as stored, canonically."""
-    text = canonical_json([sequence, stamp, kind, primitive, event_id, payload])
-    return hashlib.blake2b(text.encode('utf-8'), digest_size=16).digest()
+    """
+    Checksum of one journal row: every column, the payload as stored.
+
+    Canonical and unambiguous: numbers in their exact repr, each text but the last prefixed
+    by its length.
+    """
+    return _digest(f'{sequence!r}|{stamp!r}|{len(kind)}:{kind}|{len(primitive)}:{primitive}|'
+                   f'{len(event_id)}:{event_id}|{payload}')
 
 
 def snapshot_checksum(sequence: int, stamp: float, state: str) -> bytes:
     """Checksum of one snapshot row (its state as stored, canonical JSON)."""
-    text = canonical_json(['snapshot', sequence, stamp, state])
-    return hashlib.blake2b(text.encode('utf-8'), digest_size=16).digest()
+    return _digest(f'snapshot|{sequence!r}|{stamp!r}|{state}')
 
 
 def default_journal_path(environ: Optional[Mapping[str, str]] = None,
@@ -235,6 +243,8 @@ class Journal:
     #: Opened by :meth:`reader`: read-only, unlocked or share-locked, never written.
     _reading = False
     _restored_at = 0.0
+    #: (st_dev, st_ino) of the -wal the connection writes, watched like the journal's own.
+    _wal_identity: Optional[tuple[int, int]] = None
 
     def __init__(self, path: os.PathLike | str, clock: Callable[[], float] = time.time,
                  sync: str = DEFAULT_SYNC, log: Optional[Log] = None) -> None:
@@ -463,6 +473,12 @@ class Journal:
             self._open(wal_present)
             private(self._descriptor, status)   # ours and a journal: tightened to 0600
             self._sidecars(tighten=True)   # -wal and -shm exist now: 0600 from the start
+            self._wal = f'{self.path}-wal'
+            try:
+                wal = os.lstat(self._wal)   # SQLite opened it at the first read
+                self._wal_identity = (wal.st_dev, wal.st_ino)
+            except FileNotFoundError:
+                self._wal_identity = None
         except BaseException as error:
             self._release()
             if isinstance(error, JournalError):
@@ -515,6 +531,7 @@ class Journal:
             raise refuse(self.path, 'is in use by another process (locked): stop the other '
                          'node or set journal_path to another file', 'journal_locked') from None
         self._identity = (opened.st_dev, opened.st_ino)
+        self._where = str(self.path)   # what the check before and after each commit stats
 
     def _check_header(self, descriptor: int) -> None:
         """Refuse, untouched, a file that is not SQLite: empty, foreign or a damaged header."""
@@ -581,8 +598,8 @@ class Journal:
         """
         if not self._marked:
             self._set_meta('state', RUNNING)
-            self._db.execute('PRAGMA wal_checkpoint(TRUNCATE)')
-            self._marked = True
+            busy = self._db.execute('PRAGMA wal_checkpoint(TRUNCATE)').fetchone()[0]
+            self._marked = not busy   # a reader held it off: again at the next commit
 
     def _upgrade(self) -> None:
         """Upgrade a version-1 journal in place, in one transaction: checksums for old rows."""
@@ -783,16 +800,24 @@ class Journal:
 
     # -- writing ---------------------------------------------------------------------------
 
-    def _transaction(self, statements: Iterable[tuple[str, tuple]], what: str) -> None:
-        """Run statements in ONE transaction on the journal at the path (one fsync)."""
+    def _transaction(self, statements: Sequence[tuple[str, tuple]], what: str) -> None:
+        """
+        Run statements in ONE transaction on the journal at the path (one fsync).
+
+        The path is checked before the commit (restore it, or refuse the commit if it cannot
+        be) and after it (a removal during the commit: the copy then holds this commit too).
+        """
         restored = self._ensure_present()
         db = self._db
         try:
             self._mark_running()
-            db.execute('BEGIN IMMEDIATE')
-            for sql, arguments in statements:
-                db.execute(sql, arguments)
-            db.execute('COMMIT')
+            if len(statements) == 1:   # autocommit: its own transaction, one statement less
+                db.execute(*statements[0])
+            else:
+                db.execute('BEGIN IMMEDIATE')
+                for sql, arguments in statements:
+                    db.execute(sql, arguments)
+                db.execute('COMMIT')
         except sqlite3.Error as error:
             if db.in_transaction:
                 db.execute('ROLLBACK')
@@ -863,13 +888,20 @@ class Journal:
     def _moved(self) -> str:
         """Say how the path no longer names the file the node opened ('' if it still does)."""
         try:
-            status = os.lstat(self.path)
+            status = os.lstat(self._where)
         except FileNotFoundError:
             return 'it was removed or renamed'
         except OSError as error:
             return f'it cannot be examined ({error.strerror})'
         if (status.st_dev, status.st_ino) != self._identity:
             return 'another file took its place'
+        if self._wal_identity is not None:
+            try:
+                wal = os.lstat(self._wal)
+            except OSError:
+                return 'its -wal file was removed'
+            if (wal.st_dev, wal.st_ino) != self._wal_identity:
+                return 'its -wal file was replaced'
         return ''
 
     def _ensure_present(self) -> bool:
@@ -917,7 +949,9 @@ class Journal:
         the -wal and -shm names beside the path, which belong to the old file until the new
         one is opened. Return the problem, '' once restored.
         """
-        if os.path.lexists(self.path):
+        # Only the -wal lost: the copy replaces the main file, which is still ours.
+        replace = os.path.lexists(self.path) and not self._moved().startswith('another')
+        if os.path.lexists(self.path) and not replace:
             return f'{self.path} now holds another file: move it away'
 
         def copy(target: sqlite3.Connection) -> None:
@@ -925,7 +959,7 @@ class Journal:
             target.execute('UPDATE meta SET value = ? WHERE key = ?', (CLOSED, 'state'))
 
         try:
-            install(self.path, copy)
+            install(self.path, copy, replace)
         except (JournalError, OSError, sqlite3.Error) as error:
             return str(error)
         # The copy holds what the counters count (a commit in flight is counted after it).
