@@ -25,6 +25,13 @@ For information it also prints 50 parameters of 10^4 values (3.), and (4.) the r
 after each demonstration (exact count, cart sets and the posterior from its per-parameter
 factors) for the configured primitives, grip and Section 3 first.
 
+5. The full path of one demonstration of a new value: validation, Algorithm 1, the report with
+   the posterior and the node's message fill (lfd_ambiguity.node.conversion, journal off), at
+   |V| = 10 and 10^4 (4 parameters) and at 50 parameters of 10^4 values; choose ``bayesian``
+   with 3 candidates on the same states; the exact decimal of an ambiguity of 10^6 digits after
+   one demonstration. These print the lines a checker reads (goals: ratio <= 3, 50 x 10^4 <=
+   2000 us, decimal <= 50 ms).
+
 Timings are medians of many repeats, the compared cases interleaved so load on a shared
 machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
 """
@@ -32,6 +39,7 @@ machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_co
 from dataclasses import replace
 import gc
 from itertools import combinations, product
+import math
 import os
 from pathlib import Path
 import platform
@@ -302,6 +310,106 @@ def posterior_report(demonstrations: int = 60) -> None:
         print(f'   {name:36s} {statistics.median(times) * 1e6:8.1f} us')
 
 
+def _session(size: int, parameters: int):
+    """Return a session (journal off) of one power-set primitive and its parameter names."""
+    from lfd_ambiguity.core import PrimitiveConfig, TeachingSession
+    space = power_set_space(size, parameters)
+    return (TeachingSession({'grip': PrimitiveConfig(space.primitive, space, Preference())}),
+            space.primitive.parameters)
+
+
+#: New values per cycle of the full-path benchmark (then a reset, not timed).
+NEW_VALUES = 8
+
+
+def full_path_times(size: int, parameters: int, cycles: int) -> dict[str, list[float]]:
+    """Time the full path of each new-value demonstration, and choose bayesian after it."""
+    from builtin_interfaces.msg import Time
+    from lfd_ambiguity.core import DEMONSTRATION, Event
+    from lfd_ambiguity.node.conversion import AmbiguityMessages, fill_choice
+    from lfd_ambiguity_msgs.srv import ChooseParameters
+    session, names = _session(size, parameters)
+    messages, stamp = AmbiguityMessages(), Time()
+    candidates = [[(name, f'v{k}') for name in names] for k in range(3)]
+    times: dict[str, list[float]] = {'demonstrate': [], 'choose': []}
+    clock = time.perf_counter
+    for cycle in range(cycles):
+        for j in range(NEW_VALUES):
+            event = Event(DEMONSTRATION, 'grip', f'c{cycle}-{j}',
+                          {'parameters': [[name, f'v{j}'] for name in names]})
+            start = clock()
+            messages.message(session.apply(event).report, stamp)
+            middle = clock()
+            fill_choice(ChooseParameters.Response(),
+                        session.choose('grip', candidates, 'bayesian'))
+            end = clock()
+            times['demonstrate'].append(middle - start)
+            times['choose'].append(end - middle)
+        session.reset('grip')
+    return times
+
+
+def full_path() -> None:
+    """Print 5: the full path's lines for the checker, and choose bayesian beside them."""
+    cases = {'10': (10, 4), '10^4': (10_000, 4), '50 x 10^4': (10_000, 50)}
+    samples: dict[str, dict[str, list[float]]] = {
+        name: {'demonstrate': [], 'choose': []} for name in cases}
+    for name, (size, parameters) in cases.items():
+        full_path_times(size, parameters, 1)     # warm the per-universe caches
+    gc.disable()
+    try:
+        for _ in range(max(5, REPEATS // 2)):
+            for name, (size, parameters) in cases.items():       # interleaved
+                for kind, times in full_path_times(size, parameters, 1).items():
+                    samples[name][kind] += times
+    finally:
+        gc.enable()
+    median = {name: {kind: statistics.median(t) for kind, t in kinds.items()}
+              for name, kinds in samples.items()}
+    print('5. Full path of one demonstration of a new value (validation, Algorithm 1, report '
+          'with posterior, message fill; journal off), median of '
+          f'{len(samples["10"]["demonstrate"])}; then choose bayesian with 3 candidates')
+    print(f'   4 parameters: |V| = 10 {median["10"]["demonstrate"] * 1e6:8.1f} us   '
+          f'|V| = 10^4 {median["10^4"]["demonstrate"] * 1e6:8.1f} us')
+    print('full path ratio |V|=10^4 / |V|=10: '
+          f'{median["10^4"]["demonstrate"] / median["10"]["demonstrate"]:.2f}')
+    print(f'full path 50 x 10^4: {median["50 x 10^4"]["demonstrate"] * 1e6:.0f} us')
+    print(f'choose bayesian 4 x 10: {median["10"]["choose"] * 1e6:.0f} us')
+    print(f'choose bayesian 4 x 10^4: {median["10^4"]["choose"] * 1e6:.0f} us')
+    print('choose bayesian ratio |V|=10^4 / |V|=10: '
+          f'{median["10^4"]["choose"] / median["10"]["choose"]:.2f}')
+    print(f'choose bayesian 50 x 10^4: {median["50 x 10^4"]["choose"] * 1e6:.0f} us')
+
+
+#: Bits of the power of two that, times 3, has 10^6 decimal digits.
+DECIMAL_BITS = math.ceil((999_999 - math.log10(3)) / math.log10(2)) + 2
+
+
+def decimal_of_a_million_digits() -> None:
+    """Print the decimal of an ambiguity of 10^6 digits after one demonstration, and cold."""
+    from lfd_ambiguity.core.spaces.ambiguity import MAX_DECIMAL_DIGITS
+    digits = 1_000_000
+    Ambiguity.power_of_two(DECIMAL_BITS).decimal(digits)    # the state before
+    after, cold = [], []
+    for step in range(max(5, REPEATS // 4)):
+        ambiguity = Ambiguity.product([Ambiguity.of(3), Ambiguity.power_of_two(
+            DECIMAL_BITS - 1 - step % 2)])       # one demonstration later: a fresh object
+        start = time.perf_counter()
+        text = ambiguity.decimal(digits)
+        after.append(time.perf_counter() - start)
+        assert text is not None and len(text) == digits
+    for step in range(3):
+        value = (3 << (DECIMAL_BITS - 1)) + 2 * step + 1       # odd: written by GMP alone
+        start = time.perf_counter()
+        Ambiguity.of(value).decimal(digits)
+        cold.append(time.perf_counter() - start)
+    print(f'6. Exact decimal of an ambiguity of {digits} digits after one demonstration '
+          f'(from the previous state\'s power of two), median of {len(after)}; cold (an odd '
+          f'number, GMP alone): {statistics.median(cold) * 1e3:.1f} ms; default '
+          f'max_decimal_digits {MAX_DECIMAL_DIGITS}')
+    print(f'decimal of 10^6 digits: {statistics.median(after) * 1e3:.1f} ms')
+
+
 def main() -> int:
     """Run every benchmark and print the machine."""
     print(f'bench-core on {machine()}; {REPEATS} repeats, medians')
@@ -310,6 +418,9 @@ def main() -> int:
     interval_value_sets()
     wide_primitive()
     posterior_report()
+    full_path()
+    decimal_of_a_million_digits()
+    print(f'load average after: {os.getloadavg()[0]:.2f}')
     return 0
 
 

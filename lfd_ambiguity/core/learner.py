@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import math
 from typing import Mapping, Optional, Sequence
 
-from .acting.explanations import hypothesis_phrase
+from .acting.explanations import hypothesis_phrase, ParameterSet, phrase
 from .acting.intents import factorised_best_instance, Intent, most_probable_intent, no_intent
 from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
@@ -186,6 +186,7 @@ class IntentionLearner:
         self._factors = PosteriorFactors(self.primitive, self.initial_space, self.preference) \
             if isinstance(self.initial_space, CartesianSpace) else None
         self._phrase: tuple = (None, '')
+        self._member_sets: dict[int, tuple[frozenset, ParameterSet]] = {}
         self._changed()
 
     @property
@@ -248,12 +249,28 @@ class IntentionLearner:
         members = summary.most_probable
         if members is None:
             return ''
-        if self._phrase[0] != members:
-            cartesian = isinstance(self.initial_space, CartesianSpace)
-            self._phrase = (members, hypothesis_phrase(
-                self.primitive, members, cartesian, self.preference.noun_parameter,
-                [c.family for c in self.initial_space.cart_sets] if cartesian else ()))
-        return self._phrase[1]
+        if self._phrase[0] is members:
+            return self._phrase[1]
+        if not isinstance(self.initial_space, CartesianSpace):
+            text = hypothesis_phrase(self.primitive, members, False,
+                                     self.preference.noun_parameter)
+        else:
+            text = phrase(self.primitive, tuple(
+                self._parameter_set(k, m) for k, m in enumerate(members)),
+                self.preference.noun_parameter)
+        self._phrase = (members, text)
+        return text
+
+    def _parameter_set(self, k: int, member: frozenset) -> ParameterSet:
+        """Read one parameter's member as explanations do, reusing an unchanged member's."""
+        kept = self._member_sets.get(k)
+        if kept is None or kept[0] is not member:
+            value_set = self.primitive.value_sets[k]
+            whole = len(member) == len(value_set)      # V: already in order, never sorted
+            kept = self._member_sets[k] = (member, ParameterSet(
+                value_set.parameter, value_set.values if whole else value_set.ordered(member),
+                whole and len(value_set) > 1, self.initial_space.cart_sets[k].family.ordered))
+        return kept[1]
 
     def _cart_set_report(self, k: int, cart_set: CartSet) -> CartSetReport:
         """Report one cart set; a cart set is immutable, so an unchanged one reuses its report."""

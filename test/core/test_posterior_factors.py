@@ -301,5 +301,5 @@ def test_noisy_power_set_in_python_and_on_the_grid(shown):
         assert_exact_report(learner, taught)
     colour = learner._factors.factors[1]
     free = primitive.value_sets[1].ordered(colour.counts)
-    in_python = noisy_power_set(30, 0.5, 0.1, colour.counts, frozenset(), free, lambda: ())
+    in_python = noisy_power_set(30, 0.5, 0.1, colour.counts, frozenset(), free, lambda extra: ())
     assert (in_python is None) == (shown > SMALL_FREE)

@@ -40,6 +40,7 @@ from typing import Callable, Hashable, Iterator, Mapping, Optional, Sequence
 
 import numpy as np
 
+from .size_sums import noise_free_size_sum
 from ..errors import LfdError
 from ..feedback.semirings import WeightSum
 
@@ -246,10 +247,23 @@ class PowerSetWeights(MemberWeights):
         return base, others, [(size, lc, lp + n * la) for size, lc, lp, la in noise_free_row(
             self.universe, self._relevant, len(base), others)]
 
+    def _closed_base(self, required: Member, forbidden: Member) -> Optional[Member]:
+        """Return the values every member holds when only its size varies (past SMALL_ROW)."""
+        if self.evidence.noise != 0 or forbidden:
+            return None
+        base = required | frozenset(self.evidence.counts)
+        return base if self.universe - len(base) > SMALL_ROW else None
+
     def _measure(self, required: Member, forbidden: Member) -> WeightSum:
         small = self._sizes(required, forbidden)
         if small is not None:
             return pool([(lc + lw, lw) for _, lc, lw in small[2]])
+        base = self._closed_base(required, forbidden)
+        if base is not None and self._relevant is not None:
+            summed = noise_free_size_sum(self.universe, self._relevant, len(base),
+                                         self.evidence.n)
+            if summed is not None:
+                return summed
         grid = self._grid(required, forbidden)
         if grid is None:
             return WeightSum(NEG_INF, 0.0)
@@ -264,7 +278,62 @@ class PowerSetWeights(MemberWeights):
         return WeightSum(float(top + math.log(total)),
                          float((scaled * log_weight[live]).sum() / total))
 
+    def _sizes_by_weight(self, base: Member) -> Iterator[tuple[int, float]]:
+        """
+        Yield the sizes from |base| to |V| heaviest first (ties: the smaller), lazily.
+
+        Without noise log w is convex in the size below |V| (-log C(N, s) and -n log s both
+        are), so it falls from both ends of the range: merging the two ends orders it, and
+        the wildcard |V| joins where its weight falls.
+        """
+        n = self.evidence.n
+        log_prior, log_a = self._log_prior, self._log_a
+
+        def weight(size: int) -> float:
+            return float(log_prior[size]) + n * float(log_a[size])
+        low, high = max(len(base), 1), self.universe - 1
+        wildcard: Optional[float] = weight(self.universe)
+        while low <= high or wildcard is not None:
+            left = weight(low) if low <= high else NEG_INF
+            right = weight(high) if low < high else NEG_INF
+            best = max(left, right)
+            if wildcard is not None and (wildcard > best or low > high):
+                yield self.universe, wildcard
+                wildcard = None
+            elif left >= right:
+                yield low, left
+                low += 1
+            else:
+                yield high, right
+                high -= 1
+
+    def _closed_stream(self, base: Member) -> Iterator[Scored]:
+        """The members holding ``base`` heaviest first, listing the other values only if needed."""
+        values = self._values()
+        anonymous: Optional[list] = None
+        for size, log_w in self._sizes_by_weight(base):
+            if log_w == NEG_INF:
+                return
+            extra = size - len(base)
+            if extra == 0:
+                yield log_w, base
+            elif extra == 1:
+                for v in values:
+                    if v not in base:
+                        yield log_w, base | {v}
+            elif size == self.universe:
+                yield log_w, frozenset(values)
+            else:
+                if anonymous is None:
+                    anonymous = [v for v in values if v not in base]
+                for picked in combinations(anonymous, extra):
+                    yield log_w, base | frozenset(picked)
+
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        base = self._closed_base(required, forbidden)
+        if base is not None:
+            yield from self._closed_stream(base)
+            return
         small = self._sizes(required, forbidden)
         if small is not None:
             base, others, row = small

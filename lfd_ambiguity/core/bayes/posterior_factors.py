@@ -27,6 +27,7 @@ the same factors for its per-parameter weights, and runs the exact programme of
 
 from dataclasses import dataclass
 from functools import singledispatch
+from itertools import islice
 import math
 from typing import Hashable, Iterable, Mapping, Optional, Sequence
 
@@ -42,6 +43,8 @@ from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
 _LN2 = math.log(2)
+#: V as a member, per value set (by identity; the value set is kept so its id stays unique).
+_EVERY_VALUE: dict[int, tuple] = {}
 
 
 def effective_hypotheses(bits: float) -> float:
@@ -127,7 +130,7 @@ class PowerSetFactor(ParameterFactor):
         self._summed = ''
         self._size = 0
         self._best: Optional[Scored] = None
-        self._anonymous: tuple = (None, 0, ())
+        self._anonymous: tuple = (None, 0, [])
         self._member: tuple = (None, 0, _EMPTY)
 
     def measure(self) -> WeightSum:
@@ -154,21 +157,38 @@ class PowerSetFactor(ParameterFactor):
             return self._best
         return self._best[0], self._power_member(self._size - len(self.hard))
 
-    def _anonymous_values(self) -> Sequence[Hashable]:
-        """Values neither hard nor demonstrated, in value-set order (cached: both only grow)."""
+    def _anonymous_values(self, extra: int) -> Sequence[Hashable]:
+        """Return the first ``extra`` values neither hard nor demonstrated, in value-set order."""
+        if not extra:
+            return ()
         hard, seen, listed = self._anonymous
-        if hard is not self.hard or seen != len(self.counts):
-            listed = [v for v in self.values if v not in self.hard and v not in self.counts]
+        if hard is not self.hard or seen != len(self.counts) or len(listed) < extra:
+            # Scan only as far as needed: a short prefix costs its length plus the skips.
+            listed = list(islice((v for v in self.values if v not in self.hard
+                                  and v not in self.counts), extra))
             self._anonymous = (self.hard, len(self.counts), listed)
-        return listed
+        return listed[:extra]
 
     def _power_member(self, extra: int) -> Member:
         """Return the hard values and the first ``extra`` others in value-set order (cached)."""
         hard, cached_extra, member = self._member
         if hard is not self.hard or cached_extra != extra:
-            member = self.hard | frozenset(self._anonymous_values()[:extra])
+            if not extra:
+                member = self.hard
+            elif len(self.hard) + extra == self.universe:    # every value: the wildcard V
+                member = self._every_value()
+            else:
+                member = self.hard | frozenset(self._anonymous_values(extra))
             self._member = (self.hard, extra, member)
         return member
+
+    def _every_value(self) -> Member:
+        """Return V as a member, built once per value set (a reset keeps it)."""
+        kept = _EVERY_VALUE.get(id(self.family.value_set))
+        if kept is None or kept[0] is not self.family.value_set:
+            kept = _EVERY_VALUE[id(self.family.value_set)] = (
+                self.family.value_set, frozenset(self.values))
+        return kept[1]
 
 
 @singledispatch

@@ -31,6 +31,7 @@ import numpy as np
 
 from .member_weights import (check_grid, log_factorials, Member, NEG_INF, noise_free_row, pool,
                              Scored, size_arrays, SMALL_ROW, subsets_summing)
+from .size_sums import noise_free_size_sum
 from ..feedback.semirings import WeightSum
 
 #: Most (count inside, size) cells a noisy sum runs in plain Python (else the NumPy grid).
@@ -58,6 +59,18 @@ def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n:
             if log_w > best:
                 best, best_size = log_w, size
         return pool(terms), best_size, best
+    summed = noise_free_size_sum(universe, relevant, base, n) if relevant is not None else None
+    if summed is not None:
+        # log w is convex in the size (both -log C(N, s) and -n log s are), so the heaviest
+        # size is an end of the range or the wildcard; ties prefer the smaller, as the grid.
+        log_prior, log_a = size_arrays(universe, relevant, 0.0)
+        best, best_size = NEG_INF, 0
+        for size in sorted({max(base, 1), universe - 1, universe}):
+            if size >= max(base, 1):
+                log_w = float(log_prior[size]) + n * float(log_a[size])
+                if log_w > best:
+                    best, best_size = log_w, size
+        return summed, best_size, best
     log_choose, log_prior, log_a, first = _noise_free_arrays(universe, relevant, base)
     log_weight = log_prior + n * log_a
     terms = log_choose + log_weight
@@ -83,13 +96,13 @@ def _noise_free_arrays(universe: int, relevant: Optional[float], base: int):
 
 def noisy_power_set(universe: int, relevant: Optional[float], noise: float,
                     counts: Mapping[Hashable, int], required: Member, free: Sequence[Hashable],
-                    anonymous: Callable[[], Sequence[Hashable]]
+                    anonymous: Callable[[int], Sequence[Hashable]]
                     ) -> Optional[tuple[WeightSum, Scored]]:
     """
     Measure the noisy power-set members holding ``required``, with the heaviest one.
 
     ``free`` lists the demonstrated values outside ``required`` in value-set order,
-    ``anonymous()`` the values nobody demonstrated outside it. None when the live cells are too
+    ``anonymous(k)`` the first k values nobody demonstrated outside it. None when the live cells are too
     many for plain Python (the caller then sums the NumPy grid); PosteriorUnavailable past the
     grid limit, as the grid.
     """
@@ -131,7 +144,7 @@ def noisy_power_set(universe: int, relevant: Optional[float], noise: float,
         if 0 <= extra <= others and t in subsets[c]:
             picked = next(subsets_summing(tuple(free), free_counts, t, c))
             return pool(terms), (log_w, required | frozenset(picked) | frozenset(
-                anonymous()[:extra]))
+                anonymous(extra)))
     raise AssertionError('a live cell has a member')
 
 

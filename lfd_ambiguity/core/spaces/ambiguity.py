@@ -19,18 +19,78 @@ An ambiguity is held as a product of odd factors times a power of two and multip
 when its exact value is asked for. Sizes of Cartesian spaces are products of cart-set sizes and
 power-set cart sets have power-of-two sizes once a value is demonstrated, so multiplying 50
 factors of 2^10000 costs a sum of exponents, not a 500 000-bit multiplication per update.
+
+The decimal is written once per ambiguity (a published state reuses it). GMP (gmpy2) converts
+in subquadratic time, where CPython's int-to-str is quadratic. A large power of two times a
+small odd part is written from the decimal power of two of an earlier state (libmpdec keeps
+base-10 digits, so 2^e from a cached 2^e' is one exact multiplication or division by 2^|e - e'|,
+and printing it is linear): a demonstration that changes the exponent by a few costs a few
+milliseconds even at 10^6 digits.
 """
 
+from collections import OrderedDict
+import decimal
+from functools import lru_cache
 from math import fsum, log2 as _log2
-import sys
 from typing import Iterable, Optional
+
+import gmpy2
 
 #: Above this many bits the exact integer is not materialised; log2 stays exact.
 MAX_EXACT_BITS = 1 << 24
-#: Above this many decimal digits the decimal string is omitted (conversion is quadratic).
+#: Above this many decimal digits the decimal string is omitted by default.
 MAX_DECIMAL_DIGITS = 40_000
+#: Powers of two at least this long (bits) are written from a cached decimal power of two.
+POWER_DECIMAL_BITS = 1 << 16
+#: Largest odd part (bits) multiplied onto a cached decimal power of two.
+SMALL_ODD_BITS = 1 << 12
+#: Numbers up to this many bits keep their decimal in a small shared cache.
+SHORT_TEXT_BITS = 1 << 15
+#: Decimal powers of two kept for the next conversion (each about 0.4 bytes per bit).
+_POWERS_KEPT = 4
+_EXACT = decimal.Context(prec=decimal.MAX_PREC, Emax=decimal.MAX_EMAX, Emin=decimal.MIN_EMIN,
+                         traps=[decimal.Inexact, decimal.Rounded])
+_powers: 'OrderedDict[int, decimal.Decimal]' = OrderedDict()
 _LOG10_2 = 0.30102999566398120
 _new = object.__new__
+
+
+def _decimal_power_of_two(exponent: int) -> decimal.Decimal:
+    """Return 2^exponent in base 10, exactly, from the nearest cached power when there is one."""
+    cached = _powers.get(exponent)
+    if cached is None:
+        nearest = min(_powers, key=lambda e: abs(e - exponent), default=None)
+        if nearest is None or abs(nearest - exponent) * 4 > exponent:
+            cached = _EXACT.power(decimal.Decimal(2), exponent)
+        elif nearest < exponent:
+            cached = _EXACT.multiply(_powers[nearest], _EXACT.power(
+                decimal.Decimal(2), exponent - nearest))
+        else:
+            cached = _EXACT.divide_int(_powers[nearest], _EXACT.power(
+                decimal.Decimal(2), nearest - exponent))
+        _powers[exponent] = cached
+        while len(_powers) > _POWERS_KEPT:
+            _powers.popitem(last=False)
+    _powers.move_to_end(exponent)
+    return cached
+
+
+@lru_cache(maxsize=256)
+def _short_text(odd: int, shift: int) -> str:
+    """Write a short number (at most SHORT_TEXT_BITS): cart sets of one size share it."""
+    return (gmpy2.mpz(odd) << shift).digits()
+
+
+def decimal_text(odd: int, shift: int) -> str:
+    """Write odd x 2^shift in decimal (GMP, or a cached decimal power of two when it is long)."""
+    if odd.bit_length() + shift <= SHORT_TEXT_BITS:
+        return _short_text(int(odd), shift)
+    if shift >= POWER_DECIMAL_BITS and odd.bit_length() <= SMALL_ODD_BITS:
+        power = _decimal_power_of_two(shift)
+        if odd > 1:
+            power = _EXACT.multiply(power, decimal.Decimal(gmpy2.mpz(odd).digits()))
+        return str(power)
+    return (gmpy2.mpz(odd) << shift).digits()
 
 
 def _product(factors: list[int]) -> int:
@@ -168,18 +228,10 @@ class Ambiguity:
             return None
         if self._text is not None:       # converted before (cart-set sizes are shared)
             return self._text if len(self._text) <= max_digits else None
-        value = self.value
-        if value is None:
+        if self.log2 > MAX_EXACT_BITS:
             return None
-        limit = sys.get_int_max_str_digits()
-        if limit and self.log2 * _LOG10_2 >= limit - 2:
-            sys.set_int_max_str_digits(0)
-            try:
-                text = str(value)
-            finally:
-                sys.set_int_max_str_digits(limit)
-        else:
-            text = str(value)
+        odd = self._odd
+        text = decimal_text(_product([gmpy2.mpz(f) for f in odd]) if odd else 1, self._shift)
         self._text = text
         return text if len(text) <= max_digits else None
 

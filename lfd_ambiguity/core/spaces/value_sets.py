@@ -101,7 +101,9 @@ class ValueSet:
         return self._index[value]
 
     def ordered(self, values: Iterable[str]) -> tuple[str, ...]:
-        """Return ``values`` sorted in value-set order, for stable, readable output."""
+        """Return ``values`` (a subset) sorted in value-set order, for stable, readable output."""
+        if isinstance(values, (set, frozenset)) and len(values) == len(self.values):
+            return self.values      # all of V: already in order (a wildcard is never sorted)
         return tuple(sorted(values, key=self._index.__getitem__))
 
     def binned(self, text: str) -> str:
