@@ -322,7 +322,7 @@ class PowerSetWeights(MemberWeights):
                     if v not in base:
                         yield log_w, base | {v}
             elif size == self.universe:
-                yield log_w, frozenset(values)
+                yield log_w, every_value(values)
             else:
                 if anonymous is None:
                     anonymous = [v for v in values if v not in base]
@@ -368,6 +368,18 @@ class PowerSetWeights(MemberWeights):
                 for picked in subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
                     for extra in combinations(anonymous or (), j):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
+
+
+#: V as a member, per value sequence (by identity; the sequence is kept so its id stays unique).
+_EVERY_VALUE: dict[int, tuple[Sequence[Hashable], Member]] = {}
+
+
+def every_value(values: Sequence[Hashable]) -> Member:
+    """Return all of ``values`` as one member, built once per value sequence."""
+    kept = _EVERY_VALUE.get(id(values))
+    if kept is None or kept[0] is not values:
+        kept = _EVERY_VALUE[id(values)] = (values, frozenset(values))
+    return kept[1]
 
 
 def check_grid(n: int, inside: int, universe: int) -> None:

@@ -32,8 +32,8 @@ import math
 from typing import Hashable, Iterable, Mapping, Optional, Sequence
 
 from .family_weights import family_weights
-from .member_weights import (Evidence, Member, MemberWeights, no_weight, POSTERIOR_MAX_UNIVERSE,
-                             Scored, value_set_too_large)
+from .member_weights import (every_value, Evidence, Member, MemberWeights, no_weight,
+                             POSTERIOR_MAX_UNIVERSE, Scored, value_set_too_large)
 from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
 from ..feedback.semirings import WeightSum
@@ -43,8 +43,6 @@ from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
 _LN2 = math.log(2)
-#: V as a member, per value set (by identity; the value set is kept so its id stays unique).
-_EVERY_VALUE: dict[int, tuple] = {}
 
 
 def effective_hypotheses(bits: float) -> float:
@@ -176,19 +174,11 @@ class PowerSetFactor(ParameterFactor):
             if not extra:
                 member = self.hard
             elif len(self.hard) + extra == self.universe:    # every value: the wildcard V
-                member = self._every_value()
+                member = every_value(self.values)
             else:
                 member = self.hard | frozenset(self._anonymous_values(extra))
             self._member = (self.hard, extra, member)
         return member
-
-    def _every_value(self) -> Member:
-        """Return V as a member, built once per value set (a reset keeps it)."""
-        kept = _EVERY_VALUE.get(id(self.family.value_set))
-        if kept is None or kept[0] is not self.family.value_set:
-            kept = _EVERY_VALUE[id(self.family.value_set)] = (
-                self.family.value_set, frozenset(self.values))
-        return kept[1]
 
 
 @singledispatch
