@@ -16,6 +16,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-gmpy2</exec_depend>
   <!-- rosbags is not packaged by Debian/Ubuntu: this rosdistro key installs it with pip. -->
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>launch</exec_depend>

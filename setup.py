@@ -28,7 +28,7 @@ setup(
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
     ],
-    install_requires=['setuptools', 'numpy', 'PyYAML', 'matplotlib', 'rosbags'],
+    install_requires=['setuptools', 'numpy', 'gmpy2', 'PyYAML', 'matplotlib', 'rosbags'],
     zip_safe=True,
     maintainer='lfd_ambiguity maintainers',
     maintainer_email='maintainers@lfd-ambiguity.org',

@@ -387,7 +387,7 @@ DECIMAL_BITS = math.ceil((999_999 - math.log10(3)) / math.log10(2)) + 2
 
 def decimal_of_a_million_digits() -> None:
     """Print the decimal of an ambiguity of 10^6 digits after one demonstration, and cold."""
-    from lfd_ambiguity.core.spaces.ambiguity import MAX_DECIMAL_DIGITS
+    from lfd_ambiguity.core.spaces.ambiguity import MAX_DECIMAL_DIGITS, MAX_PUBLISHED_DIGITS
     digits = 1_000_000
     Ambiguity.power_of_two(DECIMAL_BITS).decimal(digits)    # the state before
     after, cold = [], []
@@ -404,9 +404,9 @@ def decimal_of_a_million_digits() -> None:
         Ambiguity.of(value).decimal(digits)
         cold.append(time.perf_counter() - start)
     print(f'6. Exact decimal of an ambiguity of {digits} digits after one demonstration '
-          f'(from the previous state\'s power of two), median of {len(after)}; cold (an odd '
-          f'number, GMP alone): {statistics.median(cold) * 1e3:.1f} ms; default '
-          f'max_decimal_digits {MAX_DECIMAL_DIGITS}')
+          f'(from the power of two of the state before), median of {len(after)}; cold (an odd '
+          f'number, GMP alone): {statistics.median(cold) * 1e3:.1f} ms; a node sends at most '
+          f'max_decimal_digits (default {MAX_DECIMAL_DIGITS}, at most {MAX_PUBLISHED_DIGITS})')
     print(f'decimal of 10^6 digits: {statistics.median(after) * 1e3:.1f} ms')
 
 

@@ -41,7 +41,7 @@ from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
 from ..core.config import SPACE_KINDS, unlisted_bins
 from ..core.errors import ConfigError
 from ..core.persistence.journal import default_journal_path
-from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
+from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS, MAX_PUBLISHED_DIGITS
 
 
 @dataclass(frozen=True)
@@ -138,7 +138,7 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('max_decimal_digits', Parameter.Type.INTEGER,
                   'Longest exact ambiguity sent in decimal; a longer one is sent with '
                   'decimal_omitted true (log2_ambiguity stays exact). Changing it republishes.',
-                  MAX_DECIMAL_DIGITS, read_only=False, integer_range=(1, 1_000_000)),
+                  MAX_DECIMAL_DIGITS, read_only=False, integer_range=(1, MAX_PUBLISHED_DIGITS)),
     ParameterSpec('choose_strategy', Parameter.Type.STRING,
                   'Strategy of a choose_parameters request that names none. Changing it '
                   'changes no learning, only how the robot acts.',

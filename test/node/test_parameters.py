@@ -14,7 +14,7 @@
 
 """Parameters over DDS: descriptors, refused changes with a reason, accepted ones that act."""
 
-
+from lfd_ambiguity.core.spaces.ambiguity import MAX_PUBLISHED_DIGITS
 import pytest
 from rcl_interfaces.msg import ParameterType
 from rcl_interfaces.srv import DescribeParameters, GetParameters, SetParameters
@@ -75,7 +75,7 @@ def test_descriptors_say_type_meaning_range_and_read_only(node, peer):
     digits = described['max_decimal_digits']
     assert digits.type == ParameterType.PARAMETER_INTEGER and not digits.read_only
     assert (digits.integer_range[0].from_value, digits.integer_range[0].to_value) == \
-        (1, 1_000_000)
+        (1, MAX_PUBLISHED_DIGITS) == (1, 300_000)
     assert not described['demonstration_log'].read_only
 
 
@@ -94,6 +94,8 @@ def test_read_only_change_is_refused_and_learning_kept(node, peer):
 @pytest.mark.parametrize('name, value, fragment', [
     ('demonstration_log', 'loud', "demonstration_log: 'loud' is not one of refused, all"),
     ('max_decimal_digits', 0, 'out of range'),
+    # Past the bound a publish could take more than 50 ms (issue 11).
+    ('max_decimal_digits', 1_000_000, 'out of range'),
     ('max_decimal_digits', 'many', 'Wrong parameter type'),
 ])
 def test_invalid_change_is_refused_with_a_reason(node, peer, name, value, fragment):

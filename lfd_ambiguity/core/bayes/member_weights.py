@@ -308,7 +308,7 @@ class PowerSetWeights(MemberWeights):
                 high -= 1
 
     def _closed_stream(self, base: Member) -> Iterator[Scored]:
-        """The members holding ``base`` heaviest first, listing the other values only if needed."""
+        """Yield the members holding ``base``, heaviest first, listing other values only if needed."""
         values = self._values()
         anonymous: Optional[list] = None
         for size, log_w in self._sizes_by_weight(base):

@@ -102,9 +102,9 @@ def noisy_power_set(universe: int, relevant: Optional[float], noise: float,
     Measure the noisy power-set members holding ``required``, with the heaviest one.
 
     ``free`` lists the demonstrated values outside ``required`` in value-set order,
-    ``anonymous(k)`` the first k values nobody demonstrated outside it. None when the live cells are too
-    many for plain Python (the caller then sums the NumPy grid); PosteriorUnavailable past the
-    grid limit, as the grid.
+    ``anonymous(k)`` the first k values nobody demonstrated outside it. None when the live
+    cells are too many for plain Python (the caller then sums the NumPy grid);
+    PosteriorUnavailable past the grid limit, as the grid.
     """
     n = sum(counts.values())
     base = len(required)

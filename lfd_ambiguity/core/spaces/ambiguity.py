@@ -40,14 +40,18 @@ import gmpy2
 MAX_EXACT_BITS = 1 << 24
 #: Above this many decimal digits the decimal string is omitted by default.
 MAX_DECIMAL_DIGITS = 40_000
+#: The largest max_decimal_digits a node accepts: writing a number this long cold (GMP, no
+#: earlier state to start from) keeps a publish within the 50 ms of issue 11 on a loaded
+#: machine (docs/benchmarks.md).
+MAX_PUBLISHED_DIGITS = 300_000
 #: Powers of two at least this long (bits) are written from a cached decimal power of two.
-POWER_DECIMAL_BITS = 1 << 16
+POWER_DECIMAL_BITS = 1 << 13
 #: Largest odd part (bits) multiplied onto a cached decimal power of two.
 SMALL_ODD_BITS = 1 << 12
 #: Numbers up to this many bits keep their decimal in a small shared cache.
 SHORT_TEXT_BITS = 1 << 15
 #: Decimal powers of two kept for the next conversion (each about 0.4 bytes per bit).
-_POWERS_KEPT = 4
+_POWERS_KEPT = 8
 _EXACT = decimal.Context(prec=decimal.MAX_PREC, Emax=decimal.MAX_EMAX, Emin=decimal.MIN_EMIN,
                          traps=[decimal.Inexact, decimal.Rounded])
 _powers: 'OrderedDict[int, decimal.Decimal]' = OrderedDict()
@@ -75,16 +79,25 @@ def _decimal_power_of_two(exponent: int) -> decimal.Decimal:
     return cached
 
 
-@lru_cache(maxsize=256)
-def _short_text(odd: int, shift: int) -> str:
-    """Write a short number (at most SHORT_TEXT_BITS): cart sets of one size share it."""
-    return (gmpy2.mpz(odd) << shift).digits()
-
-
 def decimal_text(odd: int, shift: int) -> str:
-    """Write odd x 2^shift in decimal (GMP, or a cached decimal power of two when it is long)."""
+    """Write odd x 2^shift in decimal; recent ones are kept (cart sets of one size share it)."""
     if odd.bit_length() + shift <= SHORT_TEXT_BITS:
         return _short_text(int(odd), shift)
+    return _long_text(int(odd), shift)
+
+
+@lru_cache(maxsize=256)
+def _short_text(odd: int, shift: int) -> str:
+    return _written(odd, shift)
+
+
+@lru_cache(maxsize=8)
+def _long_text(odd: int, shift: int) -> str:
+    return _written(odd, shift)
+
+
+def _written(odd: int, shift: int) -> str:
+    """Write by GMP, or from a cached decimal power of two when that is long."""
     if shift >= POWER_DECIMAL_BITS and odd.bit_length() <= SMALL_ODD_BITS:
         power = _decimal_power_of_two(shift)
         if odd > 1:
