@@ -23,7 +23,8 @@ group, so a value set of 10^4 values costs as much as its demonstrated values.
 import math
 from typing import Hashable, Iterator, Sequence
 
-from .member_weights import Evidence, Member, MemberWeights, NEG_INF, pool, Scored
+from .member_weights import (Evidence, every_value, Member, MemberWeights, NEG_INF, pool,
+                             Scored, value_positions)
 from ..feedback.semirings import WeightSum
 
 
@@ -38,7 +39,8 @@ class SingleOrWildcardWeights(MemberWeights):
         n = len(self.values)
         self._log_single = (math.log(relevant) if self.wildcard else 0.0) - math.log(n)
         self._log_wildcard = math.log(1 - relevant) if self.wildcard else NEG_INF
-        self._all = frozenset(self.values)
+        self._all = every_value(self.values)
+        self._position = value_positions(self.values)
         self._forget()
 
     def _forget(self) -> None:
@@ -60,21 +62,25 @@ class SingleOrWildcardWeights(MemberWeights):
         return self._last[1]
 
     def _parts(self, required: Member, forbidden: Member):
-        """Yield (log count, log weight, values or None for the wildcard) for the members."""
+        """
+        Yield (log count, log weight, values) for the members; values None is the wildcard.
+
+        The values nobody demonstrated weigh alike: one part, whose values (a set to skip
+        in value-set order) are listed only when a stream reaches them.
+        """
         if required & forbidden:
             return
         if len(required) == 1:
             (value,) = required
             yield 0.0, self._single(value), (value,)
         elif not required:
-            counted = [v for v in self.values if v in self.evidence.counts and v not in forbidden]
+            counted = sorted((v for v in self.evidence.counts if v not in forbidden),
+                             key=self._position.__getitem__)
             for v in counted:
                 yield 0.0, self._single(v), (v,)
             others = len(self.values) - len(forbidden) - len(counted)
             if others:
-                excluded = forbidden | set(counted)
-                yield (math.log(others), self._single(None),
-                       tuple(v for v in self.values if v not in excluded))
+                yield math.log(others), self._single(None), frozenset(forbidden) | set(counted)
         if self.wildcard and not forbidden:
             yield 0.0, self._log_wildcard + self.evidence.log_likelihood(
                 len(self.values), self.evidence.n), None
@@ -89,9 +95,12 @@ class SingleOrWildcardWeights(MemberWeights):
                 continue
             if values is None:
                 yield log_w, self._all
-            else:
-                for v in values:
-                    yield log_w, frozenset((v,))
+            elif isinstance(values, tuple):
+                yield log_w, frozenset(values)
+            else:       # every value but these, in value-set order
+                for v in self.values:
+                    if v not in values:
+                        yield log_w, frozenset((v,))
 
 
 class ListedWeights(MemberWeights):

@@ -36,7 +36,7 @@ import copy
 from functools import lru_cache
 from itertools import combinations
 import math
-from typing import Callable, Hashable, Iterator, Mapping, Optional, Sequence
+from typing import Any, Callable, Hashable, Iterator, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -370,16 +370,28 @@ class PowerSetWeights(MemberWeights):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
 
 
-#: V as a member, per value sequence (by identity; the sequence is kept so its id stays unique).
-_EVERY_VALUE: dict[int, tuple[Sequence[Hashable], Member]] = {}
+#: Per value sequence (by identity; the sequence is kept so its id stays unique): the sequence
+#: and what was derived from it (all of it as one member, each value's position).
+_PER_VALUES: dict[int, tuple[Sequence[Hashable], dict]] = {}
+
+
+def _derived(values: Sequence[Hashable], what: str, build: Callable) -> Any:
+    kept = _PER_VALUES.get(id(values))
+    if kept is None or kept[0] is not values:
+        kept = _PER_VALUES[id(values)] = (values, {})
+    if what not in kept[1]:
+        kept[1][what] = build(values)
+    return kept[1][what]
 
 
 def every_value(values: Sequence[Hashable]) -> Member:
     """Return all of ``values`` as one member, built once per value sequence."""
-    kept = _EVERY_VALUE.get(id(values))
-    if kept is None or kept[0] is not values:
-        kept = _EVERY_VALUE[id(values)] = (values, frozenset(values))
-    return kept[1]
+    return _derived(values, 'all', frozenset)
+
+
+def value_positions(values: Sequence[Hashable]) -> Mapping[Hashable, int]:
+    """Return each value's position in ``values``, built once per value sequence."""
+    return _derived(values, 'positions', lambda vs: {v: k for k, v in enumerate(vs)})
 
 
 def check_grid(n: int, inside: int, universe: int) -> None:
