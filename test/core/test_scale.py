@@ -20,6 +20,7 @@ multiplies huge integers that nobody reads, and every number is exact or flagged
 """
 
 import random
+import sys
 
 from lfd_ambiguity.core import (Ambiguity, CartesianSpace, CartSet, ExplicitFamily,
                                 IntentionLearner, PowerSetFamily, Primitive, UnrestrictedSpace,
@@ -142,3 +143,30 @@ def test_exact_values_compare_by_value_whatever_their_factors():
     assert Ambiguity.power_of_two(3, minus_one=True) == Ambiguity.of(7)
     assert Ambiguity.of(7) != Ambiguity.of(8)
     assert Ambiguity.power_of_two(0, minus_one=True).collapsed
+
+
+def test_decimals_written_from_a_cached_power_of_two_are_exact():
+    # Long powers of two are written from the decimal power of two of an earlier state, up
+    # or down by a few bits, times a small odd part; each must be the exact decimal.
+    limit = sys.get_int_max_str_digits()
+    sys.set_int_max_str_digits(0)
+    try:
+        rng = random.Random(7)
+        start = ambiguity_module.POWER_DECIMAL_BITS + 1000
+        for step in range(40):
+            shift = start + 20_000 * (step % 5) + rng.choice([-3, -1, 0, 1, 2, 500, -500])
+            odd = rng.choice([1, 3, 2 ** 61 - 1, rng.getrandbits(3000) | 1])
+            assert ambiguity_module.decimal_text(odd, shift) == str(odd << shift)
+            made = Ambiguity.product([Ambiguity.of(odd), Ambiguity.power_of_two(shift)])
+            assert made.decimal(10 ** 6) == str(odd << shift)
+    finally:
+        sys.set_int_max_str_digits(limit)
+
+
+def test_the_bound_on_published_digits_is_above_the_default():
+    assert MAX_DECIMAL_DIGITS <= ambiguity_module.MAX_PUBLISHED_DIGITS == 300_000
+    # Up to the bound a number is written in full, one digit past it is omitted exactly.
+    shift = int((ambiguity_module.MAX_PUBLISHED_DIGITS - 1) / 0.30103)
+    text = Ambiguity.power_of_two(shift).decimal(ambiguity_module.MAX_PUBLISHED_DIGITS)
+    assert text is not None and len(text) <= ambiguity_module.MAX_PUBLISHED_DIGITS
+    assert Ambiguity.power_of_two(shift).decimal(len(text) - 1) is None

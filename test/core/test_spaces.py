@@ -157,3 +157,10 @@ def test_cartesian_space_is_immutable_history(grip_config):
     first = learner.space
     learner.demonstrate({'type': 'ball', 'colour': 'green'})
     assert isinstance(first, CartesianSpace) and first.ambiguity().value == 21
+
+
+def test_all_of_a_value_set_is_its_own_order_and_subsets_are_sorted():
+    colours = ValueSet('colour', tuple(f'c{k}' for k in range(1000)))
+    assert colours.ordered(frozenset(colours.values)) is colours.values   # never sorted
+    assert colours.ordered({'c7', 'c3', 'c500'}) == ('c3', 'c7', 'c500')
+    assert colours.ordered(['c9', 'c1']) == ('c1', 'c9')
