@@ -381,24 +381,27 @@ def full_path() -> None:
     print(f'choose bayesian 50 x 10^4: {median["50 x 10^4"]["choose"] * 1e6:.0f} us')
 
 
+#: Conversions the decimal benchmark times (0: its defaults; a quadratic int-to-str needs 1).
+DECIMAL_REPEATS = int(os.environ.get('BENCH_DECIMAL_REPEATS', '0'))
 #: Bits of the power of two that, times 3, has 10^6 decimal digits.
 DECIMAL_BITS = math.ceil((999_999 - math.log10(3)) / math.log10(2)) + 2
 
 
 def decimal_of_a_million_digits() -> None:
     """Print the decimal of an ambiguity of 10^6 digits after one demonstration, and cold."""
-    from lfd_ambiguity.core.spaces.ambiguity import MAX_DECIMAL_DIGITS, MAX_PUBLISHED_DIGITS
+    from lfd_ambiguity.core.spaces import ambiguity
+    bound = getattr(ambiguity, 'MAX_PUBLISHED_DIGITS', 'none')
     digits = 1_000_000
     Ambiguity.power_of_two(DECIMAL_BITS).decimal(digits)    # the state before
     after, cold = [], []
-    for step in range(max(5, REPEATS // 4)):
+    for step in range(DECIMAL_REPEATS or max(5, REPEATS // 4)):
         ambiguity = Ambiguity.product([Ambiguity.of(3), Ambiguity.power_of_two(
             DECIMAL_BITS - 1 - step % 2)])       # one demonstration later: a fresh object
         start = time.perf_counter()
         text = ambiguity.decimal(digits)
         after.append(time.perf_counter() - start)
         assert text is not None and len(text) == digits
-    for step in range(3):
+    for step in range(DECIMAL_REPEATS or 3):
         value = (3 << (DECIMAL_BITS - 1)) + 2 * step + 1       # odd: written by GMP alone
         start = time.perf_counter()
         Ambiguity.of(value).decimal(digits)
@@ -406,7 +409,7 @@ def decimal_of_a_million_digits() -> None:
     print(f'6. Exact decimal of an ambiguity of {digits} digits after one demonstration '
           f'(from the power of two of the state before), median of {len(after)}; cold (an odd '
           f'number, GMP alone): {statistics.median(cold) * 1e3:.1f} ms; a node sends at most '
-          f'max_decimal_digits (default {MAX_DECIMAL_DIGITS}, at most {MAX_PUBLISHED_DIGITS})')
+          f'max_decimal_digits (default {ambiguity.MAX_DECIMAL_DIGITS}, at most {bound})')
     print(f'decimal of 10^6 digits: {statistics.median(after) * 1e3:.1f} ms')
 
 
