@@ -24,8 +24,8 @@ The decimal is written once per ambiguity (a published state reuses it). GMP (gm
 in subquadratic time, where CPython's int-to-str is quadratic. A large power of two times a
 small odd part is written from the decimal power of two of an earlier state (libmpdec keeps
 base-10 digits, so 2^e from a cached 2^e' is one exact multiplication or division by 2^|e - e'|,
-and printing it is linear): a demonstration that changes the exponent by a few costs a few
-milliseconds even at 10^6 digits.
+and printing it is linear): a demonstration that changes the exponent by a few costs a small
+multiplication and a linear print, not a conversion from scratch (docs/benchmarks.md).
 """
 
 from collections import OrderedDict
