@@ -331,19 +331,20 @@ def full_path_times(size: int, parameters: int, cycles: int) -> dict[str, list[f
     session, names = _session(size, parameters)
     messages, stamp = AmbiguityMessages(), Time()
     candidates = [[(name, f'v{k}') for name in names] for k in range(3)]
-    times: dict[str, list[float]] = {'demonstrate': [], 'choose': []}
-    clock = time.perf_counter
+    times: dict[str, list[float]] = {'demonstrate': [], 'choose': [], 'demonstrate wall': []}
+    clock, wall = time.thread_time, time.perf_counter
     for cycle in range(cycles):
         for j in range(NEW_VALUES):
             event = Event(DEMONSTRATION, 'grip', f'c{cycle}-{j}',
                           {'parameters': [[name, f'v{j}'] for name in names]})
-            start = clock()
+            start, start_wall = clock(), wall()
             messages.message(session.apply(event).report, stamp)
-            middle = clock()
+            middle, middle_wall = clock(), wall()
             fill_choice(ChooseParameters.Response(),
                         session.choose('grip', candidates, 'bayesian'))
             end = clock()
             times['demonstrate'].append(middle - start)
+            times['demonstrate wall'].append(middle_wall - start_wall)
             times['choose'].append(end - middle)
         session.reset('grip')
     return times
@@ -353,7 +354,7 @@ def full_path() -> None:
     """Print 5: the full path's lines for the checker, and choose bayesian beside them."""
     cases = {'10': (10, 4), '10^4': (10_000, 4), '50 x 10^4': (10_000, 50)}
     samples: dict[str, dict[str, list[float]]] = {
-        name: {'demonstrate': [], 'choose': []} for name in cases}
+        name: {'demonstrate': [], 'choose': [], 'demonstrate wall': []} for name in cases}
     for name, (size, parameters) in cases.items():
         full_path_times(size, parameters, 1)     # warm the per-universe caches
     gc.disable()
@@ -368,9 +369,13 @@ def full_path() -> None:
               for name, kinds in samples.items()}
     print('5. Full path of one demonstration of a new value (validation, Algorithm 1, report '
           'with posterior, message fill; journal off), median of '
-          f'{len(samples["10"]["demonstrate"])}; then choose bayesian with 3 candidates')
+          f'{len(samples["10"]["demonstrate"])}; then choose bayesian with 3 candidates. CPU '
+          'time of the thread (on a loaded shared machine preemption stretches wall time)')
     print(f'   4 parameters: |V| = 10 {median["10"]["demonstrate"] * 1e6:8.1f} us   '
-          f'|V| = 10^4 {median["10^4"]["demonstrate"] * 1e6:8.1f} us')
+          f'|V| = 10^4 {median["10^4"]["demonstrate"] * 1e6:8.1f} us   (wall: '
+          f'{median["10"]["demonstrate wall"] * 1e6:.1f} us, '
+          f'{median["10^4"]["demonstrate wall"] * 1e6:.1f} us; 50 x 10^4 '
+          f'{median["50 x 10^4"]["demonstrate wall"] * 1e6:.0f} us)')
     print('full path ratio |V|=10^4 / |V|=10: '
           f'{median["10^4"]["demonstrate"] / median["10"]["demonstrate"]:.2f}')
     print(f'full path 50 x 10^4: {median["50 x 10^4"]["demonstrate"] * 1e6:.0f} us')
@@ -389,27 +394,34 @@ DECIMAL_BITS = math.ceil((999_999 - math.log10(3)) / math.log10(2)) + 2
 
 def decimal_of_a_million_digits() -> None:
     """Print the decimal of an ambiguity of 10^6 digits after one demonstration, and cold."""
-    from lfd_ambiguity.core.spaces import ambiguity
-    bound = getattr(ambiguity, 'MAX_PUBLISHED_DIGITS', 'none')
+    from lfd_ambiguity.core.spaces import ambiguity as module
+    bound = getattr(module, 'MAX_PUBLISHED_DIGITS', 'none')
     digits = 1_000_000
     Ambiguity.power_of_two(DECIMAL_BITS).decimal(digits)    # the state before
-    after, cold = [], []
+    after: list[float] = []
+    after_wall: list[float] = []
+    cold: list[float] = []
     for step in range(DECIMAL_REPEATS or max(5, REPEATS // 4)):
         ambiguity = Ambiguity.product([Ambiguity.of(3), Ambiguity.power_of_two(
             DECIMAL_BITS - 1 - step % 2)])       # one demonstration later: a fresh object
-        start = time.perf_counter()
+        forget = getattr(module, '_long_text', None)
+        if forget is not None:
+            forget.cache_clear()       # a new state: its text was never written
+        start, start_wall = time.thread_time(), time.perf_counter()
         text = ambiguity.decimal(digits)
-        after.append(time.perf_counter() - start)
+        after.append(time.thread_time() - start)
+        after_wall.append(time.perf_counter() - start_wall)
         assert text is not None and len(text) == digits
     for step in range(DECIMAL_REPEATS or 3):
         value = (3 << (DECIMAL_BITS - 1)) + 2 * step + 1       # odd: written by GMP alone
-        start = time.perf_counter()
+        start = time.thread_time()
         Ambiguity.of(value).decimal(digits)
-        cold.append(time.perf_counter() - start)
+        cold.append(time.thread_time() - start)
     print(f'6. Exact decimal of an ambiguity of {digits} digits after one demonstration '
-          f'(from the power of two of the state before), median of {len(after)}; cold (an odd '
-          f'number, GMP alone): {statistics.median(cold) * 1e3:.1f} ms; a node sends at most '
-          f'max_decimal_digits (default {ambiguity.MAX_DECIMAL_DIGITS}, at most {bound})')
+          f'(from the power of two of the state before), median of {len(after)}, CPU time '
+          f'(wall {statistics.median(after_wall) * 1e3:.1f} ms); cold (an odd number, GMP '
+          f'alone): {statistics.median(cold) * 1e3:.1f} ms; a node sends at most '
+          f'max_decimal_digits (default {module.MAX_DECIMAL_DIGITS}, at most {bound})')
     print(f'decimal of 10^6 digits: {statistics.median(after) * 1e3:.1f} ms')
 
 
