@@ -249,7 +249,7 @@ class IntentionLearner:
         members = summary.most_probable
         if members is None:
             return ''
-        if self._phrase[0] is members:
+        if self._phrase[0] == members:      # an unchanged hypothesis (V compares by identity)
             return self._phrase[1]
         if not isinstance(self.initial_space, CartesianSpace):
             text = hypothesis_phrase(self.primitive, members, False,

@@ -85,17 +85,25 @@ def _tail_sums(universe: int, start: int, p: int) -> tuple[float, float, float]:
 
 
 @lru_cache(maxsize=1024)
-def _head(universe: int, relevant: float, b: int, start: int
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Return, for the head sizes max(b, 1)..M-1: log s, log(count x prior), log prior."""
+def _head(universe: int, relevant: float, b: int, start: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return, for the head sizes max(b, 1)..M-1, log s and rows log(count x prior), log prior."""
     first = max(b, 1)
     log_rest = math.log(relevant) - math.log(universe - 1)
     log_choose = log_choose_table(universe)
     log_s = np.log(np.arange(first, start, dtype=float))
     log_cb = np.array([math.lgamma(s + 1) - math.lgamma(s - b + 1) - math.lgamma(b + 1)
                        for s in range(first, start)])
-    return (log_s, log_rest - float(log_choose[b]) + log_cb,
-            log_rest - log_choose[first:start])
+    rows = np.vstack((log_rest - float(log_choose[b]) + log_cb,
+                      log_rest - log_choose[first:start]))
+    rows.flags.writeable = False
+    return log_s, rows
+
+
+@lru_cache(maxsize=1024)
+def _tail_offset(universe: int, relevant: float, b: int, start: int) -> float:
+    """Return log(rho / ((N - 1) C(N, b) b!)) + b log M, the tail's constant part."""
+    return (math.log(relevant) - math.log(universe - 1) - float(log_choose_table(universe)[b])
+            - math.lgamma(b + 1) + b * math.log(start))
 
 
 def _head_start(b: int) -> int:
@@ -139,13 +147,12 @@ def noise_free_size_sum(universe: int, relevant: float, b: int, n: int
     relative0 = a0 / s0 * delta + 4 * factors * _EPS
     relative1 = a1 / -s1 * delta + 4 * factors * _EPS
     # log(count x weight) of size s: log_rest - log C(N, b) + log C(s, b) - n log s.
-    tail_log = (log_rest - float(log_choose_table(universe)[b]) - math.lgamma(b + 1)
-                + (b - n) * math.log(start) + math.log(s0))
+    tail_log = (_tail_offset(universe, relevant, b, start) - n * math.log(start)
+                + math.log(s0))
     tail_mean = s1 / s0
-    # The head, term by term.
-    log_s, head_count, head_weight = _head(universe, relevant, b, start)
-    log_w = head_weight - n * log_s
-    terms = head_count - n * log_s
+    # The head, term by term: row 0 log(count x weight), row 1 log weight.
+    log_s, rows = _head(universe, relevant, b, start)
+    terms, log_w = rows - n * log_s
     head_top = float(terms.max())
     shares = np.exp(terms - head_top)
     head_total = float(shares.sum())
