@@ -208,3 +208,14 @@ def test_choose_bayesian_at_ten_thousand_values_is_the_direct_choice():
     assert list(fast.ranking.order) == list(slow.ranking.order)
     assert list(fast.ranking.confidence) == pytest.approx(list(slow.ranking.confidence),
                                                           rel=1e-9)
+
+
+def test_values_kept_per_sequence_are_bounded_and_rebuilt_alike():
+    first = tuple(f'w{k}' for k in range(100))
+    member = every_value(first)
+    assert member is every_value(first) and member == frozenset(first)
+    for k in range(member_weights.PER_VALUES_KEPT + 5):     # Ĥ lists its instances anew
+        every_value([f'i{k}', f'j{k}'])
+    assert len(member_weights._PER_VALUES) <= member_weights.PER_VALUES_KEPT
+    again = every_value(first)
+    assert again == member and member_weights.value_positions(first)['w7'] == 7

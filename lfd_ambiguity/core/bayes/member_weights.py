@@ -32,6 +32,7 @@ explicit lists) are weighed in :mod:`member_lists`.
 """
 
 from abc import ABC, abstractmethod
+from collections import OrderedDict
 import copy
 from functools import lru_cache
 from itertools import combinations
@@ -371,14 +372,19 @@ class PowerSetWeights(MemberWeights):
 
 
 #: Per value sequence (by identity; the sequence is kept so its id stays unique): the sequence
-#: and what was derived from it (all of it as one member, each value's position).
-_PER_VALUES: dict[int, tuple[Sequence[Hashable], dict]] = {}
+#: and what was derived from it (all of it as one member, each value's position); the most
+#: recently used PER_VALUES_KEPT sequences (Ĥ lists its instances anew per posterior).
+_PER_VALUES: 'OrderedDict[int, tuple[Sequence[Hashable], dict]]' = OrderedDict()
+PER_VALUES_KEPT = 128
 
 
 def _derived(values: Sequence[Hashable], what: str, build: Callable) -> Any:
     kept = _PER_VALUES.get(id(values))
     if kept is None or kept[0] is not values:
         kept = _PER_VALUES[id(values)] = (values, {})
+        while len(_PER_VALUES) > PER_VALUES_KEPT:
+            _PER_VALUES.popitem(last=False)
+    _PER_VALUES.move_to_end(id(values))
     if what not in kept[1]:
         kept[1][what] = build(values)
     return kept[1][what]
