@@ -309,7 +309,7 @@ class PowerSetWeights(MemberWeights):
                 high -= 1
 
     def _closed_stream(self, base: Member) -> Iterator[Scored]:
-        """Yield the members holding ``base``, heaviest first, listing other values only if needed."""
+        """Yield the members holding ``base``, heaviest first; list other values only if needed."""
         values = self._values()
         anonymous: Optional[list] = None
         for size, log_w in self._sizes_by_weight(base):
