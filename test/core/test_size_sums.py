@@ -22,7 +22,7 @@ from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import (CartesianSpace, CartSet, DemonstrationError, IntentionLearner,
                                 PowerSetFamily, Primitive, TeachingSession, ValueSet)
 from lfd_ambiguity.core.bayes import member_weights, size_sums
-from lfd_ambiguity.core.bayes.member_weights import Evidence, every_value, PowerSetWeights
+from lfd_ambiguity.core.bayes.member_weights import every_value, Evidence, PowerSetWeights
 from lfd_ambiguity.core.bayes.power_set_sums import noise_free_power_set
 from lfd_ambiguity.core.bayes.preference import Preference
 from lfd_ambiguity.core.bayes.size_sums import (noise_free_size_sum, SIZE_SUM_ERROR,

@@ -23,7 +23,7 @@ group, so a value set of 10^4 values costs as much as its demonstrated values.
 import math
 from typing import Hashable, Iterator, Sequence
 
-from .member_weights import (Evidence, every_value, Member, MemberWeights, NEG_INF, pool,
+from .member_weights import (every_value, Evidence, Member, MemberWeights, NEG_INF, pool,
                              Scored, value_positions)
 from ..feedback.semirings import WeightSum
 
