@@ -45,7 +45,7 @@ from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
 from ..core.config import is_name, scan_params_file, SPACE_KINDS, unlisted_setting
 from ..core.errors import ConfigError
 from ..core.persistence.journal import default_journal_path, DEFAULT_SYNC, SYNC_MODES
-from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
+from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS, MAX_PUBLISHED_DIGITS
 
 
 @dataclass(frozen=True)
@@ -164,7 +164,7 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('max_decimal_digits', Parameter.Type.INTEGER,
                   'Longest exact ambiguity sent in decimal; a longer one is sent with '
                   'decimal_omitted true (log2_ambiguity stays exact). Changing it republishes.',
-                  MAX_DECIMAL_DIGITS, read_only=False, integer_range=(1, 1_000_000)),
+                  MAX_DECIMAL_DIGITS, read_only=False, integer_range=(1, MAX_PUBLISHED_DIGITS)),
     ParameterSpec('choose_strategy', Parameter.Type.STRING,
                   'Strategy of a choose_parameters request that names none. Changing it '
                   'changes no learning, only how the robot acts.',

@@ -27,12 +27,13 @@ the same factors for its per-parameter weights, and runs the exact programme of
 
 from dataclasses import dataclass
 from functools import singledispatch
+from itertools import islice
 import math
 from typing import Hashable, Iterable, Mapping, Optional, Sequence
 
 from .family_weights import family_weights
-from .member_weights import (Evidence, Member, MemberWeights, no_weight, POSTERIOR_MAX_UNIVERSE,
-                             Scored, value_set_too_large)
+from .member_weights import (every_value, Evidence, Member, MemberWeights, no_weight,
+                             POSTERIOR_MAX_UNIVERSE, Scored, value_set_too_large)
 from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
 from ..feedback.semirings import WeightSum
@@ -127,7 +128,7 @@ class PowerSetFactor(ParameterFactor):
         self._summed = ''
         self._size = 0
         self._best: Optional[Scored] = None
-        self._anonymous: tuple = (None, 0, ())
+        self._anonymous: tuple = (None, 0, [])
         self._member: tuple = (None, 0, _EMPTY)
 
     def measure(self) -> WeightSum:
@@ -154,19 +155,28 @@ class PowerSetFactor(ParameterFactor):
             return self._best
         return self._best[0], self._power_member(self._size - len(self.hard))
 
-    def _anonymous_values(self) -> Sequence[Hashable]:
-        """Values neither hard nor demonstrated, in value-set order (cached: both only grow)."""
+    def _anonymous_values(self, extra: int) -> Sequence[Hashable]:
+        """Return the first ``extra`` values neither hard nor demonstrated, in value-set order."""
+        if not extra:
+            return ()
         hard, seen, listed = self._anonymous
-        if hard is not self.hard or seen != len(self.counts):
-            listed = [v for v in self.values if v not in self.hard and v not in self.counts]
+        if hard is not self.hard or seen != len(self.counts) or len(listed) < extra:
+            # Scan only as far as needed: a short prefix costs its length plus the skips.
+            listed = list(islice((v for v in self.values if v not in self.hard
+                                  and v not in self.counts), extra))
             self._anonymous = (self.hard, len(self.counts), listed)
-        return listed
+        return listed[:extra]
 
     def _power_member(self, extra: int) -> Member:
         """Return the hard values and the first ``extra`` others in value-set order (cached)."""
         hard, cached_extra, member = self._member
         if hard is not self.hard or cached_extra != extra:
-            member = self.hard | frozenset(self._anonymous_values()[:extra])
+            if not extra:
+                member = self.hard
+            elif len(self.hard) + extra == self.universe:    # every value: the wildcard V
+                member = every_value(self.values)
+            else:
+                member = self.hard | frozenset(self._anonymous_values(extra))
             self._member = (self.hard, extra, member)
         return member
 
