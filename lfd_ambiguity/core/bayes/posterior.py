@@ -120,7 +120,10 @@ class Posterior:
             else:
                 def count(r, x, universe=self.primitive.instance_space_size):
                     return power_set_count(universe, r, x)
-            terms.append(ParameterTerms(frozenset(hard), p.weights.measure, count))
+            # Values no evidence names weigh alike in a symmetric family (and in Ĥ).
+            named = frozenset(p.weights.evidence.counts) if (
+                p.family is None or p.family.symmetric) else None
+            terms.append(ParameterTerms(frozenset(hard), p.weights.measure, count, named))
         return terms
 
     def total(self, extra: Optional[Instance] = None) -> WeightSum:

@@ -38,13 +38,25 @@ from ..spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace, Unrestri
 from ..spaces.value_sets import Instance, Primitive
 
 
+#: Recent Cartesian spaces after negatives kept with their counts (a verdict's check counts,
+#: the report after it asks again).
+_RECENT_SPACES = 8
+_recent: dict[tuple[int, frozenset], 'CartesianFeedbackSpace'] = {}
+
+
 def with_negatives(space: HypothesisSpace, negatives: Iterable[Instance]) -> HypothesisSpace:
     """Return ``space`` without the hypotheses containing a negative (itself if there is none)."""
     negatives = frozenset(negatives)
     if not negatives:
         return space
     if isinstance(space, CartesianSpace):
-        return CartesianFeedbackSpace(space.primitive, space, negatives)
+        key = (id(space), negatives)
+        found = _recent.get(key)
+        if found is None or found.base is not space:
+            found = _recent[key] = CartesianFeedbackSpace(space.primitive, space, negatives)
+            while len(_recent) > _RECENT_SPACES:
+                del _recent[next(iter(_recent))]
+        return found
     if isinstance(space, UnrestrictedSpace):
         return UnrestrictedFeedbackSpace(space.primitive, space, negatives)
     raise TypeError(f'no negative feedback for {type(space).__name__}')
@@ -113,8 +125,10 @@ class CartesianFeedbackSpace(HypothesisSpace):
         terms = []
         for k, cart_set in enumerate(self.base.cart_sets):
             hard = cart_set.demonstrated | ({extra[k]} if extra is not None else set())
-            counter = cart_set.family.count_members
-            terms.append(ParameterTerms(frozenset(hard), counter, counter))
+            family = cart_set.family
+            terms.append(ParameterTerms(frozenset(hard), family.count_members,
+                                        family.count_members,
+                                        frozenset() if family.symmetric else None))
         return terms
 
     def _count(self, extra: Optional[Instance] = None) -> int:

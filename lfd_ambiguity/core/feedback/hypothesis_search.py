@@ -26,12 +26,14 @@ from dataclasses import dataclass
 import heapq
 from typing import Callable, Hashable, Iterator, Optional, Sequence
 
-from .negatives import ComplexityError
+from .budget import check_deadline, ComplexityError, compute_budget, expired
 
 Member = frozenset[Hashable]
 Scored = tuple[float, Member]
 #: Hypotheses the search may pop (and reject) before it gives up.
 SEARCH_BUDGET = 200_000
+#: Pops between two looks at the clock.
+CLOCK_EVERY = 512
 
 
 class LazyList:
@@ -62,7 +64,17 @@ class Found:
 def best_first(streams: Sequence[Iterator[Scored]],
                reject: Callable[[tuple[Member, ...]], bool], limit: int,
                budget: int = SEARCH_BUDGET) -> Found:
-    """Return up to ``limit`` best hypotheses not rejected (each stream best first)."""
+    """
+    Return up to ``limit`` best hypotheses not rejected (each stream best first).
+
+    Truncated when ``budget`` pops or the compute budget (:mod:`budget`) ran out.
+    """
+    with compute_budget():
+        return _best_first(streams, reject, limit, budget)
+
+
+def _best_first(streams: Sequence[Iterator[Scored]],
+                reject: Callable[[tuple[Member, ...]], bool], limit: int, budget: int) -> Found:
     lists = [LazyList(s) for s in streams]
     start = tuple(0 for _ in lists)
     firsts = [lst.get(0) for lst in lists]
@@ -74,7 +86,7 @@ def best_first(streams: Sequence[Iterator[Scored]],
     pops = 0
     while heap and len(found) < limit:
         pops += 1
-        if pops > budget:
+        if pops > budget or (pops % CLOCK_EVERY == 0 and expired()):
             return Found(tuple(found), True)
         negative_score, index = heapq.heappop(heap)
         members = tuple(lst.get(k)[1] for lst, k in zip(lists, index))
@@ -98,18 +110,26 @@ def contains_any(members: Sequence[Member], negatives: Sequence[Sequence[Hashabl
 
 
 def best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
-                  evaluations: int = 32, slack: float = 1e-12):
+                  evaluations: Optional[int] = None, slack: float = 1e-12):
     """
     Return (candidate, score) maximising ``exact`` (ties: earliest candidate), bound-pruned.
 
     ``upper(c) >= exact(c)`` must hold (within ``slack``); candidates are scored exactly in
-    order of their bound, and the search stops once no bound can beat or tie the best.
+    order of their bound, and the search stops once no bound can beat or tie the best. It is
+    refused (too_complex) past ``evaluations`` exact scores, if given, or the compute budget.
     """
+    with compute_budget():
+        return _best_by_bound(candidates, upper, exact, evaluations, slack)
+
+
+def _best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
+                   evaluations: Optional[int], slack: float):
     bounds = [float(upper(c)) for c in candidates]
     order = sorted(range(len(candidates)), key=lambda k: (-bounds[k], k))
     best: Optional[tuple[int, object]] = None
     spent = 0
     for k in order:
+        check_deadline('comparing the instances left by the negatives')
         if best is not None:
             top = float(best[1])
             if bounds[k] < top * (1 - slack) - slack:
@@ -117,7 +137,7 @@ def best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
             if k > best[0] and bounds[k] <= top * (1 + slack) + slack:
                 continue    # could at most tie, and loses the tie to an earlier candidate
         spent += 1
-        if spent > evaluations:
+        if evaluations is not None and spent > evaluations:
             raise ComplexityError('the negatives leave too many instances to compare exactly; '
                                   'give candidates instead')
         score = exact(candidates[k])

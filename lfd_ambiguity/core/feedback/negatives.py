@@ -23,33 +23,33 @@ the space is no longer a Cartesian product. Its size (or its posterior mass) is 
 2. The remaining "joint" negatives are pruned: one no remaining hypothesis contains is dropped,
    and so is one whose hypotheses all contain another kept negative (A_n within A_m).
 3. A dynamic programme runs over the parameters; its state is the set of joint negatives still
-   contained in the partial hypothesis, and per parameter the members are grouped by which of
-   the alive negatives' values they contain, each group measured in closed form. The last
-   parameter only needs the group avoiding every alive value. Terms are never signed, so the
-   same programme sums float posterior weights without cancellation (:mod:`semirings`).
+   contained in the partial hypothesis (a bit mask), and per parameter the members are grouped
+   by which of the alive negatives' values they contain, each group measured in closed form
+   (interchangeable values measured once per how many are in or out). The last parameter only
+   needs the group avoiding every alive value, so states are pooled by that set first. Terms
+   are never signed, so the same programme sums float posterior weights without cancellation
+   (:mod:`semirings`).
 
 Exact counting after negatives is #P-hard in general (counting independent sets of a bipartite
-graph reduces to it), so some inputs are exponential; a budget turns those into a clear
-ComplexityError instead of a hung node.
+graph reduces to it), so some inputs are exponential. Before each parameter the programme
+counts the groups it is about to visit and refuses (ComplexityError, too_complex) when they
+cannot fit the compute budget (:mod:`budget`); inside it the clock is checked as it goes.
 """
 
 from dataclasses import dataclass
-from itertools import combinations
-from typing import Callable, Generic, Hashable, Iterable, Sequence
+from typing import Callable, Generic, Hashable, Iterable, Optional, Sequence
 
+from .budget import check_deadline, ComplexityError, compute_budget, remaining
 from .semirings import M, Semiring
-from ..errors import LfdError
 
 Values = frozenset[Hashable]
-#: Member groups the programme may visit before it gives up.
-DEFAULT_BUDGET = 1 << 16
+#: Member groups the programme visits per second (a conservative rate for its cost estimate).
+GROUPS_PER_SECOND = 400_000
+#: Groups between two looks at the clock.
+CLOCK_EVERY = 2048
 
-
-class ComplexityError(LfdError):
-    """The negatives interlock so much that exact counting would take too long."""
-
-    def __init__(self, message: str) -> None:
-        super().__init__(message, 'too_complex')
+__all__ = ['ComplexityError', 'constrained_total', 'normalise', 'NormalisedNegatives',
+           'ParameterTerms']
 
 
 @dataclass(frozen=True)
@@ -61,6 +61,9 @@ class ParameterTerms(Generic[M]):
     measure: Callable[[Values, Values], M]
     #: count(R, X): how many of those members have a non-zero measure (exact).
     count: Callable[[Values, Values], int]
+    #: None: every value may measure differently. A set: values outside it are
+    #: interchangeable, so measure(R, X) depends on them only through how many R and X hold.
+    named: Optional[Values] = None
 
 
 @dataclass(frozen=True)
@@ -105,57 +108,171 @@ def normalise(terms: Sequence[ParameterTerms], negatives: Iterable[Sequence[Hash
 
 
 def constrained_total(terms: Sequence[ParameterTerms[M]], negatives: Iterable[Sequence[Hashable]],
-                      semiring: Semiring[M], budget: int = DEFAULT_BUDGET) -> M:
-    """Measure of the hypotheses (one member per parameter) containing no negative."""
+                      semiring: Semiring[M], budget: Optional[int] = None) -> M:
+    """
+    Measure of the hypotheses (one member per parameter) containing no negative.
+
+    ``budget`` caps the member groups visited (default: what fits the compute budget's time
+    left at GROUPS_PER_SECOND); beyond either the cap or the clock: ComplexityError.
+    """
     norm = normalise(terms, negatives)
     if norm.collapsed:
         return semiring.zero
-    joint = norm.joint
-    cache: dict[tuple, M] = {}
-    spent = 0
+    with compute_budget():
+        return _Programme(terms, norm, semiring, budget).run()
 
-    def measure(i: int, required: Values, avoided: Values) -> M:
-        nonlocal spent
-        spent += 1
-        if spent > budget:
-            raise ComplexityError(
-                f'{len(joint)} interlocking negative instances would need more than '
-                f'{budget} exact terms to count; give demonstrations instead')
-        key = (i, required, avoided)
-        if key not in cache:
-            cache[key] = terms[i].measure(required, avoided | norm.forbidden[i])
-        return cache[key]
 
-    order = sorted(range(len(terms)), key=lambda i: (
-        len({n[i] for n in joint} - terms[i].hard), i))
-    states: dict[int, M] = {(1 << len(joint)) - 1: semiring.one}
-    result = semiring.zero
-    for position, i in enumerate(order):
-        hard = terms[i].hard
-        last = position == len(order) - 1
-        next_states: dict[int, M] = {}
+class _Programme(Generic[M]):
+    """The programme over bit masks: negatives alive as bits, open values of one parameter too."""
+
+    def __init__(self, terms: Sequence[ParameterTerms[M]], norm: NormalisedNegatives,
+                 semiring: Semiring[M], budget: Optional[int]) -> None:
+        self.terms, self.norm, self.semiring = terms, norm, semiring
+        self.joint = norm.joint
+        self.budget = budget
+        self.spent = 0
+        self._cache: dict[tuple, M] = {}
+
+    def _refuse(self, groups: int) -> ComplexityError:
+        return ComplexityError(
+            f'{len(self.joint)} interlocking negative instances would need about {groups} '
+            'exact terms to count, more than the compute budget allows; give '
+            'demonstrations instead')
+
+    def _afford(self, groups: int) -> None:
+        """Refuse before a step whose groups cannot fit the cap or the time left."""
+        cap = self.budget if self.budget is not None else int(
+            max(remaining(), 0.0) * GROUPS_PER_SECOND)
+        if self.spent + groups > cap:
+            raise self._refuse(self.spent + groups)
+
+    def _tick(self) -> None:
+        self.spent += 1
+        if self.spent % CLOCK_EVERY == 0:
+            check_deadline('counting after the negatives')
+
+    def _measure(self, i: int, values: Sequence[Hashable], named: Optional[int],
+                 inside: int, avoided: int) -> M:
+        """Measure the members of parameter i holding ``inside`` and avoiding ``avoided``."""
+        if named is None:
+            key: tuple = (i, inside, avoided)
+        else:   # interchangeable values count only by how many are in or out
+            key = (i, inside & named, avoided & named, (inside & ~named).bit_count(),
+                   (avoided & ~named).bit_count())
+        cached = self._cache.get(key)
+        if cached is None:
+            term = self.terms[i]
+            cached = self._cache[key] = term.measure(
+                term.hard | _picked(values, inside),
+                _picked(values, avoided) | self.norm.forbidden[i])
+        return cached
+
+    def run(self) -> M:
+        semiring, joint, terms = self.semiring, self.joint, self.terms
+        if not joint:
+            result = semiring.one
+            for i, term in enumerate(terms):
+                result = semiring.mul(result, term.measure(term.hard, self.norm.forbidden[i]))
+            return result
+        order = sorted(range(len(terms)), key=lambda i: (
+            len({n[i] for n in joint} - terms[i].hard), i))
+        states: dict[int, M] = {(1 << len(joint)) - 1: semiring.one}
+        for position, i in enumerate(order):
+            hard = terms[i].hard
+            values = sorted({n[i] for n in joint} - hard, key=repr)
+            bit = {v: 1 << k for k, v in enumerate(values)}
+            value_of = [0 if n[i] in hard else bit[n[i]] for n in joint]
+            held_by = [0] * len(values)     # per open value: the negatives naming it
+            sure = 0                        # the negatives whose value here is certain
+            for a, n in enumerate(joint):
+                if n[i] in hard:
+                    sure |= 1 << a
+                else:
+                    held_by[bit[n[i]].bit_length() - 1] |= 1 << a
+            named = None if terms[i].named is None else sum(
+                bit[v] for v in values if v in terms[i].named)
+            opens = _OrTable(value_of)
+            if position == len(order) - 1:
+                states = self._last(i, values, named, states, sure, opens)
+                break
+            self._afford(sum(1 << opens.of(alive).bit_count() for alive in states))
+            states = self._step(i, values, named, states, sure, opens, _OrTable(held_by))
+        return states.get(0, semiring.zero)
+
+    def _step(self, i: int, values: Sequence[Hashable], named: Optional[int],
+              states: dict[int, M], sure: int, opens: '_OrTable', held: '_OrTable'
+              ) -> dict[int, M]:
+        """Split every state by which of its open values the member of parameter i holds."""
+        semiring = self.semiring
+        following: dict[int, M] = {}
         for alive, acc in states.items():
-            members = [a for a in range(len(joint)) if alive >> a & 1]
-            if last:
-                if any(joint[a][i] in hard for a in members):
-                    continue    # that negative is in every completion
-                group = measure(i, hard, frozenset(joint[a][i] for a in members))
-                result = semiring.add(result, semiring.mul(acc, group))
-                continue
-            open_values = sorted({joint[a][i] for a in members} - hard, key=repr)
-            for size in range(len(open_values) + 1):
-                for chosen in combinations(open_values, size):
-                    inside = frozenset(chosen)
-                    group = measure(i, hard | inside, frozenset(open_values) - inside)
-                    if semiring.is_zero(group):
-                        continue
-                    still = 0
-                    for a in members:
-                        if joint[a][i] in hard or joint[a][i] in inside:
-                            still |= 1 << a
+            open_mask = opens.of(alive)
+            kept = alive & sure
+            inside = open_mask
+            while True:     # every sub-mask of open_mask, open_mask first, 0 last
+                self._tick()
+                group = self._measure(i, values, named, inside, open_mask ^ inside)
+                if not semiring.is_zero(group):
+                    still = kept | (alive & held.of(inside))
                     value = semiring.mul(acc, group)
-                    previous = next_states.get(still)
-                    next_states[still] = value if previous is None else semiring.add(
+                    previous = following.get(still)
+                    following[still] = value if previous is None else semiring.add(
                         previous, value)
-        states = next_states
-    return result
+                if not inside:
+                    break
+                inside = (inside - 1) & open_mask
+        return following
+
+    def _last(self, i: int, values: Sequence[Hashable], named: Optional[int],
+              states: dict[int, M], sure: int, opens: '_OrTable') -> dict[int, M]:
+        """The last parameter avoids every value still alive: pool states by that set."""
+        semiring = self.semiring
+        self._afford(len(states))
+        pooled: dict[int, M] = {}
+        for alive, acc in states.items():
+            self._tick()
+            if alive & sure:
+                continue    # that negative is in every completion
+            avoided = opens.of(alive)
+            previous = pooled.get(avoided)
+            pooled[avoided] = acc if previous is None else semiring.add(previous, acc)
+        result = semiring.zero
+        for avoided, acc in pooled.items():
+            self._tick()
+            result = semiring.add(result, semiring.mul(
+                acc, self._measure(i, values, named, 0, avoided)))
+        return {0: result}
+
+
+def _picked(values: Sequence[Hashable], mask: int) -> Values:
+    """Return the values whose bits are set in ``mask``."""
+    picked = []
+    while mask:
+        low = mask & -mask
+        picked.append(values[low.bit_length() - 1])
+        mask ^= low
+    return frozenset(picked)
+
+
+class _OrTable:
+    """The OR of ``items[a]`` over the set bits a of a mask, by byte-wise lookup tables."""
+
+    def __init__(self, items: Sequence[int]) -> None:
+        self._tables = []
+        for start in range(0, len(items), 8):
+            chunk = items[start:start + 8]
+            table = [0] * (1 << len(chunk))
+            for mask in range(1, len(table)):
+                low = mask & -mask
+                table[mask] = table[mask ^ low] | chunk[low.bit_length() - 1]
+            self._tables.append(table)
+
+    def of(self, mask: int) -> int:
+        """Return the OR over the set bits of ``mask``."""
+        result = 0
+        for table in self._tables:
+            if not mask:
+                break
+            result |= table[mask & 0xFF]
+            mask >>= 8
+        return result

@@ -1,0 +1,77 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+One compute budget per verdict or request, so no peer message can freeze the node.
+
+Exact counting after negatives is #P-hard, so some verdicts and requests cannot be answered
+exactly in reasonable time. Each verdict (the count and the posterior it needs) and each
+choose, explain or suggest request runs inside :func:`compute_budget`: loops call
+:func:`check_deadline`, and past COMPUTE_BUDGET_SECONDS of wall-clock time the call is refused
+``too_complex`` with nothing changed. Cost estimates compare with :func:`remaining` before a
+loop starts, so a hopeless call is refused at once rather than after the budget.
+"""
+
+from contextlib import contextmanager
+from contextvars import ContextVar
+import time
+from typing import Iterator, Optional
+
+from ..errors import LfdError
+
+#: Wall-clock seconds one verdict or request may compute before it is refused too_complex.
+COMPUTE_BUDGET_SECONDS = 1.0
+
+
+class ComplexityError(LfdError):
+    """The negatives interlock so much that exact counting would take too long."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__(message, 'too_complex')
+
+
+_deadline: ContextVar[Optional[float]] = ContextVar('lfd_compute_deadline', default=None)
+
+
+@contextmanager
+def compute_budget(seconds: float = COMPUTE_BUDGET_SECONDS) -> Iterator[None]:
+    """Run the body under one budget; nested calls share the outermost one."""
+    if _deadline.get() is not None:
+        yield
+        return
+    token = _deadline.set(time.monotonic() + seconds)
+    try:
+        yield
+    finally:
+        _deadline.reset(token)
+
+
+def remaining() -> float:
+    """Return the seconds left in the current budget (a whole budget outside any)."""
+    deadline = _deadline.get()
+    return COMPUTE_BUDGET_SECONDS if deadline is None else deadline - time.monotonic()
+
+
+def expired() -> bool:
+    """Tell whether the current budget is spent (never outside a budget)."""
+    deadline = _deadline.get()
+    return deadline is not None and time.monotonic() > deadline
+
+
+def check_deadline(what: str) -> None:
+    """Refuse (too_complex) once the current budget is spent; ``what`` names the work."""
+    if expired():
+        raise ComplexityError(f'{what} would take more than the compute budget of '
+                              f'{COMPUTE_BUDGET_SECONDS:g} s; give candidates or '
+                              'demonstrations instead')
