@@ -25,6 +25,7 @@ from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
 from .bayes.preference import Preference
 from .errors import DemonstrationError, LfdError
+from .feedback.budget import compute_budget
 from .feedback.feedback_space import with_negatives
 from .spaces.ambiguity import Ambiguity
 from .spaces.cart_sets import CartSet
@@ -140,9 +141,10 @@ class IntentionLearner:
             negatives = self.negatives | {instance}
             if self._pending is None or self._pending[0] != negatives:
                 # Count now: a ComplexityError refuses the verdict before anything changes.
-                with_negatives(self.space, negatives).ambiguity()
-                self._pending = (negatives, self._checked_posterior(
-                    self._observations(negatives=negatives)))
+                with compute_budget():   # one budget for the count and the posterior
+                    with_negatives(self.space, negatives).ambiguity()
+                    self._pending = (negatives, self._checked_posterior(
+                        self._observations(negatives=negatives)))
         return instance
 
     def feedback(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],

@@ -28,6 +28,7 @@ from math import prod
 from typing import Optional, Sequence
 
 from ..bayes.posterior import Posterior
+from ..feedback.budget import compute_budget
 from ..spaces.value_sets import Instance, Primitive
 
 #: Instances listed per hypothesis of the unrestricted space.
@@ -161,6 +162,11 @@ def hypothesis_phrase(primitive: Primitive, members: Sequence[frozenset], cartes
 def explain(posterior: Posterior, limit: int,
             containing: Optional[Instance] = None) -> Explanations:
     """Return the ``limit`` most probable hypotheses, those containing ``containing`` if given."""
+    with compute_budget():   # the search stops (truncated) when the budget runs out
+        return _explain(posterior, limit, containing)
+
+
+def _explain(posterior: Posterior, limit: int, containing: Optional[Instance]) -> Explanations:
     primitive = posterior.primitive
     noun = posterior.preference.noun_parameter
     found = posterior.top(limit, containing)

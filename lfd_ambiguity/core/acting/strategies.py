@@ -31,6 +31,7 @@ from typing import Callable, Sequence, Union
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, ParameterChoice
 from ..bayes.posterior import Posterior, PosteriorUnavailable
+from ..feedback.budget import compute_budget
 from ..limits import check_choice
 from ..spaces.hypothesis_spaces import HypothesisSpace
 from ..spaces.value_sets import Instance, Primitive
@@ -60,9 +61,17 @@ def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Inst
     """
     Choose with a named strategy; ``posterior`` is called only by the Bayesian one.
 
-    Every strategy scores each distinct candidate instance once (see :mod:`candidates`).
+    Every strategy scores each distinct candidate instance once (see :mod:`candidates`); the
+    whole choice runs under one compute budget (beyond it: too_complex).
     """
     check_choice(strategy, STRATEGIES, 'strategy', 'unknown_strategy')
+    with compute_budget():
+        return _choose_with(strategy, space, positives, posterior, candidates)
+
+
+def _choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Instance],
+                 posterior: Callable[[], Posterior],
+                 candidates: Union[Candidates, Sequence[Instance]]) -> Choice:
     candidates = Candidates.of(candidates)
     if strategy == 'support':
         return choose(space, candidates)   # a Choice's strategy is 'support' by default

@@ -39,6 +39,7 @@ from typing import Optional, Sequence
 
 from ..bayes.posterior import Observations, PosteriorUnavailable
 from ..errors import LfdError
+from ..feedback.budget import check_deadline, compute_budget
 from ..feedback.feedback_space import with_negatives
 from ..limits import check_choice
 from ..spaces.ambiguity import Ambiguity
@@ -105,6 +106,11 @@ def suggest(learner, candidates: Sequence[Instance], criterion: str = DEFAULT_CR
             ) -> Suggestions:
     """Rank ``candidates`` (or every class of instances) by the expected effect of showing each."""
     check_choice(criterion, CRITERIA, 'criterion', 'unknown_criterion')
+    with compute_budget():   # the whole ranking, beyond it: too_complex
+        return _suggest(learner, candidates, criterion)
+
+
+def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggestions:
     given = bool(candidates)
     candidates = list(candidates) if given else representatives(learner)
     space = learner.hypotheses
@@ -119,6 +125,7 @@ def suggest(learner, candidates: Sequence[Instance], criterion: str = DEFAULT_CR
             raise LfdError(f'{error}; use the ambiguity criterion', error.reason) from None
     suggestions = []
     for index, x in enumerate(candidates):
+        check_deadline('ranking the suggestions')
         shown = space.successor(x).ambiguity()
         wrong = Ambiguity.of(0) if x in learner.positives else with_negatives(
             learner.space, learner.negatives | {x}).ambiguity()

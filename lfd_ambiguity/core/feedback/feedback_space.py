@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from itertools import product
 from math import log, prod
+from threading import Lock
 from typing import Iterable, Optional
 
 from .hypothesis_search import best_by_bound, best_first, contains_any
@@ -42,6 +43,7 @@ from ..spaces.value_sets import Instance, Primitive
 #: the report after it asks again).
 _RECENT_SPACES = 8
 _recent: dict[tuple[int, frozenset], 'CartesianFeedbackSpace'] = {}
+_recent_lock = Lock()
 
 
 def with_negatives(space: HypothesisSpace, negatives: Iterable[Instance]) -> HypothesisSpace:
@@ -51,11 +53,12 @@ def with_negatives(space: HypothesisSpace, negatives: Iterable[Instance]) -> Hyp
         return space
     if isinstance(space, CartesianSpace):
         key = (id(space), negatives)
-        found = _recent.get(key)
-        if found is None or found.base is not space:
-            found = _recent[key] = CartesianFeedbackSpace(space.primitive, space, negatives)
-            while len(_recent) > _RECENT_SPACES:
-                del _recent[next(iter(_recent))]
+        with _recent_lock:
+            found = _recent.get(key)
+            if found is None or found.base is not space:
+                found = _recent[key] = CartesianFeedbackSpace(space.primitive, space, negatives)
+                while len(_recent) > _RECENT_SPACES:
+                    del _recent[next(iter(_recent))]
         return found
     if isinstance(space, UnrestrictedSpace):
         return UnrestrictedFeedbackSpace(space.primitive, space, negatives)
