@@ -97,9 +97,10 @@ def member_prior(members: list[frozenset], member: frozenset, universe: int,
     """Return the documented prior: wildcard 1-rho, the rest uniform over sizes, members."""
     wildcard = [m for m in members if len(m) == universe]
     others = [m for m in members if len(m) != universe]
+    one = type(relevant)(1)     # a fraction for exact weights, else a float
     if not others:
-        return 1.0
-    rest = relevant if wildcard else 1.0
+        return one
+    rest = relevant if wildcard else one
     if len(member) == universe:
         return 1 - relevant
     sizes = {len(m) for m in others}
@@ -108,9 +109,18 @@ def member_prior(members: list[frozenset], member: frozenset, universe: int,
 
 
 def weights(space, relevant: Sequence[float], noise: float, demonstrations: Sequence[tuple],
-            confirmed: Iterable[tuple] = (), negatives: Iterable[tuple] = ()
-            ) -> dict[Hypothesis, float]:
-    """Weigh every hypothesis (unnormalised), straight from the generative model."""
+            confirmed: Iterable[tuple] = (), negatives: Iterable[tuple] = (),
+            exact: bool = False) -> dict[Hypothesis, float]:
+    """
+    Weigh every hypothesis (unnormalised), straight from the generative model.
+
+    ``exact``: in fractions, reading ``relevant`` and ``noise`` as the decimals written (0.8 is
+    4/5), so exact ties stay ties.
+    """
+    one = Fraction(1) if exact else 1.0
+    if exact:
+        relevant = [Fraction(repr(float(r))) for r in relevant]
+        noise = Fraction(repr(float(noise)))
     members = initial_members(space)
     confirmed, negatives = list(confirmed), list(negatives)
     result = {}
@@ -124,11 +134,11 @@ def weights(space, relevant: Sequence[float], noise: float, demonstrations: Sequ
             continue
         if unrestricted:
             e = h[0]
-            w = (1 / size_i) / comb(size_i, len(e))
+            w = one / size_i / comb(size_i, len(e))
             for x in demonstrations:
                 w *= (1 - noise) * (x in e) / len(e) + noise / size_i
         else:
-            w = 1.0
+            w = one
             for k, e in enumerate(h):
                 universe = len(space.cart_sets[k].family.value_set)
                 w *= member_prior(members[k], e, universe, relevant[k])

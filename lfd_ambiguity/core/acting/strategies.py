@@ -26,18 +26,22 @@ Every strategy ranks all candidates with their confidence; no acceptable candida
 answer (``chosen_candidate`` -1), not an error.
 """
 
+from numbers import Real
 from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
+from .exact_posterior import ExactPosterior, near_ties
 from .choosers import Choice, choose, ParameterChoice
 from ..bayes.posterior import Posterior, PosteriorUnavailable
-from ..feedback.budget import compute_budget
+from ..feedback.budget import ComplexityError, compute_budget, remaining
 from ..limits import check_choice
 from ..spaces.hypothesis_spaces import HypothesisSpace
 from ..spaces.value_sets import Instance, Primitive
 
 STRATEGIES = ('support', 'most_specific', 'bayesian')
 DEFAULT_STRATEGY = 'support'
+#: Share of the budget left that breaking near-ties exactly may spend.
+TIE_BUDGET_SHARE = 0.5
 
 
 def _assignment(primitive: Primitive, accepted: Sequence[frozenset],
@@ -132,6 +136,29 @@ def _map_assignment(posterior: Posterior, instance: Instance) -> tuple[Parameter
     return _assignment(primitive, members, instance)
 
 
+def exact_ties(posterior: Posterior, instances: Sequence[Instance],
+               probabilities: Sequence[float]) -> list[Real]:
+    """
+    Replace near-tied float probabilities by exact fractions, so ties rank by index.
+
+    Past the compute budget set aside for it the floats stand (the ranking is then as exact
+    as the floats are).
+    """
+    groups = near_ties(probabilities)
+    if not groups:
+        return list(probabilities)
+    exact = ExactPosterior(posterior)
+    scores: list[Real] = list(probabilities)
+    try:
+        with compute_budget(TIE_BUDGET_SHARE * remaining()):
+            for group in groups:
+                for k in group:
+                    scores[k] = exact.predictive(instances[k])
+    except ComplexityError:
+        return list(probabilities)
+    return scores
+
+
 def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
               candidates: Candidates) -> Choice:
     strategy, name = 'bayesian', primitive.name
@@ -146,7 +173,8 @@ def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
                             '(posterior predictive)',
                       _map_assignment(posterior, instance), -1, probability, Ranking(),
                       strategy)
-    probabilities = [posterior.predictive(x) for x in candidates.distinct]
+    probabilities = exact_ties(posterior, candidates.distinct,
+                               [posterior.predictive(x) for x in candidates.distinct])
     ranking = rank(candidates, probabilities, [p > 0 for p in probabilities])
     best = ranking.order[0]
     confidence = ranking.confidence[best]

@@ -45,12 +45,19 @@ _deadline: ContextVar[Optional[float]] = ContextVar('lfd_compute_deadline', defa
 
 
 @contextmanager
-def compute_budget(seconds: float = COMPUTE_BUDGET_SECONDS) -> Iterator[None]:
-    """Run the body under one budget; nested calls share the outermost one."""
-    if _deadline.get() is not None:
+def compute_budget(seconds: Optional[float] = None) -> Iterator[None]:
+    """
+    Run the body under one budget; nested calls share the outermost one.
+
+    ``seconds`` gives the body at most that much (within the outer budget, if any); without
+    it a call outside any budget gets COMPUTE_BUDGET_SECONDS.
+    """
+    outer = _deadline.get()
+    if outer is not None and seconds is None:
         yield
         return
-    token = _deadline.set(time.monotonic() + seconds)
+    deadline = time.monotonic() + (COMPUTE_BUDGET_SECONDS if seconds is None else seconds)
+    token = _deadline.set(deadline if outer is None else min(outer, deadline))
     try:
         yield
     finally:
