@@ -18,6 +18,7 @@ from pathlib import Path
 
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import LfdError, load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior
 from lfd_ambiguity.core.acting.strategies import choose_with, STRATEGIES
 from lfd_ambiguity.core.limits import check_pairs
 import pytest
@@ -40,8 +41,8 @@ def reference(learner, strategy: str, candidates: list):
     """
     exact, acceptable = [], []
     for x in candidates:
-        if strategy == 'bayesian':
-            exact.append(learner.posterior().predictive(x))
+        if strategy == 'bayesian':   # in fractions: equal probabilities tie exactly
+            exact.append(ExactPosterior(learner.posterior()).predictive(x))
         elif strategy == 'most_specific' and not learner.positives:
             exact.append(0)   # Find-S accepts nothing before a demonstration: all score 0
         else:
@@ -67,16 +68,27 @@ def test_distinct_ranking_equals_the_per_candidate_reference(case, data):
             assert not first.success and choice.message == first.message
             continue
         order, exact, acceptable = reference(learner, strategy, candidates)
+        n = len(candidates)
         assert list(choice.ranking.order) == order, strategy
-        assert list(choice.ranking.confidence) == [float(c) for c in exact]
+        if strategy == 'bayesian':   # published as floats: equal where the fractions are
+            assert list(choice.ranking.confidence) == pytest.approx(
+                [float(c) for c in exact], rel=1e-12, abs=1e-300)
+            assert all(choice.ranking.confidence[j] == choice.ranking.confidence[k]
+                       for j in range(n) for k in range(n) if exact[j] == exact[k])
+        else:
+            assert list(choice.ranking.confidence) == [float(c) for c in exact]
         assert list(choice.ranking.acceptable) == acceptable
-        best, n = order[0], len(candidates)
+        best = order[0]
         if not acceptable[best]:
             assert (choice.chosen_candidate, choice.confidence, choice.assignment) == (-1, 0.0, ())
             assert choice.message.startswith((f'none of the {n} candidates',
                                               'nothing demonstrated'))
             continue
-        assert choice.chosen_candidate == best and choice.confidence == float(exact[best])
+        assert choice.chosen_candidate == best
+        assert choice.confidence == choice.ranking.confidence[best] == pytest.approx(
+            float(exact[best]), rel=1e-12)
+        if strategy != 'bayesian':
+            assert choice.confidence == float(exact[best])
         assert choice.message.startswith(f'candidate {best} of {n} ')
         assert choice.assignment == _alone(learner, strategy, [candidates[best]]).assignment
 
