@@ -19,14 +19,21 @@ Confidence of an instance = the share of the remaining hypotheses that contain i
 fraction, reported as a float). Without candidates the chosen instance is the one with the
 highest share (for Cartesian spaces the share factorises, so the per-parameter best values are
 the global best); the chosen hypothesis is the most specific remaining hypothesis containing it.
+
+Each parameter's ``acceptable_values`` are such that every combination of them lies in the
+chosen hypothesis. A Cartesian hypothesis is that product. A hypothesis of the unrestricted
+space Ĥ is a set of instances (the most specific: the demonstrated ones plus the choice), not a
+product: its per-parameter values would make a box holding instances outside it, so each
+parameter accepts only its chosen value and the hypothesis itself is given as its instances
+(``Choice.hypothesis``, and named in the message).
 """
 
 from dataclasses import dataclass
-from typing import Iterable, Sequence, Union
+from typing import Iterable, Optional, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from ..spaces.hypothesis_spaces import HypothesisSpace
-from ..spaces.value_sets import Instance, ValueSet
+from ..spaces.value_sets import Instance, Primitive, ValueSet
 
 
 @dataclass(frozen=True)
@@ -58,13 +65,60 @@ class Choice:
     #: Every candidate best first, with each candidate's confidence and acceptability.
     ranking: Ranking = Ranking()
     strategy: str = 'support'
+    #: The unrestricted space only: the chosen hypothesis's instances, in value-set order.
+    hypothesis: tuple[Instance, ...] = ()
 
 
-def _assignment(space: HypothesisSpace, instance: Instance) -> tuple[ParameterChoice, ...]:
+#: Instances of an Ĥ hypothesis named in a choice's message.
+MAX_NAMED_INSTANCES = 10
+
+
+def instances_assignment(primitive: Primitive, instances: Iterable[Instance],
+                         instance: Instance) -> tuple[tuple[ParameterChoice, ...],
+                                                      tuple[Instance, ...]]:
+    """Return the assignment of ``instance`` in an Ĥ hypothesis (a set of instances), and it."""
+    listed = tuple(sorted(set(instances) | {instance}, key=primitive.order_key))
+    return tuple(ParameterChoice.of(v, (value,), value)
+                 for v, value in zip(primitive.value_sets, instance)), listed
+
+
+def named_hypothesis(primitive: Primitive, listed: Sequence[Instance]) -> str:
+    """Return '; the chosen hypothesis is the N instances (a, b), ...' for a message."""
+    if not listed:
+        return ''
+    shown = ', '.join('(' + ', '.join(x) + ')' for x in listed[:MAX_NAMED_INSTANCES])
+    more = len(listed) - MAX_NAMED_INSTANCES
+    plural = 'instance' if len(listed) == 1 else f'{len(listed)} instances'
+    return (f'; the chosen hypothesis of {primitive.name!r} is the {plural} {shown}'
+            + (f' and {more} more' if more > 0 else ''))
+
+
+def with_hypothesis(choice: Choice, primitive: Primitive,
+                    listed: Optional[Sequence[Instance]]) -> Choice:
+    """Name an Ĥ hypothesis in a choice (its message and ``hypothesis``); else keep it."""
+    if not listed:
+        return choice
+    return Choice(choice.success, choice.message + named_hypothesis(primitive, listed),
+                  choice.assignment, choice.chosen_candidate, choice.confidence,
+                  choice.ranking, choice.strategy, tuple(listed))
+
+
+def _assignment(space: HypothesisSpace, instance: Instance
+                ) -> tuple[tuple[ParameterChoice, ...], tuple[Instance, ...]]:
+    """The assignment in the most specific hypothesis holding ``instance``, and Ĥ's instances."""
+    if space.kind == 'unrestricted':   # D plus the choice (negatives never hold D)
+        return instances_assignment(space.primitive, _demonstrated(space), instance)
     hypothesis = space.most_specific(instance)
     assert hypothesis is not None, 'an instance with positive support has a hypothesis'
     return tuple(ParameterChoice.of(v, member, value)
-                 for v, member, value in zip(space.primitive.value_sets, hypothesis, instance))
+                 for v, member, value in zip(space.primitive.value_sets, hypothesis,
+                                             instance)), ()
+
+
+def _demonstrated(space: HypothesisSpace) -> Iterable[Instance]:
+    """The instances every remaining hypothesis of Ĥ holds (with or without negatives)."""
+    base = getattr(space, 'base', space)
+    return base.demonstrated.frozen()
 
 
 def choose(space: HypothesisSpace,
@@ -76,8 +130,10 @@ def choose(space: HypothesisSpace,
                              'the demonstrations contradict every hypothesis; reset to relearn')
     if not candidates:
         instance = space.best_instance()
-        return Choice(True, f'most supported instance of {name!r}',
-                      _assignment(space, instance), -1, float(space.support(instance)))
+        assignment, listed = _assignment(space, instance)
+        return with_hypothesis(Choice(True, f'most supported instance of {name!r}', assignment,
+                                      -1, float(space.support(instance))),
+                               space.primitive, listed)
     # Perceived objects repeat: each distinct candidate is counted once.
     candidates = Candidates.of(candidates)
     shares = [space.support(x) for x in candidates.distinct]
@@ -86,6 +142,7 @@ def choose(space: HypothesisSpace,
     if not ranking.acceptable[best]:
         return Choice(True, f'none of the {len(candidates)} candidates is contained in any '
                             f'remaining hypothesis of {name!r}', (), -1, 0.0, ranking)
-    return Choice(True, f'candidate {best} of {len(candidates)} has the highest support',
-                  _assignment(space, candidates.instance(best)), best,
-                  ranking.confidence[best], ranking)
+    assignment, listed = _assignment(space, candidates.instance(best))
+    return with_hypothesis(Choice(True, f'candidate {best} of {len(candidates)} has the '
+                                        'highest support', assignment, best,
+                                  ranking.confidence[best], ranking), space.primitive, listed)

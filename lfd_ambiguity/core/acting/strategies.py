@@ -31,7 +31,7 @@ from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from .exact_posterior import ExactPosterior, near_ties
-from .choosers import Choice, choose, ParameterChoice
+from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
 from ..bayes.posterior import Posterior, PosteriorUnavailable
 from ..feedback.budget import ComplexityError, compute_budget, remaining
 from ..limits import check_choice
@@ -48,10 +48,6 @@ def _assignment(primitive: Primitive, accepted: Sequence[frozenset],
                 instance: Instance) -> tuple[ParameterChoice, ...]:
     return tuple(ParameterChoice.of(v, m, value)
                  for v, m, value in zip(primitive.value_sets, accepted, instance))
-
-
-def _projections(instances: Sequence[Instance], k: int) -> list[frozenset]:
-    return [frozenset(x[i] for x in instances) for i in range(k)]
 
 
 def _none(name: str, count: int, why: str, ranking: Ranking, strategy: str) -> Choice:
@@ -104,15 +100,21 @@ def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
 
         def acceptable(x: Instance) -> bool:
             return all(v in m for v, m in zip(x, accepted))
-    else:
-        accepted = _projections(sorted(positives), k)
+
+        def assigned(x: Instance) -> tuple:
+            return _assignment(primitive, accepted, x), ()
+    else:   # Ĥ: the most specific hypothesis is the set of positives itself
 
         def acceptable(x: Instance) -> bool:
             return x in positives
+
+        def assigned(x: Instance) -> tuple:
+            return instances_assignment(primitive, positives, x)
     if not candidates:
-        return Choice(True, f'the most specific remaining hypothesis of {name!r} (Find-S)',
-                      _assignment(primitive, accepted, anchor), -1,
-                      float(space.support(anchor)), Ranking(), strategy)
+        assignment, listed = assigned(anchor)
+        return with_hypothesis(Choice(
+            True, f'the most specific remaining hypothesis of {name!r} (Find-S)', assignment,
+            -1, float(space.support(anchor)), Ranking(), strategy), primitive, listed)
     distinct = candidates.distinct
     ranking = rank(candidates, [space.support(x) for x in distinct],
                    [acceptable(x) for x in distinct])
@@ -120,20 +122,21 @@ def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
     if not ranking.acceptable[best]:
         return _none(name, len(candidates), 'none lies in the most specific hypothesis (only '
                      'what was demonstrated is executed)', ranking, strategy)
-    return Choice(True, f'candidate {best} of {len(candidates)} lies in the most '
-                        'specific hypothesis, with the highest support',
-                  _assignment(primitive, accepted, candidates.instance(best)), best,
-                  ranking.confidence[best], ranking, strategy)
+    assignment, listed = assigned(candidates.instance(best))
+    return with_hypothesis(Choice(True, f'candidate {best} of {len(candidates)} lies in the '
+                                        'most specific hypothesis, with the highest support',
+                                  assignment, best, ranking.confidence[best], ranking,
+                                  strategy), primitive, listed)
 
 
-def _map_assignment(posterior: Posterior, instance: Instance) -> tuple[ParameterChoice, ...]:
-    """Accept the values of the most probable hypothesis containing the instance."""
+def _map_assignment(posterior: Posterior, instance: Instance) -> tuple:
+    """Accept the values of the most probable hypothesis containing the instance (and Ĥ's)."""
     primitive = posterior.primitive
     found = posterior.top(1, instance).hypotheses
-    members = found[0][1] if found else tuple(frozenset((v,)) for v in instance)
     if not posterior.cartesian:
-        members = tuple(_projections(sorted(members[0]), len(primitive.value_sets)))
-    return _assignment(primitive, members, instance)
+        return instances_assignment(primitive, found[0][1][0] if found else (), instance)
+    members = found[0][1] if found else tuple(frozenset((v,)) for v in instance)
+    return _assignment(primitive, members, instance), ()
 
 
 def exact_ties(posterior: Posterior, instances: Sequence[Instance],
@@ -169,10 +172,10 @@ def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
         return Choice(False, str(error), strategy=strategy)
     if not candidates:
         instance, probability = posterior.best_instance()
-        return Choice(True, f'the instance of {name!r} most probably in the intention '
-                            '(posterior predictive)',
-                      _map_assignment(posterior, instance), -1, probability, Ranking(),
-                      strategy)
+        assignment, listed = _map_assignment(posterior, instance)
+        return with_hypothesis(Choice(True, f'the instance of {name!r} most probably in the '
+                                            'intention (posterior predictive)', assignment,
+                                      -1, probability, Ranking(), strategy), primitive, listed)
     probabilities = exact_ties(posterior, candidates.distinct,
                                [posterior.predictive(x) for x in candidates.distinct])
     ranking = rank(candidates, probabilities, [p > 0 for p in probabilities])
@@ -181,7 +184,8 @@ def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
     if not ranking.acceptable[best]:
         return _none(name, len(candidates), 'no hypothesis with posterior weight contains one',
                      ranking, strategy)
-    return Choice(True, f'candidate {best} of {len(candidates)} has the highest '
-                        f'posterior probability of being intended ({confidence:.4g})',
-                  _map_assignment(posterior, candidates.instance(best)), best,
-                  confidence, ranking, strategy)
+    assignment, listed = _map_assignment(posterior, candidates.instance(best))
+    return with_hypothesis(Choice(True, f'candidate {best} of {len(candidates)} has the '
+                                        'highest posterior probability of being intended '
+                                        f'({confidence:.4g})', assignment, best, confidence,
+                                  ranking, strategy), primitive, listed)
