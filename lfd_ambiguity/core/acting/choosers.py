@@ -105,7 +105,7 @@ def with_hypothesis(choice: Choice, primitive: Primitive,
 
 def _assignment(space: HypothesisSpace, instance: Instance
                 ) -> tuple[tuple[ParameterChoice, ...], tuple[Instance, ...]]:
-    """The assignment in the most specific hypothesis holding ``instance``, and Ĥ's instances."""
+    """Return the assignment in the most specific hypothesis holding ``instance`` (and Ĥ's)."""
     if space.kind == 'unrestricted':   # D plus the choice (negatives never hold D)
         return instances_assignment(space.primitive, _demonstrated(space), instance)
     hypothesis = space.most_specific(instance)
@@ -116,7 +116,7 @@ def _assignment(space: HypothesisSpace, instance: Instance
 
 
 def _demonstrated(space: HypothesisSpace) -> Iterable[Instance]:
-    """The instances every remaining hypothesis of Ĥ holds (with or without negatives)."""
+    """Return the instances every remaining hypothesis of Ĥ holds (negatives or not)."""
     base = getattr(space, 'base', space)
     return base.demonstrated.frozen()
 

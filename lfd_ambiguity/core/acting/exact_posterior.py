@@ -147,7 +147,7 @@ class ExactWeights:
 
 @lru_cache(maxsize=4096)
 def _size_prior(universe: int, size: int, relevant: Optional[Fraction]) -> Fraction:
-    """The prior of one subset of ``size``: uniform over sizes (Ĥ), or the wildcard 1 - rho."""
+    """Return the prior of one subset of ``size``: uniform over sizes (Ĥ), or by relevance."""
     if relevant is None or universe == 1:
         return Fraction(1, universe * comb(universe, size))
     if size == universe:
@@ -156,7 +156,7 @@ def _size_prior(universe: int, size: int, relevant: Optional[Fraction]) -> Fract
 
 
 def _listed_prior(members: Sequence[Values], universe: int, relevant: Fraction):
-    """The prior of an explicit list: the wildcard 1 - rho, the rest by size, then member."""
+    """Return the prior of an explicit list: the wildcard 1 - rho, the rest by size, member."""
     others = [m for m in members if len(m) != universe]
     wildcard = len(others) < len(members)
     sizes = {len(m) for m in others}

@@ -30,8 +30,8 @@ from numbers import Real
 from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
-from .exact_posterior import ExactPosterior, near_ties
 from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
+from .exact_posterior import ExactPosterior, near_ties
 from ..bayes.posterior import Posterior, PosteriorUnavailable
 from ..feedback.budget import ComplexityError, compute_budget, remaining
 from ..limits import check_choice
@@ -83,7 +83,7 @@ def _choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Ins
 def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
                    candidates: Candidates) -> Choice:
     primitive, strategy = space.primitive, 'most_specific'
-    name, k = primitive.name, len(primitive.value_sets)
+    name = primitive.name
     if space.ambiguity().collapsed:
         return Choice(False, f'the hypothesis space of {name!r} has collapsed (ambiguity 0): '
                              'the demonstrations and feedback contradict every hypothesis',
