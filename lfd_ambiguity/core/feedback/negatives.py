@@ -225,7 +225,7 @@ class _Programme(Generic[M]):
 
     def _last(self, i: int, values: Sequence[Hashable], named: Optional[int],
               states: dict[int, M], sure: int, opens: '_OrTable') -> dict[int, M]:
-        """Measure the last parameter, which avoids every value alive: states pooled by that set."""
+        """Measure the last parameter, which avoids every value alive (states pooled by it)."""
         semiring = self.semiring
         self._afford(len(states))
         pooled: dict[int, M] = {}
