@@ -25,7 +25,7 @@ from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
 from .bayes.preference import Preference
 from .errors import DemonstrationError, LfdError
-from .feedback.budget import compute_budget
+from .feedback.budget import compute_budget, unbounded
 from .feedback.feedback_space import with_negatives
 from .spaces.ambiguity import Ambiguity
 from .spaces.cart_sets import CartSet
@@ -142,9 +142,10 @@ class IntentionLearner:
             if self._pending is None or self._pending[0] != negatives:
                 # Count now: a ComplexityError refuses the verdict before anything changes.
                 with compute_budget():   # one budget for the count and the posterior
-                    with_negatives(self.space, negatives).ambiguity()
+                    counted = with_negatives(self.space, negatives)
+                    counted.ambiguity()
                     self._pending = (negatives, self._checked_posterior(
-                        self._observations(negatives=negatives)))
+                        self._observations(negatives=negatives)), counted)
         return instance
 
     def feedback(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
@@ -167,11 +168,14 @@ class IntentionLearner:
             return instance
         pending = self._pending
         negatives = self.negatives | {instance}
+        if negatives == self.negatives:   # a repeat: only the count of verdicts changes
+            pending = (negatives, self._posterior, self._hypotheses)
         self.negatives = negatives
         self.negative_feedback += 1
         self._changed()
         if pending is not None and pending[0] == negatives:
-            self._posterior = pending[1]    # computed by the check: reuse it
+            # Computed by the check (or before a repeat): reuse, never count again.
+            self._posterior, self._hypotheses = pending[1], pending[2]
         return instance
 
     def reset(self) -> None:
@@ -272,6 +276,10 @@ class IntentionLearner:
         """Summarise the current space: exact ambiguity, cart sets, feedback and posterior."""
         if self._report is not None:
             return self._report
+        with unbounded():   # the state was accepted: its report is never refused
+            return self._new_report()
+
+    def _new_report(self) -> SpaceReport:
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
             cart_sets = tuple(self._cart_set_report(k, c)

@@ -37,6 +37,7 @@ from .acting.strategies import choose_with, DEFAULT_STRATEGY, STRATEGIES
 from .acting.suggestions import DEFAULT_CRITERION, suggest, Suggestions
 from .config import PrimitiveConfig
 from .errors import ConfigError, DemonstrationError, JournalError, LfdError
+from .feedback.budget import unbounded
 from .learner import IntentionLearner, SpaceReport
 from .limits import check_choice, check_known, check_pairs, check_text, MAX_TOP_N
 from .persistence.events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
@@ -251,7 +252,9 @@ class TeachingSession:
         """
         journal.bind({name: describe(c) for name, c in self.configs.items()})
         for entry in journal.entries():
-            (outcome,) = self._pipeline([entry.event], _recorded(entry.sequence), live=False)
+            with unbounded():   # what was acknowledged is rebuilt, however long it takes
+                (outcome,) = self._pipeline([entry.event], _recorded(entry.sequence),
+                                            live=False)
             if not isinstance(outcome, LfdError) and outcome.duplicate:
                 outcome = LfdError('its id was journaled twice', 'duplicate_id')
             if isinstance(outcome, LfdError):

@@ -25,6 +25,7 @@ loop starts, so a hopeless call is refused at once rather than after the budget.
 
 from contextlib import contextmanager
 from contextvars import ContextVar
+import math
 import time
 from typing import Iterator, Optional
 
@@ -58,6 +59,21 @@ def compute_budget(seconds: Optional[float] = None) -> Iterator[None]:
         return
     deadline = time.monotonic() + (COMPUTE_BUDGET_SECONDS if seconds is None else seconds)
     token = _deadline.set(deadline if outer is None else min(outer, deadline))
+    try:
+        yield
+    finally:
+        _deadline.reset(token)
+
+
+@contextmanager
+def unbounded() -> Iterator[None]:
+    """
+    Run the body without a time budget: for what an accepted event already committed to.
+
+    Replaying the journal must rebuild exactly the state that was acknowledged, and the report
+    of a state the node accepted must not be refused because the machine is slower now.
+    """
+    token = _deadline.set(math.inf)
     try:
         yield
     finally:

@@ -37,6 +37,7 @@ cannot fit the compute budget (:mod:`budget`); inside it the clock is checked as
 """
 
 from dataclasses import dataclass
+import math
 from typing import Callable, Generic, Hashable, Iterable, Optional, Sequence
 
 from .budget import check_deadline, ComplexityError, compute_budget, remaining
@@ -141,8 +142,11 @@ class _Programme(Generic[M]):
 
     def _afford(self, groups: int) -> None:
         """Refuse before a step whose groups cannot fit the cap or the time left."""
+        left = remaining()
+        if self.budget is None and math.isinf(left):
+            return      # unbounded: replay, or the report of an accepted state
         cap = self.budget if self.budget is not None else int(
-            max(remaining(), 0.0) * GROUPS_PER_SECOND)
+            max(left, 0.0) * GROUPS_PER_SECOND)
         if self.spent + groups > cap:
             raise self._refuse(self.spent + groups)
 
