@@ -14,11 +14,16 @@
 
 """Acting under ambiguity through the node over real DDS: strategies, feedback, posterior."""
 
+from collections import Counter
 import math
+import os
 from pathlib import Path
+import random
+import time
 
 from acting_peer import ActingPeer
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core.feedback.budget import unbounded
 import pytest
 from ros_peer import NodeProcess, write_params
 
@@ -254,3 +259,51 @@ def test_default_strategy_parameter_and_bad_preference_settings(ros, tmp_path, g
         failed.stop()
         assert code == 2, failed.log()
         assert fragment in failed.log() and 'Traceback' not in failed.log()
+
+
+def _cpu_seconds(process: NodeProcess) -> float:
+    """Return the node process's CPU time so far (user + system), from /proc."""
+    fields = Path(f'/proc/{process.process.pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def test_a_flood_of_random_wrong_verdicts_cannot_freeze_the_node(ros, tmp_path, peer):
+    names = ('p', 'q', 'r')
+    config = {'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': list(names),
+        **{p: {'values': [f'{p}{k}' for k in range(6)]} for p in names}}}
+    process = _start(tmp_path, config)
+    try:
+        peer.wait_acting_ready()
+        rng = random.Random(150)
+        outcomes: Counter = Counter()
+        applied, state = [], None
+        worst = (0.0, 0.0)   # (CPU, wall) seconds of the costliest verdict
+        for _ in range(150):
+            named = {p: f'{p}{rng.randrange(6)}' for p in names}
+            cpu, wall = _cpu_seconds(process), time.monotonic()
+            answer = peer.give_feedback(False, **named)
+            worst = max(worst, (_cpu_seconds(process) - cpu, time.monotonic() - wall))
+            # Each verdict is applied exactly, or refused as beyond the compute budget.
+            assert answer.success or 'compute budget' in answer.message, answer.message
+            outcomes['applied' if answer.success else 'too_complex'] += 1
+            if answer.success:
+                applied.append(list(named.items()))
+                state = answer.state
+        print(f'150 random wrong verdicts: {dict(outcomes)}; worst verdict '
+              f'{worst[0]:.3f} s CPU, {worst[1]:.3f} s wall')
+        core = _core(config)
+        with unbounded():   # the same verdicts in process: the node's count is exact
+            for pairs in applied:
+                core.feedback('grip', pairs, False)
+        assert state is not None and state.ambiguity == str(core.report('grip').ambiguity.value)
+        candidates = [{'p': 'p0', 'q': 'q0', 'r': 'r0'}, {'p': 'p5', 'q': 'q5', 'r': 'r5'}]
+        for strategy in ('support', 'most_specific', 'bayesian'):
+            answer = peer.choose_with(strategy, candidates)
+            assert answer.success or 'compute budget' in answer.message, answer.message
+        for strategy in ('support', 'bayesian'):   # without candidates: an answer, never a hang
+            answer = peer.choose_with(strategy)
+            assert answer.success or 'compute budget' in answer.message or (
+                'give candidates' in answer.message), answer.message
+    finally:
+        assert process.stop() == 0, process.log()
