@@ -49,14 +49,19 @@ def test_exact_predictive_reads_the_configured_decimals():
         Fraction(11, 15), Fraction(11, 15), Fraction(1, 3)]
 
 
+def _exact_weights(learner, space, negatives) -> dict:
+    """Weigh every hypothesis in fractions, as the learner's posterior should."""
+    relevant = [learner.preference.relevance(p) for p in learner.primitive.parameters]
+    return oracles.weights(space, relevant, learner.preference.noise,
+                           list(learner.demonstrated.elements()), list(learner.confirmed),
+                           negatives, exact=True)
+
+
 @settings(max_examples=200, deadline=None)
 @given(learners())
 def test_exact_predictive_is_the_enumerated_fraction(case):
     learner, space, _, _, candidates, _, negatives = case
-    relevant = [learner.preference.relevance(p) for p in learner.primitive.parameters]
-    exact_weights = oracles.weights(space, relevant, learner.preference.noise,
-                                    list(learner.demonstrated.elements()),
-                                    list(learner.confirmed), negatives, exact=True)
+    exact_weights = _exact_weights(learner, space, negatives)
     if not exact_weights:
         return
     exact = ExactPosterior(learner.posterior())
@@ -68,10 +73,7 @@ def test_exact_predictive_is_the_enumerated_fraction(case):
 @given(learners())
 def test_bayesian_ranking_is_the_exact_order_ties_by_index(case):
     learner, space, _, _, candidates, _, negatives = case
-    relevant = [learner.preference.relevance(p) for p in learner.primitive.parameters]
-    exact_weights = oracles.weights(space, relevant, learner.preference.noise,
-                                    list(learner.demonstrated.elements()),
-                                    list(learner.confirmed), negatives, exact=True)
+    exact_weights = _exact_weights(learner, space, negatives)
     if not exact_weights:
         return
     p = [oracles.predictive(space, exact_weights, x) for x in candidates]

@@ -24,6 +24,7 @@ exact programme as the count (:mod:`negatives`). Only near-tied instances are su
 the compute budget; past it the float order stands.
 """
 
+from dataclasses import replace
 from fractions import Fraction
 from functools import lru_cache
 from math import comb
@@ -34,9 +35,8 @@ from ..bayes.member_lists import ListedWeights, SingleOrWildcardWeights
 from ..bayes.member_weights import Evidence, MemberWeights, PowerSetWeights
 from ..bayes.posterior import Posterior
 from ..feedback.budget import check_deadline
-from ..feedback.negatives import constrained_total, ParameterTerms
+from ..feedback.negatives import constrained_total
 from ..feedback.semirings import CountSemiring
-from ..spaces.cart_sets import power_set_count
 from ..spaces.value_sets import Instance
 
 Values = frozenset[Hashable]
@@ -183,21 +183,11 @@ class ExactPosterior:
         self._z: Optional[Fraction] = None
 
     def _total(self, extra: Optional[Instance]) -> Fraction:
+        """Sum the posterior's terms (the same hard values and counts) in exact weights."""
         posterior = self.posterior
-        key = None if extra is None else (tuple(extra) if posterior.cartesian else (extra,))
-        terms = []
-        for k, (p, w) in enumerate(zip(posterior.parameters, self.exact)):
-            hard = p.hard | ({key[k]} if key is not None else frozenset())
-            if p.family is not None:
-                count = p.family.count_members
-            else:
-                def count(r, x, universe=posterior.primitive.instance_space_size):
-                    return power_set_count(universe, r, x)
-            terms.append(ParameterTerms(frozenset(hard), w.measure, count))
-        negatives = posterior.observations.negatives
-        negatives = [tuple(n) for n in negatives] if posterior.cartesian else [
-            (n,) for n in negatives]
-        return constrained_total(terms, negatives, CountSemiring())
+        terms = [replace(t, measure=w.measure)
+                 for t, w in zip(posterior._terms(extra), self.exact)]
+        return constrained_total(terms, posterior._negatives(), CountSemiring())
 
     def predictive(self, instance: Instance) -> Fraction:
         """Return p(instance in h | data) exactly (0 when nothing has weight)."""
