@@ -98,6 +98,7 @@ def normalise(terms: Sequence[ParameterTerms], negatives: Iterable[Sequence[Hash
     relevant = [n for n in joint if all(holding(n, i) for i in range(len(terms)))]
     kept: list[tuple] = []
     for index, n in enumerate(relevant):
+        check_deadline('pruning the negatives')   # pairs of negatives: quadratic
         subsumed = any(
             all(terms[i].count(terms[i].hard | {n[i], m[i]}, frozen[i]) == holding(n, i)
                 for i in range(len(terms)))
@@ -116,10 +117,10 @@ def constrained_total(terms: Sequence[ParameterTerms[M]], negatives: Iterable[Se
     ``budget`` caps the member groups visited (default: what fits the compute budget's time
     left at GROUPS_PER_SECOND); beyond either the cap or the clock: ComplexityError.
     """
-    norm = normalise(terms, negatives)
-    if norm.collapsed:
-        return semiring.zero
     with compute_budget():
+        norm = normalise(terms, negatives)
+        if norm.collapsed:
+            return semiring.zero
         return _Programme(terms, norm, semiring, budget).run()
 
 
