@@ -18,8 +18,10 @@ One compute budget per verdict or request, so no peer message can freeze the nod
 Exact counting after negatives is #P-hard, so some verdicts and requests cannot be answered
 exactly in reasonable time. Each verdict (the count and the posterior it needs) and each
 choose, explain or suggest request runs inside :func:`compute_budget`: loops call
-:func:`check_deadline`, and past COMPUTE_BUDGET_SECONDS of wall-clock time the call is refused
-``too_complex`` with nothing changed. Cost estimates compare with :func:`remaining` before a
+:func:`check_deadline`, and past COMPUTE_BUDGET_SECONDS of the calling thread's CPU time the
+call is refused ``too_complex`` with nothing changed. CPU time, not wall-clock time: a machine
+loaded by other work then refuses nothing an idle one accepts, and the same verdict gets the
+same answer every time. Cost estimates compare with :func:`remaining` before a
 loop starts, so a hopeless call is refused at once rather than after the budget.
 """
 
@@ -31,7 +33,7 @@ from typing import Iterator, Optional
 
 from ..errors import LfdError
 
-#: Wall-clock seconds one verdict or request may compute before it is refused too_complex.
+#: CPU seconds (of the calling thread) one verdict or request may compute before it is refused.
 COMPUTE_BUDGET_SECONDS = 1.0
 
 
@@ -57,7 +59,7 @@ def compute_budget(seconds: Optional[float] = None) -> Iterator[None]:
     if outer is not None and seconds is None:
         yield
         return
-    deadline = time.monotonic() + (COMPUTE_BUDGET_SECONDS if seconds is None else seconds)
+    deadline = time.thread_time() + (COMPUTE_BUDGET_SECONDS if seconds is None else seconds)
     token = _deadline.set(deadline if outer is None else min(outer, deadline))
     try:
         yield
@@ -83,13 +85,13 @@ def unbounded() -> Iterator[None]:
 def remaining() -> float:
     """Return the seconds left in the current budget (a whole budget outside any)."""
     deadline = _deadline.get()
-    return COMPUTE_BUDGET_SECONDS if deadline is None else deadline - time.monotonic()
+    return COMPUTE_BUDGET_SECONDS if deadline is None else deadline - time.thread_time()
 
 
 def expired() -> bool:
     """Tell whether the current budget is spent (never outside a budget)."""
     deadline = _deadline.get()
-    return deadline is not None and time.monotonic() > deadline
+    return deadline is not None and time.thread_time() > deadline
 
 
 def check_deadline(what: str) -> None:
