@@ -45,7 +45,7 @@ from .semirings import M, Semiring
 
 Values = frozenset[Hashable]
 #: Member groups the programme visits per second (a conservative rate for its cost estimate).
-GROUPS_PER_SECOND = 400_000
+GROUPS_PER_SECOND = 600_000
 #: Groups between two looks at the clock.
 CLOCK_EVERY = 2048
 
