@@ -42,6 +42,14 @@ def test_bayesian_breaks_an_exact_tie_by_index_not_by_float_rounding():
     assert flipped.chosen_candidate == 0 and flipped.ranking.order == (0, 1)
 
 
+def test_without_candidates_and_in_the_intent_an_exact_tie_goes_to_the_first_value():
+    session = _explicit_x()
+    choice = session.choose('grip', strategy='bayesian')
+    assert [p.value for p in choice.assignment] == ['a']
+    assert choice.confidence == float(Fraction(11, 15))
+    assert session.intent('grip').chosen == {'x': 'a'}
+
+
 def test_exact_predictive_reads_the_configured_decimals():
     posterior = _explicit_x().learner('grip').posterior()
     exact = ExactPosterior(posterior)

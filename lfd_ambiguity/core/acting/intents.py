@@ -26,10 +26,14 @@ from dataclasses import dataclass, field
 import math
 from typing import Mapping, Sequence
 
+from .exact_posterior import ExactWeights, TIE_TOLERANCE
 from ..bayes.posterior_factors import PosteriorFactors
+from ..feedback.budget import ComplexityError, compute_budget
 from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
+#: CPU seconds an intent may spend weighing near-tied values exactly (else the float order).
+TIE_BUDGET_SECONDS = 0.2
 
 
 @dataclass(frozen=True)
@@ -87,10 +91,28 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
             best.append(min(factor.hard, key=factor.family.value_set.position))
             continue
         weights = factor.weights()
-        top_value, top_mass = None, -math.inf
-        for value in factor.family.representative_values(_EMPTY, set(factor.counts)):
-            mass = weights.measure(frozenset((value,)), _EMPTY).log_total
-            if top_value is None or mass > top_mass:
-                top_value, top_mass = value, mass
-        best.append(top_value)
+        values = factor.family.representative_values(_EMPTY, set(factor.counts))
+        masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
+        best.append(values[_first_best(weights, factor.relevant, values, masses)])
     return tuple(best)
+
+
+def _first_best(weights, relevant: float, values: Sequence, masses: Sequence[float]) -> int:
+    """
+    Return the index of the heaviest value, the first of equals: near-ties compared exactly.
+
+    The log masses are floats; values within TIE_TOLERANCE of the top are weighed again in
+    fractions (:mod:`exact_posterior`), so an exact tie goes to the first, as documented.
+    """
+    top = max(masses)
+    near = [k for k, m in enumerate(masses) if top - m <= TIE_TOLERANCE * max(1.0, abs(top))]
+    if len(near) == 1 or top == -math.inf:
+        return near[0]
+    exact = ExactWeights(weights, relevant)
+    try:
+        with compute_budget(TIE_BUDGET_SECONDS):
+            sums = {k: exact.measure(frozenset((values[k],)), _EMPTY) for k in near}
+    except ComplexityError:
+        return masses.index(top)
+    heaviest = max(sums.values())
+    return next(k for k in near if sums[k] == heaviest)

@@ -32,6 +32,7 @@ from typing import Callable, Sequence, Union
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
 from .exact_posterior import ExactPosterior, near_ties
+from .intents import factorised_best_instance
 from ..bayes.posterior import Posterior, PosteriorUnavailable
 from ..feedback.budget import ComplexityError, compute_budget, remaining
 from ..limits import check_choice
@@ -171,7 +172,12 @@ def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
     except PosteriorUnavailable as error:
         return Choice(False, str(error), strategy=strategy)
     if not candidates:
-        instance, probability = posterior.best_instance()
+        if posterior.factors is not None and not posterior.observations.negatives:
+            # Factorised: per parameter the most probable value, near-ties compared exactly.
+            instance = factorised_best_instance(posterior.factors)
+            probability = posterior.predictive(instance)
+        else:
+            instance, probability = posterior.best_instance()
         assignment, listed = _map_assignment(posterior, instance)
         return with_hypothesis(Choice(True, f'the instance of {name!r} most probably in the '
                                             'intention (posterior predictive)', assignment,
