@@ -26,27 +26,29 @@ Every strategy ranks all candidates with their confidence; no acceptable candida
 answer (``chosen_candidate`` -1), not an error.
 """
 
+from numbers import Real
 from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
-from .choosers import Choice, choose, ParameterChoice
+from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
+from .exact_posterior import ExactPosterior, near_ties
+from .intents import factorised_best_instance
 from ..bayes.posterior import Posterior, PosteriorUnavailable
+from ..feedback.budget import ComplexityError, compute_budget, remaining
 from ..limits import check_choice
 from ..spaces.hypothesis_spaces import HypothesisSpace
 from ..spaces.value_sets import Instance, Primitive
 
 STRATEGIES = ('support', 'most_specific', 'bayesian')
 DEFAULT_STRATEGY = 'support'
+#: Share of the budget left that breaking near-ties exactly may spend.
+TIE_BUDGET_SHARE = 0.5
 
 
 def _assignment(primitive: Primitive, accepted: Sequence[frozenset],
                 instance: Instance) -> tuple[ParameterChoice, ...]:
     return tuple(ParameterChoice.of(v, m, value)
                  for v, m, value in zip(primitive.value_sets, accepted, instance))
-
-
-def _projections(instances: Sequence[Instance], k: int) -> list[frozenset]:
-    return [frozenset(x[i] for x in instances) for i in range(k)]
 
 
 def _none(name: str, count: int, why: str, ranking: Ranking, strategy: str) -> Choice:
@@ -60,9 +62,17 @@ def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Inst
     """
     Choose with a named strategy; ``posterior`` is called only by the Bayesian one.
 
-    Every strategy scores each distinct candidate instance once (see :mod:`candidates`).
+    Every strategy scores each distinct candidate instance once (see :mod:`candidates`); the
+    whole choice runs under one compute budget (beyond it: too_complex).
     """
     check_choice(strategy, STRATEGIES, 'strategy', 'unknown_strategy')
+    with compute_budget():
+        return _choose_with(strategy, space, positives, posterior, candidates)
+
+
+def _choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Instance],
+                 posterior: Callable[[], Posterior],
+                 candidates: Union[Candidates, Sequence[Instance]]) -> Choice:
     candidates = Candidates.of(candidates)
     if strategy == 'support':
         return choose(space, candidates)   # a Choice's strategy is 'support' by default
@@ -74,7 +84,7 @@ def choose_with(strategy: str, space: HypothesisSpace, positives: frozenset[Inst
 def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
                    candidates: Candidates) -> Choice:
     primitive, strategy = space.primitive, 'most_specific'
-    name, k = primitive.name, len(primitive.value_sets)
+    name = primitive.name
     if space.ambiguity().collapsed:
         return Choice(False, f'the hypothesis space of {name!r} has collapsed (ambiguity 0): '
                              'the demonstrations and feedback contradict every hypothesis',
@@ -91,15 +101,21 @@ def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
 
         def acceptable(x: Instance) -> bool:
             return all(v in m for v, m in zip(x, accepted))
-    else:
-        accepted = _projections(sorted(positives), k)
+
+        def assigned(x: Instance) -> tuple:
+            return _assignment(primitive, accepted, x), ()
+    else:   # Ĥ: the most specific hypothesis is the set of positives itself
 
         def acceptable(x: Instance) -> bool:
             return x in positives
+
+        def assigned(x: Instance) -> tuple:
+            return instances_assignment(primitive, positives, x)
     if not candidates:
-        return Choice(True, f'the most specific remaining hypothesis of {name!r} (Find-S)',
-                      _assignment(primitive, accepted, anchor), -1,
-                      float(space.support(anchor)), Ranking(), strategy)
+        assignment, listed = assigned(anchor)
+        return with_hypothesis(Choice(
+            True, f'the most specific remaining hypothesis of {name!r} (Find-S)', assignment,
+            -1, float(space.support(anchor)), Ranking(), strategy), primitive, listed)
     distinct = candidates.distinct
     ranking = rank(candidates, [space.support(x) for x in distinct],
                    [acceptable(x) for x in distinct])
@@ -107,20 +123,44 @@ def _most_specific(space: HypothesisSpace, positives: frozenset[Instance],
     if not ranking.acceptable[best]:
         return _none(name, len(candidates), 'none lies in the most specific hypothesis (only '
                      'what was demonstrated is executed)', ranking, strategy)
-    return Choice(True, f'candidate {best} of {len(candidates)} lies in the most '
-                        'specific hypothesis, with the highest support',
-                  _assignment(primitive, accepted, candidates.instance(best)), best,
-                  ranking.confidence[best], ranking, strategy)
+    assignment, listed = assigned(candidates.instance(best))
+    return with_hypothesis(Choice(True, f'candidate {best} of {len(candidates)} lies in the '
+                                        'most specific hypothesis, with the highest support',
+                                  assignment, best, ranking.confidence[best], ranking,
+                                  strategy), primitive, listed)
 
 
-def _map_assignment(posterior: Posterior, instance: Instance) -> tuple[ParameterChoice, ...]:
-    """Accept the values of the most probable hypothesis containing the instance."""
+def _map_assignment(posterior: Posterior, instance: Instance) -> tuple:
+    """Accept the values of the most probable hypothesis containing the instance (and Ĥ's)."""
     primitive = posterior.primitive
     found = posterior.top(1, instance).hypotheses
-    members = found[0][1] if found else tuple(frozenset((v,)) for v in instance)
     if not posterior.cartesian:
-        members = tuple(_projections(sorted(members[0]), len(primitive.value_sets)))
-    return _assignment(primitive, members, instance)
+        return instances_assignment(primitive, found[0][1][0] if found else (), instance)
+    members = found[0][1] if found else tuple(frozenset((v,)) for v in instance)
+    return _assignment(primitive, members, instance), ()
+
+
+def exact_ties(posterior: Posterior, instances: Sequence[Instance],
+               probabilities: Sequence[float]) -> list[Real]:
+    """
+    Replace near-tied float probabilities by exact fractions, so ties rank by index.
+
+    Past the compute budget set aside for it the floats stand (the ranking is then as exact
+    as the floats are).
+    """
+    groups = near_ties(probabilities)
+    if not groups:
+        return list(probabilities)
+    exact = ExactPosterior(posterior)
+    scores: list[Real] = list(probabilities)
+    try:
+        with compute_budget(TIE_BUDGET_SHARE * remaining()):
+            for group in groups:
+                for k in group:
+                    scores[k] = exact.predictive(instances[k])
+    except ComplexityError:
+        return list(probabilities)
+    return scores
 
 
 def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
@@ -132,19 +172,26 @@ def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
     except PosteriorUnavailable as error:
         return Choice(False, str(error), strategy=strategy)
     if not candidates:
-        instance, probability = posterior.best_instance()
-        return Choice(True, f'the instance of {name!r} most probably in the intention '
-                            '(posterior predictive)',
-                      _map_assignment(posterior, instance), -1, probability, Ranking(),
-                      strategy)
-    probabilities = [posterior.predictive(x) for x in candidates.distinct]
+        if posterior.factors is not None and not posterior.observations.negatives:
+            # Factorised: per parameter the most probable value, near-ties compared exactly.
+            instance = factorised_best_instance(posterior.factors)
+            probability = posterior.predictive(instance)
+        else:
+            instance, probability = posterior.best_instance()
+        assignment, listed = _map_assignment(posterior, instance)
+        return with_hypothesis(Choice(True, f'the instance of {name!r} most probably in the '
+                                            'intention (posterior predictive)', assignment,
+                                      -1, probability, Ranking(), strategy), primitive, listed)
+    probabilities = exact_ties(posterior, candidates.distinct,
+                               [posterior.predictive(x) for x in candidates.distinct])
     ranking = rank(candidates, probabilities, [p > 0 for p in probabilities])
     best = ranking.order[0]
     confidence = ranking.confidence[best]
     if not ranking.acceptable[best]:
         return _none(name, len(candidates), 'no hypothesis with posterior weight contains one',
                      ranking, strategy)
-    return Choice(True, f'candidate {best} of {len(candidates)} has the highest '
-                        f'posterior probability of being intended ({confidence:.4g})',
-                  _map_assignment(posterior, candidates.instance(best)), best,
-                  confidence, ranking, strategy)
+    assignment, listed = _map_assignment(posterior, candidates.instance(best))
+    return with_hypothesis(Choice(True, f'candidate {best} of {len(candidates)} has the '
+                                        'highest posterior probability of being intended '
+                                        f'({confidence:.4g})', assignment, best, confidence,
+                                  ranking, strategy), primitive, listed)
