@@ -22,6 +22,7 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'benchmarks', 'benchmarks.*']),
+    package_data={'lfd_ambiguity.node': ['fastdds_profiles.xml']},   # read by node/memory.py
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),

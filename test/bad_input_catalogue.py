@@ -53,6 +53,16 @@ DEMONSTRATIONS = [
      'oversized_string', 'name of parameter entry 1 is 300 characters long'),
     ('too many parameter entries', 'b14', 'grip', [('type', 'ball')] * 65,
      'too_many_parameters', 'grip has 65 parameter entries (limit 64)'),
+    ('id that was not UTF-8 (rclpy gives U+FFFD)', 'd\ufffd15', 'grip',
+     [('type', 'ball'), ('colour', 'red')], 'bad_text',
+     'demonstration id is not valid text: U+FFFD (what bytes that are not UTF-8 become: send '
+     'UTF-8) at character 1'),
+    ('control character in an id', 'd\x0b16', 'grip', [('type', 'ball'), ('colour', 'red')],
+     'bad_text', 'demonstration id is not valid text: the control character U+000B at '
+     'character 1'),
+    ('control character in a value', 'b17', 'grip', [('type', 'ball'), ('colour', 're\x1bd')],
+     'bad_text', "grip: value of parameter 'colour' is not valid text: the control character "
+     'U+001B at character 2'),
 ]
 
 #: choose_parameters requests: (name, primitive, candidates, reason, message fragment).
@@ -96,6 +106,9 @@ FEEDBACK = [
      'was demonstrated or confirmed; it cannot also be wrong'),
     ('feedback: empty id', '', 'grip', [('type', 'cube'), ('colour', 'red')], False,
      'empty_id', 'feedback has an empty id'),
+    ('feedback: line separator in a parameter name', 'f6', 'grip',
+     [('type', 'cube'), ('col\u2028our', 'red')], False, 'bad_text',
+     'grip: name of parameter entry 1 is not valid text: the line separator U+2028'),
 ]
 
 #: reset requests: (name, primitive, id, reason, message fragment).

@@ -19,6 +19,7 @@ A message field is unbounded in ROS; without these a single demonstration could 
 megabytes of names that every error message and log line would then repeat.
 """
 
+import re
 from typing import Sequence
 
 from .errors import LfdError
@@ -38,25 +39,34 @@ BEST_INSTANCE_BUDGET = 4096
 EXACT_HALF_BEYOND = 4096
 
 
+#: Characters no id, name or value may hold: C0 and C1 controls (NUL, escapes, line breaks),
+#: the Unicode line and paragraph separators, lone surrogates and U+FFFD, the character rclpy
+#: puts where a peer sent bytes that are not UTF-8.
+_NOT_TEXT = re.compile('[\x00-\x1f\x7f-\x9f\u2028\u2029\ud800-\udfff\ufffd]')
+
+
 def check_text(text: str, what: str) -> str:
-    """Refuse a string longer than MAX_TEXT; return it unchanged otherwise."""
+    """Refuse a string longer than MAX_TEXT or that is not valid text; return it otherwise."""
     if not isinstance(text, str):
         raise LfdError(f'{what} must be a string, got {type(text).__name__}', 'bad_type')
     if len(text) > MAX_TEXT:
         raise LfdError(f'{what} is {len(text)} characters long (limit {MAX_TEXT})',
                        'oversized_string')
-    if '\x00' in text or (not text.isprintable() and _unencodable(text)):
-        raise LfdError(f'{what} is not valid text (NUL or a lone surrogate): {text!r}',
-                       'bad_text')
+    found = _NOT_TEXT.search(text)
+    if found is not None:
+        raise LfdError(f'{what} is not valid text: {_named(found.group())} at character '
+                       f'{found.start()} of {text!r}', 'bad_text')
     return text
 
 
-def _unencodable(text: str) -> bool:
-    try:
-        text.encode('utf-8')
-    except UnicodeEncodeError:
-        return True
-    return False
+def _named(char: str) -> str:
+    """Name a character check_text refuses, so the sender knows what to fix."""
+    if char == '\ufffd':
+        return 'U+FFFD (what bytes that are not UTF-8 become: send UTF-8)'
+    if '\ud800' <= char <= '\udfff':
+        return f'a lone surrogate U+{ord(char):04X}'
+    kind = 'line separator' if char in '\u2028\u2029' else 'control character'
+    return f'the {kind} U+{ord(char):04X}'
 
 
 def check_pairs(pairs: Sequence[tuple[str, str]], what: str) -> None:

@@ -116,9 +116,11 @@ class TeachingSession:
         return tuple(self.learner(primitive).primitive.parameters)
 
     def refuse(self, error: LfdError) -> LfdError:
-        """Count a refusal by its reason and hand the error back for logging."""
+        """Count a refusal by its reason and hand the error back for logging, without frames."""
         self.refused[error.reason] += 1
-        return error
+        # Kept in a list of outcomes, its traceback would hold the input in a reference cycle
+        # (megabytes a refused message) until the garbage collector happens to run.
+        return error.with_traceback(None)
 
     def outcomes(self, kind: str) -> dict[str, int]:
         """Return this run's count of each outcome of one event kind (0 for none yet)."""

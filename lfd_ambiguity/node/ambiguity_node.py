@@ -33,6 +33,7 @@ from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.exceptions import InvalidTopicNameException
+from rclpy.logging import LoggingSeverity
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.validate_topic_name import validate_topic_name
@@ -43,7 +44,8 @@ from .diagnostics import diagnostic_array
 from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic, DIAGNOSTICS,
                          EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, intent_message_type,
                          intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
-from .message_handlers import Outcome
+from .memory import give_back_freed_memory, SIZE_REASONS, use_node_profiles
+from .message_handlers import Outcome, RefusalLog
 from .parameters import declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
@@ -127,6 +129,8 @@ class AmbiguityParts:
         self._gate = IntakeGate()
         self._created: dict[str, tuple[str, Any]] = {}
         self._held: list[tuple[Optional[str], Any]] = []
+        self._refusals = RefusalLog()
+        self._oversized = False   # input refused for its size since the heap was given back
         self.parameters.on_change('demonstration_log', self._set_demonstration_log)
         self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
         self.parameters.on_change('choose_strategy', self._set_choose_strategy)
@@ -272,9 +276,11 @@ class AmbiguityParts:
                 for index in ('chosen_candidate', 'best'):
                     if hasattr(response, index):
                         setattr(response, index, -1)
-                self._handled(Outcome('warning', f'refused request: {response.message}'))
+                self._handled(Outcome('warning', f'refused request: {response.message}',
+                                      refusal=('request', 'inactive')))
                 return response
             self._handled(handler(self.session, request, response))
+            self._give_back_after_oversized()
             return response
         return serve
 
@@ -319,14 +325,31 @@ class AmbiguityParts:
     def _handled(self, outcome: Outcome) -> None:
         # One call site per severity: rclpy refuses a call site whose severity changes.
         logger = self.get_logger()
-        if outcome.level == 'warning':
+        if outcome.refusal is not None:   # at most one line per kind a second, the rest counted
+            line = self._refusals.line(outcome)
+            if line is not None:
+                logger.warning(line)
+            self._oversized = self._oversized or outcome.refusal[1] in SIZE_REASONS
+        elif outcome.level == 'warning':
             logger.warning(outcome.text)
         elif outcome.level == 'info':
             logger.info(outcome.text)
-        else:
+        elif logger.is_enabled_for(LoggingSeverity.DEBUG):   # built only if logged
             logger.debug(outcome.text)
+        self._log_overdue_refusals()
         if outcome.report is not None:
             self._publish(outcome.report)   # only after the journal committed the event
+
+    def _log_overdue_refusals(self) -> None:
+        """Say how many refusals of a kind that went quiet were held back since its line."""
+        for line in self._refusals.overdue():
+            self.get_logger().warning(line)
+
+    def _give_back_after_oversized(self) -> None:
+        """Return freed heap to the system after input refused for its size (megabytes)."""
+        if self._oversized:
+            self._oversized = False
+            give_back_freed_memory()
 
     def _demonstrated_on(self, topic: str) -> Callable[[Demonstration], None]:
         """Return the subscription callback of one demonstration topic."""
@@ -344,6 +367,8 @@ class AmbiguityParts:
                     break
                 burst.append(taken[0])
             self._intake(topic, burst)
+            burst.clear()   # freed before the heap is given back
+            self._give_back_after_oversized()
         return on_demonstration
 
     def _intake(self, topic: str, burst: list[Demonstration]) -> None:
@@ -362,9 +387,11 @@ class AmbiguityParts:
             self._held.append((None, msg))
             return
         self._handled(message_handlers.on_feedback(self.session, msg))
+        self._give_back_after_oversized()
 
     def publish_diagnostics(self) -> None:
-        """Publish counters and journal health on /diagnostics."""
+        """Publish counters and journal health on /diagnostics; log refusals held back."""
+        self._log_overdue_refusals()
         self._send(self._diagnostics, diagnostic_array(
             self.session, self.get_name(), self.get_clock().now().to_msg(), self.topic_counts))
 
@@ -387,6 +414,7 @@ class AmbiguityNode(AmbiguityParts, Node):
 
 def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] = None) -> int:
     """Run a node until shut down; a configuration or journal error exits 2, clearly."""
+    use_node_profiles()   # before rclpy.init: Fast DDS reads its profile once
     try:
         rclpy.init(args=args)
     except RuntimeError as error:   # rcl's RCLError, e.g. a params file that is not YAML

@@ -22,7 +22,8 @@ generated messages. Deciding (counting, refusing, ids) is the session's; filling
 """
 
 from dataclasses import dataclass
-from typing import Optional, Sequence
+import time
+from typing import Callable, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from lfd_ambiguity_msgs.msg import Demonstration, Feedback
@@ -33,14 +34,31 @@ from .conversion import (ambiguity_msg, demonstration_event, feedback_event, fil
                          fill_explanations, fill_suggestions, pairs)
 from ..core import Applied, LfdError, SpaceReport, TeachingSession
 
+#: Longest refusal text a log line carries: the core's messages are short, a peer's text is not.
+MAX_LOGGED = 600
+#: Seconds between two log lines of one kind of refusal; the others are counted.
+REFUSAL_LOG_PERIOD = 1.0
+
 
 @dataclass(frozen=True)
 class Outcome:
-    """What to log (at ``level``) and, when the state changed, what to publish."""
+    """
+    What to log (at ``level``) and, when the state changed, what to publish.
+
+    ``line`` is the text or a function that builds it, called only if the line is logged (an
+    accepted demonstration's line at debug costs nothing). ``refusal`` names a refusal's kind,
+    (what was refused, reason code), by which :class:`RefusalLog` limits its lines.
+    """
 
     level: str
-    text: str
+    line: str | Callable[[], str]
     report: Optional[SpaceReport] = None
+    refusal: Optional[tuple[str, str]] = None
+
+    @property
+    def text(self) -> str:
+        """The line to log, built now if it was deferred."""
+        return self.line() if callable(self.line) else self.line
 
 
 def shown(text: str, limit: int = 80) -> str:
@@ -50,18 +68,76 @@ def shown(text: str, limit: int = 80) -> str:
     return f'{text[:limit]!r}... ({len(text)} characters)'
 
 
+def clipped(text: str, limit: int = MAX_LOGGED) -> str:
+    """Cut a refusal's text to ``limit`` characters for a log line, saying how long it was."""
+    if len(text) <= limit:
+        return text
+    return f'{text[:limit]}... ({len(text)} characters)'
+
+
+def refused(what: str, error: LfdError, subject: str = '') -> Outcome:
+    """Describe a refusal of one ``what`` (``subject`` names it, quoted): a warning by reason."""
+    return Outcome('warning', f'refused {what}{subject}: {clipped(str(error))}',
+                   refusal=(what, error.reason))
+
+
+class RefusalLog:
+    """
+    One warning line per kind of refusal per period; the others are counted, not logged.
+
+    A flood of bad input would otherwise write a line per message (gigabytes an hour): the
+    next line of a kind says how many were held back, ``(and N more like it)``, and
+    :meth:`overdue` says it for a kind that went quiet. /diagnostics counts every one.
+    """
+
+    def __init__(self, period: float = REFUSAL_LOG_PERIOD,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self.period = period
+        self._clock = clock
+        self._last: dict[tuple[str, str], float] = {}
+        self._held: dict[tuple[str, str], int] = {}
+
+    def line(self, outcome: Outcome) -> Optional[str]:
+        """Return the line to log for a refusal now, or None to hold it back (counted)."""
+        kind = outcome.refusal
+        now = self._clock()
+        last = self._last.get(kind)
+        if last is not None and now - last < self.period:
+            self._held[kind] = self._held.get(kind, 0) + 1
+            return None
+        self._last[kind] = now
+        held = self._held.pop(kind, 0)
+        return outcome.text + (f' (and {held} more like it)' if held else '')
+
+    def overdue(self) -> list[str]:
+        """Say the refusals held back of every kind whose period has passed since its line."""
+        if not self._held:
+            return []
+        now = self._clock()
+        lines = []
+        for kind, held in list(self._held.items()):
+            if now - self._last[kind] >= self.period:
+                del self._held[kind]
+                self._last[kind] = now
+                what, reason = kind
+                lines.append(f'refused {what}: {held} more like the last one ({reason}); '
+                             f'/diagnostics counts every one as refused.{reason}')
+        return lines
+
+
 def _demonstrated(msg: Demonstration, result: Applied | LfdError, log_accepted: bool,
                   after: str = '') -> Outcome:
     """Describe what became of one demonstration message; ``after`` ends an accepted line."""
     if isinstance(result, LfdError):
-        return Outcome('warning', f'refused demonstration {shown(msg.id)}: {result}')
+        return refused('demonstration', result, f' {shown(msg.id)}')
     if result.duplicate:   # a re-send is routine; /diagnostics counts it as duplicate
-        return Outcome('debug', f'duplicate demonstration {shown(msg.id)} ignored: '
-                                'already applied')
+        return Outcome('debug', lambda: f'duplicate demonstration {shown(msg.id)} ignored: '
+                                        'already applied')
+    report = result.report
     return Outcome('info' if log_accepted else 'debug',
-                   f'accepted demonstration {shown(msg.id)} (journaled as event '
-                   f'#{result.sequence}): {result.report.primitive} ambiguity '
-                   f'{result.report.ambiguity}{after}', result.report)
+                   lambda: f'accepted demonstration {shown(msg.id)} (journaled as event '
+                           f'#{result.sequence}): {report.primitive} ambiguity '
+                           f'{report.ambiguity}{after}', report)
 
 
 def on_demonstration(session: TeachingSession, msg: Demonstration,
@@ -72,9 +148,9 @@ def on_demonstration(session: TeachingSession, msg: Demonstration,
     An accepted one is logged at info when ``log_accepted`` (demonstration_log: all).
     """
     try:
-        result: Applied | LfdError = session.apply(demonstration_event(msg))
-    except LfdError as error:
-        result = error
+        result = session.apply(demonstration_event(msg))
+    except LfdError as error:   # not kept: its traceback would hold the message in a cycle
+        return _demonstrated(msg, error, log_accepted)
     return _demonstrated(msg, result, log_accepted)
 
 
@@ -93,7 +169,7 @@ def on_demonstrations(session: TeachingSession, msgs: Sequence[Demonstration],
     latest = {o.report.primitive: index for index, o in enumerate(outcomes)
               if o.report is not None}
     keep = set(latest.values())
-    return [o if o.report is None or index in keep else Outcome(o.level, o.text)
+    return [o if o.report is None or index in keep else Outcome(o.level, o.line)
             for index, o in enumerate(outcomes)]
 
 
@@ -103,11 +179,12 @@ def on_feedback(session: TeachingSession, msg: Feedback) -> Outcome:
     try:
         applied = session.apply(feedback_event(msg))
     except LfdError as error:
-        return Outcome('warning', f'refused feedback {shown(msg.id)}: {error}')
+        return refused('feedback', error, f' {shown(msg.id)}')
     if applied.duplicate:
-        return Outcome('debug', f'duplicate feedback {shown(msg.id)} ignored: already applied')
-    return Outcome('debug', f'feedback {shown(msg.id)} ({verdict}) journaled as event '
-                            f'#{applied.sequence}', applied.report)
+        return Outcome('debug', lambda: f'duplicate feedback {shown(msg.id)} ignored: '
+                                        'already applied')
+    return Outcome('debug', lambda: f'feedback {shown(msg.id)} ({verdict}) journaled as event '
+                                    f'#{applied.sequence}', applied.report)
 
 
 def on_give_feedback(session: TeachingSession, request: GiveFeedback.Request,
@@ -122,7 +199,7 @@ def on_give_feedback(session: TeachingSession, request: GiveFeedback.Request,
         response.message = str(error)
         if request.primitive in session.primitives:
             response.state = ambiguity_msg(session.report(request.primitive), stamp)
-        return Outcome('warning', f'refused give_feedback request: {error}')
+        return refused('give_feedback request', error)
     response.success = True
     response.state = ambiguity_msg(applied.report, stamp)
     if applied.duplicate:
@@ -147,9 +224,10 @@ def on_choose(session: TeachingSession, request: ChooseParameters.Request,
         response.message = str(error)
         response.chosen_candidate = -1
         response.strategy = request.strategy
-        return Outcome('warning', f'refused choose_parameters request: {error}')
+        return refused('choose_parameters request', error)
     fill_choice(response, choice)
-    return Outcome('debug', f'choose_parameters {shown(request.primitive)}: {choice.message}')
+    return Outcome('debug', lambda: f'choose_parameters {shown(request.primitive)}: '
+                                    f'{choice.message}')
 
 
 def on_reset(session: TeachingSession, request: Reset.Request,
@@ -160,7 +238,7 @@ def on_reset(session: TeachingSession, request: Reset.Request,
     except LfdError as error:
         response.success = False
         response.message = str(error)
-        return Outcome('warning', f'refused reset request: {error}')
+        return refused('reset request', error)
     response.success = True
     response.duplicate = applied.duplicate
     if applied.duplicate:
@@ -181,7 +259,7 @@ def on_explain(session: TeachingSession, request: ExplainHypotheses.Request,
     except LfdError as error:
         response.success = False
         response.message = str(error)
-        return Outcome('warning', f'refused explain_hypotheses request: {error}')
+        return refused('explain_hypotheses request', error)
     fill_explanations(response, result, session.report(request.primitive),
                       session.parameter_names(request.primitive))
     return Outcome('debug', f'explain_hypotheses {shown(request.primitive)}: '
@@ -199,7 +277,7 @@ def on_suggest(session: TeachingSession, request: SuggestDemonstration.Request,
         response.success = False
         response.message = str(error)
         response.best = -1
-        return Outcome('warning', f'refused suggest_demonstration request: {error}')
+        return refused('suggest_demonstration request', error)
     fill_suggestions(response, result, session.parameter_names(request.primitive))
     return Outcome('debug', f'suggest_demonstration {shown(request.primitive)}: '
                             f'{response.message}')

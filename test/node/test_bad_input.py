@@ -31,6 +31,7 @@ from lfd_ambiguity.core import (ConfigError, Event, FEEDBACK as FEEDBACK_KIND, J
                                 load_params_file, primitives_config, TeachingSession)
 from lfd_ambiguity.core.limits import check_known, check_text
 from lfd_ambiguity.node.interfaces import FEEDBACK_QOS
+from lfd_ambiguity.node.message_handlers import REFUSAL_LOG_PERIOD
 from lfd_ambiguity_msgs.msg import Demonstration, Feedback, Instance, ParameterValue
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import pytest
@@ -200,6 +201,26 @@ def _pairs_msg(pairs) -> list[ParameterValue]:
     return [ParameterValue(name=n, value=v) for n, v in pairs]
 
 
+def in_rounds(entries: list, reason_of) -> list[list]:
+    """Split entries so that no round holds two of one refusal reason (one line a second each)."""
+    rounds: list[list] = []
+    seen: Counter = Counter()
+    for entry in entries:
+        index = seen[reason_of(entry)]
+        seen[reason_of(entry)] += 1
+        if index == len(rounds):
+            rounds.append([])
+        rounds[index].append(entry)
+    return rounds
+
+
+def logged_each(node: NodeProcess, peer, fragments: list[str]) -> None:
+    """Wait until every fragment is in the log, then past the refusal log's period."""
+    assert peer.spin_until(lambda: all(f in node.log() for f in fragments)), \
+        f'{[f for f in fragments if f not in node.log()]} not in the log'
+    time.sleep(REFUSAL_LOG_PERIOD + 0.1)
+
+
 def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
     node = NodeProcess(write_params(tmp_path / 'params.yaml', GRIP), tmp_path / 'node.log',
                        ['-p', 'diagnostics_period:=0.5'])
@@ -211,12 +232,17 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
         peer.publisher.publish(Demonstration(id=ident, primitive=primitive,
                                              parameters=_pairs_msg(pairs)))
         peer.wait_demonstrations(1)
-        for _, ident, primitive, pairs, _, _ in DEMONSTRATIONS:
-            peer.publisher.publish(Demonstration(id=ident, primitive=primitive,
-                                                 parameters=_pairs_msg(pairs)))
-        for _, ident, primitive, pairs, correct, _, _ in FEEDBACK:
-            verdicts.publish(Feedback(id=ident, primitive=primitive, correct=correct,
-                                      parameters=_pairs_msg(pairs)))
+        # Refusals of one reason are logged once a second: each round holds one of each.
+        for batch in in_rounds(DEMONSTRATIONS, lambda d: d[4]):
+            for _, ident, primitive, pairs, _, _ in batch:
+                peer.publisher.publish(Demonstration(id=ident, primitive=primitive,
+                                                     parameters=_pairs_msg(pairs)))
+            logged_each(node, peer, [d[5] for d in batch])
+        for batch in in_rounds(FEEDBACK, lambda f: f[5]):
+            for _, ident, primitive, pairs, correct, _, _ in batch:
+                verdicts.publish(Feedback(id=ident, primitive=primitive, correct=correct,
+                                          parameters=_pairs_msg(pairs)))
+            logged_each(node, peer, [f[6] for f in batch])
         peer.demonstrate(ident='after', type='cube', colour='red')
         state = peer.wait_demonstrations(2)
         oracle = seeded()
@@ -234,6 +260,7 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
             answer, entry = future.result(), [c for c in CHOOSE_REQUESTS if c[1] == name
                                               and c[2] == candidates][0]
             assert not answer.success and entry[4] in answer.message, answer.message
+        time.sleep(REFUSAL_LOG_PERIOD + 0.1)   # an oversized strategy is oversized_string too
         for _, strategy, _, fragment in STRATEGY_REQUESTS:
             future = peer.choose_client.call_async(
                 ChooseParameters.Request(primitive='grip', strategy=strategy))
@@ -255,6 +282,7 @@ def test_node_refuses_each_bad_input_and_keeps_learning(ros, peer, tmp_path):
             len(CHOOSE_REQUESTS) + len(STRATEGY_REQUESTS)
         assert log.count('refused reset request') == len(RESET_REQUESTS)
         assert 'i' * 200 not in log and 'p' * 300 not in log   # oversized input is cut
+        assert 'more like' not in log   # one of a reason a second: none was held back
 
         expected_reasons = Counter(d[4] for d in DEMONSTRATIONS + [
             (None, None, None, None, c[3]) for c in CHOOSE_REQUESTS] + [
