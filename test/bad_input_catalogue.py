@@ -82,6 +82,10 @@ CHOOSE_REQUESTS = [
      'too_many_candidates', 'candidates: 1025 given (limit 1024)'),
     ('choose: oversized candidate value', 'grip', [[('type', LONG), ('colour', 'red')]],
      'oversized_string', "candidate 0: grip: value of parameter 'type' is 300 characters"),
+    ('choose: control character in a candidate value', 'grip',
+     [[('type', 'ba\x07ll'), ('colour', 'red')]], 'bad_text',
+     "candidate 0: grip: value of parameter 'type' is not valid text: the control character "
+     'U+0007 at character 2'),
 ]
 
 #: choose_parameters strategies: (name, strategy, reason, message fragment).

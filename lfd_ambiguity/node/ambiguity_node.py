@@ -54,6 +54,9 @@ from ..core.session import OUTCOMES
 
 #: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
 MAX_BURST = 256
+#: Most taken at once after a burst that was mostly refused: refusals share no commit, and a
+#: short burst lets the services answer in between (a flood of bad input must not stall them).
+REFUSED_BURST = 16
 
 PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
 #: A service's pure handler: fills the response, returns what to log and publish.
@@ -130,6 +133,7 @@ class AmbiguityParts:
         self._created: dict[str, tuple[str, Any]] = {}
         self._held: list[tuple[Optional[str], Any]] = []
         self._refusals = RefusalLog()
+        self._burst_limits: dict[str, int] = {}   # per topic: short after a refused burst
         self._oversized = False   # input refused for its size since the heap was given back
         self.parameters.on_change('demonstration_log', self._set_demonstration_log)
         self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
@@ -360,19 +364,21 @@ class AmbiguityParts:
             # Group commit: take what the subscription already holds, journal it in one commit.
             burst = [msg]
             subscription = self._entity(topic)
-            while len(burst) < MAX_BURST:
+            limit = self._burst_limits.get(topic, MAX_BURST)
+            while len(burst) < limit:
                 with subscription.handle:
                     taken = subscription.handle.take_message(subscription.msg_type, False)
                 if taken is None:
                     break
                 burst.append(taken[0])
-            self._intake(topic, burst)
+            refused = self._intake(topic, burst)
+            self._burst_limits[topic] = REFUSED_BURST if 2 * refused > len(burst) else MAX_BURST
             burst.clear()   # freed before the heap is given back
             self._give_back_after_oversized()
         return on_demonstration
 
-    def _intake(self, topic: str, burst: list[Demonstration]) -> None:
-        """Apply a burst of one topic with one journal commit; count it for that topic."""
+    def _intake(self, topic: str, burst: list[Demonstration]) -> int:
+        """Apply a burst of one topic with one journal commit, count it; return the refused."""
         before = self.session.outcomes(DEMONSTRATION)
         for outcome in message_handlers.on_demonstrations(self.session, burst,
                                                           self._log_accepted):
@@ -381,6 +387,7 @@ class AmbiguityParts:
         counts = self.topic_counts[topic]
         for outcome, count in after.items():
             counts[outcome] += count - before[outcome]
+        return after['refused'] - before['refused']
 
     def _on_feedback(self, msg: Feedback) -> None:
         if not self._active:
