@@ -216,7 +216,7 @@ def main(argv: Optional[list[str]] = None) -> int:
             rclpy.init()
             watcher = Watcher()
             try:
-                for rate in map(float, args.rates.split(',')):
+                for rate in (float(r) for r in args.rates.split(',') if r):
                     choose_during_flood(watcher, env, node.pid, log, args.flood, args.calls,
                                         rate)
                 if not args.skip_rss:

@@ -107,9 +107,14 @@ class IntentionLearner:
                 'contradicts_feedback')
         return instance
 
-    def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]) -> Instance:
-        """Validate a demonstration and apply it; on refusal nothing changes."""
-        instance = self.check_demonstration(pairs)
+    def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
+                    checked: Optional[Instance] = None) -> Instance:
+        """Validate a demonstration and apply it; on refusal nothing changes.
+
+        ``checked``: the instance :meth:`check_demonstration` returned for ``pairs`` with
+        nothing applied since, so it is not validated twice.
+        """
+        instance = self.check_demonstration(pairs) if checked is None else checked
         self.space = self.space.successor(instance)
         self.demonstrated[instance] += 1     # in place: posteriors hold copies
         self.demonstrations += 1

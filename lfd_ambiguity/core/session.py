@@ -283,7 +283,9 @@ class TeachingSession:
                      {'parameters': learner.primitive.named(instance)})
 
     def _apply_demonstration(self, event: Event) -> int:
-        self.learners[event.primitive].demonstrate(event.payload['parameters'])
+        # Admitted: its payload is the checked instance, named in parameter order.
+        named = event.payload['parameters']
+        self.learners[event.primitive].demonstrate(named, checked=tuple(named.values()))
         return 0
 
     def _check_feedback(self, event: Event) -> Event:

@@ -239,3 +239,16 @@ def test_choose_parameters_answers_during_a_flood_of_refused_demonstrations(peer
     assert all(answer.success for answer in answers), [a.message for a in answers]
     peer.wait_diagnostics(lambda d: peer.counter('refused.unknown_value') == sent, timeout=120)
     assert os.path.getsize(grip_node.log_path) < 200 * 1000
+
+
+def test_a_refusal_lists_a_few_values_of_a_large_value_set_not_all():
+    config = {'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['colour'],
+        'colour': {'values': [f'c{k}' for k in range(10_000)]}}}
+    session = TeachingSession(primitives_config(config))
+    with pytest.raises(LfdError) as refused:
+        session.demonstrate('grip', [('colour', 'purple')], 'd1')
+    assert refused.value.reason == 'unknown_value'
+    assert str(refused.value) == ("grip: value 'purple' is not in the value set of 'colour' "
+                                  '(c0, c1, c2, c3, c4, c5, c6, c7, c8, c9, c10, c11, ... '
+                                  '(9988 more))')

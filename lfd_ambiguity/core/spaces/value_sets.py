@@ -39,6 +39,17 @@ _NUMBER = re.compile(r'\s*[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\s*')
 _NOT_FINITE = re.compile(r'\s*[+-]?(?:nan|inf|infinity)\s*', re.IGNORECASE)
 
 
+#: Most values a refusal lists: it is logged and answered once per refused input.
+LISTED_VALUES = 12
+
+
+def listed(values: Sequence[str], limit: int = LISTED_VALUES) -> str:
+    """List values for a message, the first ``limit`` of a large value set and how many more."""
+    if len(values) <= limit:
+        return ', '.join(values)
+    return f'{", ".join(values[:limit])}, ... ({len(values) - limit} more)'
+
+
 @dataclass(frozen=True)
 class ValueSet:
     """The finite set V_i of values one parameter can take, in a fixed order."""
@@ -124,7 +135,7 @@ class ValueSet:
             return None
         if not self.bins:
             return (f'value {text!r} is not in the value set of {self.parameter!r} '
-                    f'({", ".join(self.values)})', 'unknown_value')
+                    f'({listed(self.values)})', 'unknown_value')
         if isinstance(text, str) and _NUMBER.fullmatch(text):
             if isfinite(float(text)):
                 return None
