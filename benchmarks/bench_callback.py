@@ -47,7 +47,7 @@ CHUNK = 200
 
 
 def messages(count: int, prefix: str) -> list[Demonstration]:
-    """The steady cycle of the grip example as ``count`` demonstrations with fresh ids."""
+    """Return the grip example's steady cycle as ``count`` demonstrations with fresh ids."""
     configs = load_params_file(str(CONFIG))
     primitive = configs['primitives'][0]
     from lfd_ambiguity.core import primitives_config
@@ -58,7 +58,7 @@ def messages(count: int, prefix: str) -> list[Demonstration]:
 
 
 def cpu_per_call(callback: Callable[[Demonstration], None], msgs: list[Demonstration]) -> float:
-    """This process's CPU per callback over ``msgs``, in microseconds."""
+    """Return this process's CPU per callback over ``msgs``, in microseconds."""
     start = time.process_time()
     for msg in msgs:
         callback(msg)

@@ -109,7 +109,8 @@ class IntentionLearner:
 
     def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
                     checked: Optional[Instance] = None) -> Instance:
-        """Validate a demonstration and apply it; on refusal nothing changes.
+        """
+        Validate a demonstration and apply it; on refusal nothing changes.
 
         ``checked``: the instance :meth:`check_demonstration` returned for ``pairs`` with
         nothing applied since, so it is not validated twice.

@@ -57,7 +57,7 @@ class Outcome:
 
     @property
     def text(self) -> str:
-        """The line to log, built now if it was deferred."""
+        """Return the line to log, built now if it was deferred."""
         return self.line() if callable(self.line) else self.line
 
 

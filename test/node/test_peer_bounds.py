@@ -24,6 +24,7 @@ import os
 from pathlib import Path
 import re
 
+from bad_input_catalogue import GRIP
 from lfd_ambiguity.core import LfdError, primitives_config, TeachingSession
 from lfd_ambiguity.core.limits import check_text
 from lfd_ambiguity.node.memory import PROFILES, use_node_profiles
@@ -32,7 +33,6 @@ from lfd_ambiguity_msgs.msg import Demonstration, ParameterValue
 import pytest
 from rclpy.serialization import serialize_message
 
-from bad_input_catalogue import GRIP
 from ros_peer import NodeProcess, write_params
 
 #: The test's flood: the issue's 1 GB of 10 MB strings, scaled down.
