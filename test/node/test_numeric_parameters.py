@@ -16,9 +16,11 @@
 
 from collections import Counter
 from pathlib import Path
+import time
 
 from bad_input_catalogue import NUMERIC, SIZED, SIZED_SEED
 from lfd_ambiguity.core import Journal, primitives_config, TeachingSession
+from lfd_ambiguity.node.message_handlers import REFUSAL_LOG_PERIOD
 from lfd_ambiguity_msgs.msg import Ambiguity
 import pytest
 
@@ -132,6 +134,11 @@ def test_each_refused_number_is_named_and_changes_nothing(sized):
             assert f'candidate 1: {fragment}' in choice.message, (name, choice.message)
         suggested = peer.client.suggest('grip', [ball(text)])
         assert not suggested.success and fragment in suggested.message, name
+        # One line per kind and reason a second: the compact choose is held back, then said
+        # as '1 more like the last one'; the next entry waits for that line and a period.
+        assert peer.spin_until(lambda: node.log().count(fragment) >= 5 and node.log().count(
+            'more like the last one') > index), node.log()
+        time.sleep(REFUSAL_LOG_PERIOD + 0.1)
     peer.client.demonstrate('grip', ball('0.07'), 'after')   # l: learning goes on
     truth = oracle()
     truth.demonstrate('grip', ball('l'), 'after')
