@@ -32,6 +32,7 @@ from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.exceptions import InvalidTopicNameException
+from rclpy.logging import LoggingSeverity
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.validate_topic_name import validate_topic_name
@@ -42,7 +43,8 @@ from .diagnostics import diagnostic_array
 from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic, DIAGNOSTICS,
                          EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, intent_message_type,
                          intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
-from .message_handlers import Outcome
+from .memory import give_back_freed_memory, SIZE_REASONS, use_node_profiles
+from .message_handlers import Outcome, RefusalLog
 from .parameters import check_params_files, declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
 from .stopping import STOP, stoppable
@@ -53,6 +55,9 @@ from ..core.session import OUTCOMES
 
 #: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
 MAX_BURST = 256
+#: Most taken at once after a burst that was mostly refused: refusals share no commit, and a
+#: short burst lets the services answer in between (a flood of bad input must not stall them).
+REFUSED_BURST = 16
 
 PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
 #: A service's pure handler: fills the response, returns what to log and publish.
@@ -128,6 +133,9 @@ class AmbiguityParts:
         self._gate = IntakeGate()
         self._created: dict[str, tuple[str, Any]] = {}
         self._held: list[tuple[Optional[str], Any]] = []
+        self._refusals = RefusalLog()
+        self._burst_limits: dict[str, int] = {}   # per topic: short after a refused burst
+        self._oversized = False   # input refused for its size since the heap was given back
         self.parameters.on_change('demonstration_log', self._set_demonstration_log)
         self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
         self.parameters.on_change('choose_strategy', self._set_choose_strategy)
@@ -288,9 +296,11 @@ class AmbiguityParts:
                 for index in ('chosen_candidate', 'best'):
                     if hasattr(response, index):
                         setattr(response, index, -1)
-                self._handled(Outcome('warning', f'refused request: {response.message}'))
+                self._handled(Outcome('warning', f'refused request: {response.message}',
+                                      refusal=('request', 'inactive')))
                 return response
             self._handled(handler(self.session, request, response))
+            self._give_back_after_oversized()
             return response
         return serve
 
@@ -342,14 +352,31 @@ class AmbiguityParts:
     def _handled(self, outcome: Outcome) -> None:
         # One call site per severity: rclpy refuses a call site whose severity changes.
         logger = self.get_logger()
-        if outcome.level == 'warning':
+        if outcome.refusal is not None:   # at most one line per kind a second, the rest counted
+            line = self._refusals.line(outcome)
+            if line is not None:
+                logger.warning(line)
+            self._oversized = self._oversized or outcome.refusal[1] in SIZE_REASONS
+        elif outcome.level == 'warning':
             logger.warning(outcome.text)
         elif outcome.level == 'info':
             logger.info(outcome.text)
-        else:
+        elif logger.is_enabled_for(LoggingSeverity.DEBUG):   # built only if logged
             logger.debug(outcome.text)
+        self._log_overdue_refusals()
         if outcome.report is not None:
             self._publish(outcome.report)   # only after the journal committed the event
+
+    def _log_overdue_refusals(self) -> None:
+        """Say how many refusals of a kind that went quiet were held back since its line."""
+        for line in self._refusals.overdue():
+            self.get_logger().warning(line)
+
+    def _give_back_after_oversized(self) -> None:
+        """Return freed heap to the system after input refused for its size (megabytes)."""
+        if self._oversized:
+            self._oversized = False
+            give_back_freed_memory()
 
     def _demonstrated_on(self, topic: str) -> Callable[[Demonstration], None]:
         """Return the subscription callback of one demonstration topic."""
@@ -360,17 +387,21 @@ class AmbiguityParts:
             # Group commit: take what the subscription already holds, journal it in one commit.
             burst = [msg]
             subscription = self._entity(topic)
-            while len(burst) < MAX_BURST:
+            limit = self._burst_limits.get(topic, MAX_BURST)
+            while len(burst) < limit:
                 with subscription.handle:
                     taken = subscription.handle.take_message(subscription.msg_type, False)
                 if taken is None:
                     break
                 burst.append(taken[0])
-            self._intake(topic, burst)
+            refused = self._intake(topic, burst)
+            self._burst_limits[topic] = REFUSED_BURST if 2 * refused > len(burst) else MAX_BURST
+            burst.clear()   # freed before the heap is given back
+            self._give_back_after_oversized()
         return on_demonstration
 
-    def _intake(self, topic: str, burst: list[Demonstration]) -> None:
-        """Apply a burst of one topic with one journal commit; count it for that topic."""
+    def _intake(self, topic: str, burst: list[Demonstration]) -> int:
+        """Apply a burst of one topic with one journal commit, count it; return the refused."""
         before = self.session.outcomes(DEMONSTRATION)
         for outcome in message_handlers.on_demonstrations(self.session, burst,
                                                           self._log_accepted):
@@ -379,15 +410,18 @@ class AmbiguityParts:
         counts = self.topic_counts[topic]
         for outcome, count in after.items():
             counts[outcome] += count - before[outcome]
+        return after['refused'] - before['refused']
 
     def _on_feedback(self, msg: Feedback) -> None:
         if not self._active:
             self._held.append((None, msg))
             return
         self._handled(message_handlers.on_feedback(self.session, msg))
+        self._give_back_after_oversized()
 
     def publish_diagnostics(self) -> None:
-        """Publish counters and journal health on /diagnostics."""
+        """Publish counters and journal health on /diagnostics; log refusals held back."""
+        self._log_overdue_refusals()
         self._send(self._diagnostics, diagnostic_array(
             self.session, self.get_name(), self.get_clock().now().to_msg(), self.topic_counts))
 
@@ -411,6 +445,7 @@ class AmbiguityNode(AmbiguityParts, Node):
 @stoppable   # SIGINT and SIGTERM exit 0 at any moment, a long replay included
 def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] = None) -> int:
     """Run a node until shut down; a configuration or journal error exits 2, clearly."""
+    use_node_profiles()   # before rclpy.init: Fast DDS reads its profile once
     try:
         rclpy.init(args=args)
     except RuntimeError as error:   # rcl's RCLError, e.g. a params file that is not YAML
