@@ -243,7 +243,7 @@ def test_an_event_cut_between_its_commit_and_its_apply_is_never_snapshotted(
         session = TeachingSession(configs(), journal)
         session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'd1')
 
-        def interrupted(*args):
+        def interrupted(*args, **kwargs):
             raise KeyboardInterrupt   # as an old-style Ctrl-C could, after the commit
 
         monkeypatch.setattr(session.learners['grip'], 'demonstrate', interrupted)
