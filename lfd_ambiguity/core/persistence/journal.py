@@ -310,9 +310,7 @@ class Journal:
                 raise refuse(journal.path, f'has schema version {version}, lfd_journal reads '
                              f'version {SCHEMA_VERSION} (a version-1 journal is upgraded by '
                              'the node at its next start)', 'journal_version')
-            journal._events, journal._last_sequence, journal.last_commit = journal._db.execute(
-                'SELECT count(*), coalesce(max(sequence), 0), max(stamp) FROM events'
-            ).fetchone()
+            journal._events, journal._last_sequence, journal.last_commit = journal._counters()
         except BaseException as error:
             journal.close()
             if isinstance(error, _DAMAGE) and not isinstance(error, JournalError):
@@ -585,8 +583,7 @@ class Journal:
                 f'beside it if you have it; otherwise lfd_journal salvage {self.path} goes on '
                 'with the events the file holds. A safe backup is lfd_journal backup (or the '
                 'one file of a stopped node).', 'journal_wal_lost')
-        self._events, self._last_sequence, self.last_commit = db.execute(
-            'SELECT count(*), coalesce(max(sequence), 0), max(stamp) FROM events').fetchone()
+        self._events, self._last_sequence, self.last_commit = self._counters()
         self._marked = False
 
     def _mark_running(self) -> None:
@@ -724,6 +721,19 @@ class Journal:
                          + _damaged_way_out(self.path), 'journal_corrupt') from None
         if expected - 1 < last:
             raise self._missing(expected, last)
+
+    def _counters(self) -> tuple[int, int, Optional[float]]:
+        """
+        Return (events, last sequence, last commit time) from the newest row, not a scan.
+
+        Sequences run without a gap after the compacted ones (replay refuses a gap), so the
+        count follows from the last sequence: opening stays as fast at 10^6 events as at 10.
+        """
+        row = self._db.execute('SELECT sequence, stamp FROM events '
+                               'ORDER BY sequence DESC LIMIT 1').fetchone()
+        if row is None:
+            return 0, 0, None
+        return row[0] - self._compacted_through(), row[0], row[1]
 
     def _missing(self, first: int, last: int) -> JournalError:
         which = f'#{first}' if first == last else f'#{first} to #{last}'
@@ -872,15 +882,20 @@ class Journal:
         return list(range(first, first + len(events)))
 
     def write_snapshot(self, sequence: int, state: Mapping[str, Any]) -> None:
-        """Record the state after event ``sequence`` (canonical JSON, checksummed), one commit."""
+        """Record the state after event ``sequence`` (canonical JSON, checksummed), one commit.
+
+        Only the newest snapshot is kept: start-up reads no other, and the events stay.
+        """
         if not 0 <= sequence <= self._last_sequence:
             raise ValueError(f'snapshot at event #{sequence}: the journal ends at '
                              f'#{self._last_sequence}')
         stamp = float(self._clock())
         text = canonical_json(dict(state))
+        # Start-up reads only the newest snapshot: older ones go in the same commit.
         self._transaction([('INSERT OR REPLACE INTO snapshots (sequence, stamp, state, '
                             'checksum) VALUES (?, ?, ?, ?)',
-                            (sequence, stamp, text, snapshot_checksum(sequence, stamp, text)))],
+                            (sequence, stamp, text, snapshot_checksum(sequence, stamp, text))),
+                           ('DELETE FROM snapshots WHERE sequence < ?', (sequence,))],
                           f'the snapshot at event #{sequence}')
 
     # -- the path stays the journal --------------------------------------------------------
