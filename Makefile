@@ -40,6 +40,12 @@ BENCH_ARGS ?=
 bench: interfaces
 	$(PY) -m benchmarks.bench_ros $(BENCH_ARGS)
 
+# make bench, then the same on the large configuration (50 parameters x 10^4 values, generated
+# into artifacts/bench/large_params.yaml), the ratios of both printed side by side.
+.PHONY: bench-large
+bench-large: interfaces
+	$(PY) -m benchmarks.bench_ros --large $(BENCH_ARGS)
+
 # The ROS developer's path: colcon builds and tests both packages (the repository root is an
 # ament_python package, msg_defs/ the interfaces; colcon does not descend into a package, so
 # both are named) into colcon/ with the venv as the underlay.
@@ -82,10 +88,13 @@ $(MSGS_STAMP): $(VENV_STAMP) $(MSG_SOURCES)
 	$(PY) -c "import lfd_ambiguity_msgs.msg, lfd_ambiguity_msgs.srv"
 	touch $@
 
-# What journaling costs per event in the core (prints events/s and ratios; not part of test).
+# What journaling costs per event in the core (prints events/s and ratios; not part of test),
+# then the node's start-up at 10^4, 10^5 and 10^6 journaled events, with and without a
+# snapshot side by side (benchmarks/bench_journal.py).
 .PHONY: bench-journal
-bench-journal: venv
+bench-journal: interfaces
 	$(PY) tools/journal_throughput.py
+	$(PY) benchmarks/bench_journal.py
 
 # ament_xmllint calls the xmllint program (Debian: libxml2-utils).
 xmllint:

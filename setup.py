@@ -22,6 +22,7 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'benchmarks', 'benchmarks.*']),
+    package_data={'lfd_ambiguity.node': ['fastdds_profiles.xml']},   # read by node/memory.py
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
@@ -37,13 +38,14 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'ambiguity_node = lfd_ambiguity.node.ambiguity_node:main',
-            'ambiguity_lifecycle_node = lfd_ambiguity.node.lifecycle_node:main',
+            'ambiguity_node = lfd_ambiguity.node.executables:ambiguity_node',
+            'ambiguity_lifecycle_node = lfd_ambiguity.node.executables:ambiguity_lifecycle_node',
             'teacher_node = lfd_ambiguity.tools.teacher:main',
             'lfd_demo = lfd_ambiguity.tools.demo:main',
             'lfd_figure2 = lfd_ambiguity.tools.figure2:main',
             'lfd_record = lfd_ambiguity.tools.recorder:main',
             'lfd_plot = lfd_ambiguity.tools.plot:main',
+            'lfd_journal = lfd_ambiguity.tools.journal:main',
         ],
     },
 )

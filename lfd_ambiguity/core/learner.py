@@ -25,7 +25,9 @@ from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
 from .bayes.preference import Preference
 from .errors import DemonstrationError, LfdError
+from .feedback.budget import compute_budget, unbounded
 from .feedback.feedback_space import with_negatives
+from .persistence.snapshots import LearnerState, SnapshotError
 from .spaces.ambiguity import Ambiguity
 from .spaces.cart_sets import CartSet
 from .spaces.hypothesis_spaces import CartesianSpace, HypothesisSpace
@@ -107,9 +109,15 @@ class IntentionLearner:
                 'contradicts_feedback')
         return instance
 
-    def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]) -> Instance:
-        """Validate a demonstration and apply it; on refusal nothing changes."""
-        instance = self.check_demonstration(pairs)
+    def demonstrate(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
+                    checked: Optional[Instance] = None) -> Instance:
+        """
+        Validate a demonstration and apply it; on refusal nothing changes.
+
+        ``checked``: the instance :meth:`check_demonstration` returned for ``pairs`` with
+        nothing applied since, so it is not validated twice.
+        """
+        instance = self.check_demonstration(pairs) if checked is None else checked
         self.space = self.space.successor(instance)
         self.demonstrated[instance] += 1     # in place: posteriors hold copies
         self.demonstrations += 1
@@ -140,9 +148,11 @@ class IntentionLearner:
             negatives = self.negatives | {instance}
             if self._pending is None or self._pending[0] != negatives:
                 # Count now: a ComplexityError refuses the verdict before anything changes.
-                with_negatives(self.space, negatives).ambiguity()
-                self._pending = (negatives, self._checked_posterior(
-                    self._observations(negatives=negatives)))
+                with compute_budget():   # one budget for the count and the posterior
+                    counted = with_negatives(self.space, negatives)
+                    counted.ambiguity()
+                    self._pending = (negatives, self._checked_posterior(
+                        self._observations(negatives=negatives)), counted)
         return instance
 
     def feedback(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str],
@@ -165,11 +175,14 @@ class IntentionLearner:
             return instance
         pending = self._pending
         negatives = self.negatives | {instance}
+        if negatives == self.negatives:   # a repeat: only the count of verdicts changes
+            pending = (negatives, self._posterior, self._hypotheses)
         self.negatives = negatives
         self.negative_feedback += 1
         self._changed()
         if pending is not None and pending[0] == negatives:
-            self._posterior = pending[1]    # computed by the check: reuse it
+            # Computed by the check (or before a repeat): reuse, never count again.
+            self._posterior, self._hypotheses = pending[1], pending[2]
         return instance
 
     def reset(self) -> None:
@@ -287,6 +300,10 @@ class IntentionLearner:
         """Summarise the current space: exact ambiguity, cart sets, feedback and posterior."""
         if self._report is not None:
             return self._report
+        with unbounded():   # the state was accepted: its report is never refused
+            return self._new_report()
+
+    def _new_report(self) -> SpaceReport:
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
             cart_sets = tuple(self._cart_set_report(k, c)
@@ -321,3 +338,67 @@ class IntentionLearner:
                                     isinstance(self.initial_space, CartesianSpace),
                                     posterior.most_probable, posterior.most_probable_probability,
                                     best)
+
+    # -- snapshots: the state as plain data, and back without replaying events -----------
+
+    def state(self) -> LearnerState:
+        """Return what replay would rebuild, in the order it came (see persistence.snapshots)."""
+        if isinstance(self.space, CartesianSpace):
+            space = tuple(tuple(c.demonstrated) for c in self.space.cart_sets)
+        else:
+            space = tuple(self.space.demonstrated)
+        return LearnerState(space, tuple(self.demonstrated.items()), tuple(sorted(self.confirmed)),
+                            tuple(sorted(self.negatives)), self.positive_feedback,
+                            self.negative_feedback)
+
+    def restore(self, state: LearnerState) -> None:
+        """
+        Become the learner ``state`` describes, in O(size of the state), not of its history.
+
+        The space takes one successor per distinct value (or instance) in the order it came,
+        the factors their counts at once. A state that does not fit this primitive (a value
+        outside its value set, a space its positives do not explain, a contradiction) raises
+        SnapshotError and leaves the learner as it was.
+        """
+        demonstrated = Counter(dict(state.demonstrated))
+        confirmed, negatives = frozenset(state.confirmed), frozenset(state.negatives)
+        positives = demonstrated.keys() | confirmed
+        for instance in positives | negatives:
+            self._check_restored(instance)
+        if negatives & positives or len(demonstrated) != len(state.demonstrated):
+            raise SnapshotError(f'{self.primitive.name}: an instance is both positive and '
+                                'wrong, or demonstrated twice')
+        space = self.initial_space
+        if isinstance(space, CartesianSpace):
+            rows = state.space
+            if len(rows) != len(space.cart_sets) or any(
+                    set(row) != {p[k] for p in positives} for k, row in enumerate(rows)):
+                raise SnapshotError(f'{self.primitive.name}: the cart sets do not hold '
+                                    'exactly the positive values')
+            for j in range(max(map(len, rows), default=0)):
+                space = space.successor(tuple(row[min(j, len(row) - 1)] for row in rows))
+        else:
+            if len(state.space) != len(positives) or set(state.space) != positives:
+                raise SnapshotError(f'{self.primitive.name}: the space does not hold exactly '
+                                    'the positive instances')
+            for instance in state.space:
+                space = space.successor(instance)
+        self.reset()
+        self.space = space
+        self.demonstrated = demonstrated
+        self.demonstrations = state.demonstrations
+        self.confirmed, self.negatives = confirmed, negatives
+        self.positive_feedback = state.positive_feedback
+        self.negative_feedback = state.negative_feedback
+        if self._factors is not None:
+            for instance, times in demonstrated.items():
+                self._factors.demonstrate(instance, times)
+            for instance in state.confirmed:
+                self._factors.confirm(instance)
+        self._changed()
+
+    def _check_restored(self, instance: Instance) -> None:
+        value_sets = self.primitive.value_sets
+        if len(instance) != len(value_sets) or not all(
+                value in value_set for value, value_set in zip(instance, value_sets)):
+            raise SnapshotError(f'{self.primitive.name}: {instance!r} is not an instance of it')

@@ -25,7 +25,6 @@ configure and activate at start, the managed one (:mod:`.lifecycle_node`) on eac
 
 from dataclasses import dataclass
 from itertools import groupby
-import os
 import sys
 from typing import Any, Callable, Optional
 
@@ -33,25 +32,32 @@ from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.exceptions import InvalidTopicNameException
+from rclpy.logging import LoggingSeverity
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.validate_topic_name import validate_topic_name
 
 from . import message_handlers
-from .conversion import AmbiguityMessages, intent_msg
+from .conversion import AmbiguityMessages, IntentMessages
 from .diagnostics import diagnostic_array
 from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic, DIAGNOSTICS,
                          EXPLAIN_HYPOTHESES, FEEDBACK, GIVE_FEEDBACK, intent_message_type,
                          intent_topic, Interface, RESET, SUGGEST_DEMONSTRATION)
-from .message_handlers import Outcome
+from .memory import give_back_freed_memory, SIZE_REASONS, use_node_profiles
+from .message_handlers import Outcome, RefusalLog
 from .parameters import check_params_files, declare_primitives, NODE_PARAMETERS, ParameterGuard
 from .spinning import spin_until_shutdown
+from .stopping import STOP, stoppable
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
+from ..core.persistence.journal import resolve_journal_path
 from ..core.session import OUTCOMES
 
 #: Most demonstrations taken and journaled in one commit (bounds the latency of the first).
 MAX_BURST = 256
+#: Most taken at once after a burst that was mostly refused: refusals share no commit, and a
+#: short burst lets the services answer in between (a flood of bad input must not stall them).
+REFUSED_BURST = 16
 
 PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
 #: A service's pure handler: fills the response, returns what to log and publish.
@@ -127,6 +133,9 @@ class AmbiguityParts:
         self._gate = IntakeGate()
         self._created: dict[str, tuple[str, Any]] = {}
         self._held: list[tuple[Optional[str], Any]] = []
+        self._refusals = RefusalLog()
+        self._burst_limits: dict[str, int] = {}   # per topic: short after a refused burst
+        self._oversized = False   # input refused for its size since the heap was given back
         self.parameters.on_change('demonstration_log', self._set_demonstration_log)
         self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
         self.parameters.on_change('choose_strategy', self._set_choose_strategy)
@@ -140,17 +149,20 @@ class AmbiguityParts:
         self._intent_type = intent_message_type(settings['intent_type'])
         self._topics = checked_topics(settings['demonstration_topics'])
         configs = primitives_config(declare_primitives(self, self.parameters))
-        journal_path = os.path.expanduser(settings['journal_path'])
-        journal = Journal(journal_path) if journal_path else None
+        journal_path = resolve_journal_path(settings['journal_path'])
+        journal = (Journal(journal_path, sync=settings['journal_sync'], log=self._journal_log)
+                   if journal_path else None)
         try:
             # Replays the journal: the state every subscriber saw before a crash.
             self.session = TeachingSession(configs, journal,
-                                           choose_strategy=settings['choose_strategy'])
+                                           choose_strategy=settings['choose_strategy'],
+                                           interrupted=STOP)
         except BaseException:
             if journal is not None:
                 journal.close()
             raise
         self._messages = AmbiguityMessages()
+        self._intents = IntentMessages()
         self.topic_counts = {topic: dict.fromkeys(OUTCOMES, 0) for topic in self._topics}
         try:
             for entity in self.entities(settings['diagnostics_period']):
@@ -162,12 +174,23 @@ class AmbiguityParts:
             self.get_logger().warning('journal disabled (journal_path is empty): what is '
                                       'learned is lost when the node stops')
         else:
-            self.get_logger().info(f'journal {journal.path}: replayed {self.session.replayed} '
-                                   'events')
+            self._log_start(self.session)
         self.get_logger().info('learning ' + ', '.join(
             f'{r.primitive} ({r.space_kind}, demonstrations {r.demonstrations}, '
             f'ambiguity {r.ambiguity})'
             for r in map(self.session.report, self.session.primitives)))
+
+    def _log_start(self, session: TeachingSession) -> None:
+        """Say what the start-up rebuilt: from a snapshot and the events after it, or all."""
+        path, logger = session.journal.path, self.get_logger()
+        if session.snapshot_note:
+            logger.warning(f'journal {path}: {session.snapshot_note}; every event was '
+                           'replayed instead')
+        source = (f' ({session.replayed - session.tail} from the snapshot at event '
+                  f'#{session.restored_from}, {session.tail} after it)'
+                  if session.restored_from else '')
+        logger.info(f'journal {path}: replayed {session.replayed} events{source} in '
+                    f'{session.start_seconds:.3f} s')
 
     def activate(self) -> None:
         """Publish the latched states, take what the subscriptions hold, answer requests."""
@@ -273,9 +296,11 @@ class AmbiguityParts:
                 for index in ('chosen_candidate', 'best'):
                     if hasattr(response, index):
                         setattr(response, index, -1)
-                self._handled(Outcome('warning', f'refused request: {response.message}'))
+                self._handled(Outcome('warning', f'refused request: {response.message}',
+                                      refusal=('request', 'inactive')))
                 return response
             self._handled(handler(self.session, request, response))
+            self._give_back_after_oversized()
             return response
         return serve
 
@@ -286,7 +311,7 @@ class AmbiguityParts:
         self._send(self._entity(ambiguity_topic(name).name), self._messages.message(
             report, self.get_clock().now().to_msg(), self._max_decimal_digits))
         self._send(self._entity(intent_topic(name).name),
-                   intent_msg(self.session.intent(name), self._intent_type))
+                   self._intents.message(self.session.intent(name), self._intent_type))
 
     def _send(self, publisher: Publisher, msg: Any) -> None:
         """
@@ -317,17 +342,41 @@ class AmbiguityParts:
         if self.session is not None:
             self.session.choose_strategy = value
 
+    def _journal_log(self, level: str, text: str) -> None:
+        """Log what the journal reports: a new journal (WARN), a removal or loss (ERROR)."""
+        if level == 'error':
+            self.get_logger().error(text)
+        else:
+            self.get_logger().warning(text)
+
     def _handled(self, outcome: Outcome) -> None:
         # One call site per severity: rclpy refuses a call site whose severity changes.
         logger = self.get_logger()
-        if outcome.level == 'warning':
+        if outcome.refusal is not None:   # at most one line per kind a second, the rest counted
+            line = self._refusals.line(outcome)
+            if line is not None:
+                logger.warning(line)
+            self._oversized = self._oversized or outcome.refusal[1] in SIZE_REASONS
+        elif outcome.level == 'warning':
             logger.warning(outcome.text)
         elif outcome.level == 'info':
             logger.info(outcome.text)
-        else:
+        elif logger.is_enabled_for(LoggingSeverity.DEBUG):   # built only if logged
             logger.debug(outcome.text)
+        self._log_overdue_refusals()
         if outcome.report is not None:
             self._publish(outcome.report)   # only after the journal committed the event
+
+    def _log_overdue_refusals(self) -> None:
+        """Say how many refusals of a kind that went quiet were held back since its line."""
+        for line in self._refusals.overdue():
+            self.get_logger().warning(line)
+
+    def _give_back_after_oversized(self) -> None:
+        """Return freed heap to the system after input refused for its size (megabytes)."""
+        if self._oversized:
+            self._oversized = False
+            give_back_freed_memory()
 
     def _demonstrated_on(self, topic: str) -> Callable[[Demonstration], None]:
         """Return the subscription callback of one demonstration topic."""
@@ -338,17 +387,21 @@ class AmbiguityParts:
             # Group commit: take what the subscription already holds, journal it in one commit.
             burst = [msg]
             subscription = self._entity(topic)
-            while len(burst) < MAX_BURST:
+            limit = self._burst_limits.get(topic, MAX_BURST)
+            while len(burst) < limit:
                 with subscription.handle:
                     taken = subscription.handle.take_message(subscription.msg_type, False)
                 if taken is None:
                     break
                 burst.append(taken[0])
-            self._intake(topic, burst)
+            refused = self._intake(topic, burst)
+            self._burst_limits[topic] = REFUSED_BURST if 2 * refused > len(burst) else MAX_BURST
+            burst.clear()   # freed before the heap is given back
+            self._give_back_after_oversized()
         return on_demonstration
 
-    def _intake(self, topic: str, burst: list[Demonstration]) -> None:
-        """Apply a burst of one topic with one journal commit; count it for that topic."""
+    def _intake(self, topic: str, burst: list[Demonstration]) -> int:
+        """Apply a burst of one topic with one journal commit, count it; return the refused."""
         before = self.session.outcomes(DEMONSTRATION)
         for outcome in message_handlers.on_demonstrations(self.session, burst,
                                                           self._log_accepted):
@@ -357,15 +410,18 @@ class AmbiguityParts:
         counts = self.topic_counts[topic]
         for outcome, count in after.items():
             counts[outcome] += count - before[outcome]
+        return after['refused'] - before['refused']
 
     def _on_feedback(self, msg: Feedback) -> None:
         if not self._active:
             self._held.append((None, msg))
             return
         self._handled(message_handlers.on_feedback(self.session, msg))
+        self._give_back_after_oversized()
 
     def publish_diagnostics(self) -> None:
-        """Publish counters and journal health on /diagnostics."""
+        """Publish counters and journal health on /diagnostics; log refusals held back."""
+        self._log_overdue_refusals()
         self._send(self._diagnostics, diagnostic_array(
             self.session, self.get_name(), self.get_clock().now().to_msg(), self.topic_counts))
 
@@ -386,8 +442,10 @@ class AmbiguityNode(AmbiguityParts, Node):
         self.activate()
 
 
+@stoppable   # SIGINT and SIGTERM exit 0 at any moment, a long replay included
 def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] = None) -> int:
     """Run a node until shut down; a configuration or journal error exits 2, clearly."""
+    use_node_profiles()   # before rclpy.init: Fast DDS reads its profile once
     try:
         rclpy.init(args=args)
     except RuntimeError as error:   # rcl's RCLError, e.g. a params file that is not YAML
@@ -403,6 +461,11 @@ def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] =
     except KeyboardInterrupt:      # Ctrl-C while starting (e.g. during a long replay)
         rclpy.try_shutdown()
         return 0
+    except Exception:
+        rclpy.try_shutdown()
+        if STOP():                 # rclpy shut the context down under the start-up
+            return 0
+        raise
     return spin_until_shutdown(node, node.executor_kind)
 
 

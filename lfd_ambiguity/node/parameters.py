@@ -44,7 +44,7 @@ from .spinning import EXECUTOR_KINDS
 from ..core.acting.strategies import DEFAULT_STRATEGY, STRATEGIES
 from ..core.config import is_name, scan_params_file, SPACE_KINDS, unlisted_setting
 from ..core.errors import ConfigError
-from ..core.persistence.journal import default_journal_path
+from ..core.persistence.journal import default_journal_path, DEFAULT_SYNC, SYNC_MODES
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS, MAX_PUBLISHED_DIGITS
 
 
@@ -171,10 +171,16 @@ NODE_PARAMETERS: tuple[ParameterSpec, ...] = (
                   DEFAULT_STRATEGY, read_only=False, choices=STRATEGIES),
     ParameterSpec('journal_path', Parameter.Type.STRING,
                   'SQLite journal of every accepted event, replayed at start; empty disables '
-                  'it (learning then dies with the process). Default: '
+                  'it (learning then dies with the process); a relative path is taken '
+                  'under $ROS_HOME (default ~/.ros). Default: '
                   '$ROS_HOME/lfd_ambiguity/<namespace>/<node>/journal.sqlite3, one per node.',
                   str(default_journal_path(node=JOURNAL_PLACEHOLDER)),
                   node_default=JournalDefault()),
+    ParameterSpec('journal_sync', Parameter.Type.STRING,
+                  'Durability of each journal commit: full (SQLite synchronous=FULL, an fsync '
+                  'per commit: survives a power cut) or normal (WAL with synchronous=NORMAL: '
+                  'survives a crash or SIGKILL of the node, may lose the last commits to a '
+                  'power cut).', DEFAULT_SYNC, choices=tuple(SYNC_MODES)),
     ParameterSpec('diagnostics_period', Parameter.Type.DOUBLE,
                   'Seconds between /diagnostics messages; 0 disables them.', 1.0,
                   float_range=(0.0, 3600.0), smallest_nonzero=MIN_DIAGNOSTICS_PERIOD,

@@ -22,6 +22,9 @@ and ignores Ctrl-C. Its queue then waits on a condition variable until
 system_clock, which overflows, so the wait fails at once, over and over, and the events the
 DDS threads enqueue are never run: a timeout works only while now plus it stays below 2^63 ns
 (docs/benchmarks.md has the measured bound). So we only spin it in finite slices.
+
+SIGINT and SIGTERM (what a terminal, systemd and docker send) are a request to stop, answered
+between events (:mod:`.stopping`): the spin ends at the next one.
 """
 
 from typing import Optional
@@ -29,6 +32,8 @@ from typing import Optional
 import rclpy
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+
+from .stopping import STOP
 
 #: Executor kinds a node can run on (the ``executor`` parameter).
 EXECUTOR_KINDS = ('single_threaded', 'events')
@@ -52,10 +57,10 @@ def spin(node: Node, kind: str) -> None:
     executor.add_node(node)
     try:
         if kind == 'events':
-            while node.context.ok():
+            while node.context.ok() and not STOP():
                 executor.spin_once(timeout_sec=EVENTS_SLICE)
         else:
-            while node.context.ok():
+            while node.context.ok() and not STOP():
                 executor.spin_once()
     except ExternalShutdownException:
         pass
@@ -70,6 +75,10 @@ def spin_until_shutdown(node: Node, kind: str) -> int:
         spin(node, kind)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # rclpy refuses to make or run an executor on a context a signal just shut down.
+        if node.context.ok() and not STOP():
+            raise
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

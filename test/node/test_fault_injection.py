@@ -65,7 +65,8 @@ def demonstration(index: int, value: str) -> Demonstration:
                          parameters=[ParameterValue(name='position', value=value)])
 
 
-def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_path):
+@pytest.mark.parametrize('sync', ['full', 'normal'])
+def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_path, sync):
     seed = int(os.environ.get('LFD_FAULT_SEED', random.SystemRandom().randrange(1 << 30)))
     kill_points = sorted(random.Random(seed).sample(range(20, STREAM - 20), 3))
     print(f'fault injection: seed {seed}, SIGKILL after the subscriber saw {kill_points}')
@@ -78,7 +79,8 @@ def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_p
     sent = 0              # the most demonstrations ever published
     for round_index, kill_at in enumerate(kill_points + [None]):
         node = NodeProcess(params, tmp_path / f'node{round_index}.log', journal=journal,
-                           extra_ros_args=['-p', 'diagnostics_period:=0.5'])
+                           extra_ros_args=['-p', 'diagnostics_period:=0.5',
+                                           '-p', f'journal_sync:={sync}'])
         peer = Peer(['slot'])
         try:
             recovered = peer.wait_ready('slot', timeout=60).demonstrations
@@ -113,6 +115,9 @@ def test_sigkill_at_random_points_loses_no_acknowledged_demonstration(ros, tmp_p
                 assert peer.counter('demonstration.duplicate') == recovered - resent_from
                 assert peer.counter('demonstration.accepted') == STREAM - recovered
                 assert peer.counter('demonstration.refused') == 0
+                journal_status = peer.diagnostics['ambiguity_node: journal']
+                assert journal_status['journal_sync'] == sync
+                assert journal_status['synchronous'] == sync.upper()
         finally:
             peer.destroy_node()
         if kill_at is None:
@@ -229,6 +234,41 @@ def test_service_answers_during_a_stream_follow_a_prefix(ros, tmp_path):
         assert prefixes == sorted(prefixes)            # never an older state than before
         assert prefixes[0] <= 12 and prefixes[-1] == len(values)
         print(f'choose_parameters during the stream answered for prefixes {prefixes}')
+    finally:
+        peer.destroy_node()
+        assert node.stop() == 0, node.log()
+
+
+def test_a_journal_removed_mid_stream_then_sigkill_loses_nothing_acknowledged(ros, tmp_path):
+    import shutil
+    count = 300
+    config = slot_config(count)
+    values = [f'p{k}' for k in range(count)]
+    oracle = Oracle(config, values)
+    params = write_params(tmp_path / 'params.yaml', config)
+    journal = tmp_path / 'home' / 'journal.sqlite3'
+    node = NodeProcess(params, tmp_path / 'first.log', journal=journal)
+    peer = Peer(['slot'])
+    try:
+        peer.wait_ready('slot', timeout=60)
+        for index in range(count):
+            peer.publisher.publish(demonstration(index, values[index]))
+            if index == count // 2:
+                shutil.rmtree(journal.parent)   # a clean-up mid-stream
+            if index % 25 == 0:
+                rclpy.spin_once(peer, timeout_sec=0.01)
+        peer.wait_demonstrations(count, 'slot', timeout=120)
+        acknowledged = peer.latest['slot'].demonstrations
+        node.kill()                             # and then a crash
+    finally:
+        peer.destroy_node()
+    assert 'journal restored' in node.log(), node.log()
+    node = NodeProcess(params, tmp_path / 'second.log', journal=journal)
+    peer = Peer(['slot'])
+    try:
+        recovered = peer.wait_ready('slot', timeout=60)
+        assert recovered.demonstrations == acknowledged == count
+        assert oracle.matches(recovered, count)
     finally:
         peer.destroy_node()
         assert node.stop() == 0, node.log()
