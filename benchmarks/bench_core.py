@@ -329,24 +329,28 @@ def full_path_times(size: int, parameters: int, cycles: int) -> dict[str, list[f
     from lfd_ambiguity.node.conversion import AmbiguityMessages, fill_choice
     from lfd_ambiguity_msgs.srv import ChooseParameters
     session, names = _session(size, parameters)
+    chooser, _ = _session(size, parameters)     # choose on its own copy: no garbage between
     messages, stamp = AmbiguityMessages(), Time()
     candidates = [[(name, f'v{k}') for name in names] for k in range(3)]
     times: dict[str, list[float]] = {'demonstrate': [], 'choose': [], 'demonstrate wall': []}
     clock, wall = time.thread_time, time.perf_counter
     for cycle in range(cycles):
-        for j in range(NEW_VALUES):
-            event = Event(DEMONSTRATION, 'grip', f'c{cycle}-{j}',
-                          {'parameters': [[name, f'v{j}'] for name in names]})
+        events = [Event(DEMONSTRATION, 'grip', f'c{cycle}-{j}',
+                        {'parameters': [[name, f'v{j}'] for name in names]})
+                  for j in range(NEW_VALUES)]
+        for event in events:
             start, start_wall = clock(), wall()
             messages.message(session.apply(event).report, stamp)
-            middle, middle_wall = clock(), wall()
+            times['demonstrate'].append(clock() - start)
+            times['demonstrate wall'].append(wall() - start_wall)
+        for event in events:
+            chooser.apply(event)
+            start = clock()
             fill_choice(ChooseParameters.Response(),
-                        session.choose('grip', candidates, 'bayesian'))
-            end = clock()
-            times['demonstrate'].append(middle - start)
-            times['demonstrate wall'].append(middle_wall - start_wall)
-            times['choose'].append(end - middle)
+                        chooser.choose('grip', candidates, 'bayesian'))
+            times['choose'].append(clock() - start)
         session.reset('grip')
+        chooser.reset('grip')
     return times
 
 
