@@ -882,7 +882,8 @@ class Journal:
         return list(range(first, first + len(events)))
 
     def write_snapshot(self, sequence: int, state: Mapping[str, Any]) -> None:
-        """Record the state after event ``sequence`` (canonical JSON, checksummed), one commit.
+        """
+        Record the state after event ``sequence`` (canonical JSON, checksummed), one commit.
 
         Only the newest snapshot is kept: start-up reads no other, and the events stay.
         """
