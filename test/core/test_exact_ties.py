@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from hypothesis import given, settings
 from lfd_ambiguity.core import primitives_config, TeachingSession
-from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior
+from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior, symmetry_class
 import oracles
 from test_strategies import _choose, learners
 
@@ -89,3 +89,19 @@ def test_bayesian_ranking_is_the_exact_order_ties_by_index(case):
     expected = sorted(range(len(candidates)), key=lambda k: (p[k] == 0, -p[k], k))
     assert list(choice.ranking.order) == expected
     assert choice.chosen_candidate == (expected[0] if p[expected[0]] else -1)
+
+
+@settings(max_examples=200, deadline=None)
+@given(learners())
+def test_instances_of_one_symmetry_class_have_the_same_enumerated_predictive(case):
+    # The shortcut that ranks exact ties at |V| = 10^4 without summing fractions.
+    learner, space, _, _, candidates, _, negatives = case
+    exact_weights = _exact_weights(learner, space, negatives)
+    if not exact_weights:
+        return
+    posterior = learner.posterior()
+    by_class: dict = {}
+    for x in candidates:
+        by_class.setdefault(symmetry_class(posterior, x), set()).add(
+            oracles.predictive(space, exact_weights, x))
+    assert all(len(values) == 1 for values in by_class.values()), by_class

@@ -198,6 +198,29 @@ class ExactPosterior:
         return self._total(instance) / self._z
 
 
+def symmetry_class(posterior: Posterior, instance: Instance) -> tuple:
+    """
+    Name the class of instances that are exactly as probable as ``instance`` by symmetry.
+
+    In a symmetric family (and in Ĥ) two values with the same count of demonstrations and the
+    same certainty, neither in a negative, can be swapped without changing any weight, so
+    their predictives are equal exactly; other values stand for themselves.
+    """
+    negatives = posterior._negatives()
+    key = posterior._key(instance)
+    classes = []
+    for k, (p, value) in enumerate(zip(posterior.parameters, key)):
+        if (p.family is None or p.family.symmetric) and all(n[k] != value for n in negatives):
+            classes.append((_SWAPPABLE, p.weights.evidence.counts.get(value, 0),
+                            value in p.hard))
+        else:
+            classes.append(value)
+    return tuple(classes)
+
+
+_SWAPPABLE = object()   # a token no value equals: stands for "any value of this class"
+
+
 def near_ties(values: Sequence[float]) -> list[list[int]]:
     """Group indices whose floats lie within TIE_TOLERANCE of a neighbour (groups of two+)."""
     order = sorted(range(len(values)), key=values.__getitem__)

@@ -31,7 +31,7 @@ from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
-from .exact_posterior import ExactPosterior, near_ties
+from .exact_posterior import ExactPosterior, near_ties, symmetry_class
 from .intents import factorised_best_instance
 from ..bayes.posterior import Posterior, PosteriorUnavailable
 from ..feedback.budget import ComplexityError, compute_budget, remaining
@@ -156,8 +156,16 @@ def exact_ties(posterior: Posterior, instances: Sequence[Instance],
     try:
         with compute_budget(TIE_BUDGET_SHARE * remaining()):
             for group in groups:
-                for k in group:
-                    scores[k] = exact.predictive(instances[k])
+                # Instances equal by symmetry tie exactly: one stands for its class, summed
+                # exactly only when the group holds more than one class.
+                classes: dict[tuple, list[int]] = {}
+                for k in sorted(group):
+                    classes.setdefault(symmetry_class(posterior, instances[k]), []).append(k)
+                for members in classes.values():
+                    score = (exact.predictive(instances[members[0]]) if len(classes) > 1
+                             else probabilities[members[0]])
+                    for k in members:
+                        scores[k] = score
     except ComplexityError:
         return list(probabilities)
     return scores
