@@ -17,6 +17,7 @@
 import copy
 import os
 from pathlib import Path
+import re
 import subprocess
 import time
 
@@ -137,6 +138,16 @@ def _params(tmp_path: Path, index: int, params) -> Path:
     return write_params(path, params)
 
 
+#: A log line of Fast DDS itself (e.g. a shared-memory port error when 25 nodes start at once).
+_MIDDLEWARE_LINE = re.compile(r'^(\x1b\[[0-9;]*m)*\d{4}-\d\d-\d\d [0-9:.]+ (\x1b\[[0-9;]*m)*\['
+                              r'(\x1b\[[0-9;]*m)*RTPS_')
+
+
+def _ours(err: str) -> list[str]:
+    """Return the stderr lines the node wrote, without the middleware's own log lines."""
+    return [line for line in err.splitlines() if not _MIDDLEWARE_LINE.match(line)]
+
+
 def _start(params: Path, tmp_path: Path, extra=(), module='lfd_ambiguity.node.ambiguity_node'):
     env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
     journal = ['-p', f'journal_path:={tmp_path / (params.stem + ".sqlite3")}']
@@ -159,7 +170,7 @@ def test_every_family_of_mistake_exits_2_with_one_line_naming_it(ros, tmp_path):
             out, err = process.communicate()
         assert process.returncode == 2, f'{family}: {name}: exit {process.returncode}\n{err}'
         assert out == '' and 'Traceback' not in err, f'{name}:\n{out}{err}'
-        lines = err.splitlines()
+        lines = _ours(err)
         assert len(lines) == 1, f'{name}: not one line:\n{err}'
         assert lines[0].startswith('ambiguity_node: configuration error: '), lines[0]
         for fragment in fragments:
