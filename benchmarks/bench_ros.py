@@ -434,7 +434,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument('--node-param', action='append', default=[], metavar='NAME:=VALUE',
                    help='extra ROS parameter for our node only (repeatable); the journal is '
                         'on in a fresh file of the run unless e.g. journal_path:=/tmp/j.sqlite '
-                        'or journal_path:= (off) is given')
+                        "or journal_path:='' (off) is given")
     p.add_argument('--aa', action='store_true',
                    help='A/A run: the bare relay in both slots, to see the harness noise')
     p.add_argument('--journal-sync', choices=JOURNAL_SYNCS, default='full',
