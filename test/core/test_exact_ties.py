@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from hypothesis import given, settings
 from lfd_ambiguity.core import primitives_config, TeachingSession
-from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior, symmetry_class
+from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior, symmetry_classes
 import oracles
 from test_strategies import _choose, learners
 
@@ -101,7 +101,6 @@ def test_instances_of_one_symmetry_class_have_the_same_enumerated_predictive(cas
         return
     posterior = learner.posterior()
     by_class: dict = {}
-    for x in candidates:
-        by_class.setdefault(symmetry_class(posterior, x), set()).add(
-            oracles.predictive(space, exact_weights, x))
+    for x, name in zip(candidates, symmetry_classes(posterior, candidates)):
+        by_class.setdefault(name, set()).add(oracles.predictive(space, exact_weights, x))
     assert all(len(values) == 1 for values in by_class.values()), by_class

@@ -198,24 +198,25 @@ class ExactPosterior:
         return self._total(instance) / self._z
 
 
-def symmetry_class(posterior: Posterior, instance: Instance) -> tuple:
+def symmetry_classes(posterior: Posterior, instances: Sequence[Instance]) -> list[tuple]:
     """
-    Name the class of instances that are exactly as probable as ``instance`` by symmetry.
+    Name, per instance, the class of instances exactly as probable as it by symmetry.
 
     In a symmetric family (and in Ĥ) two values with the same count of demonstrations and the
     same certainty, neither in a negative, can be swapped without changing any weight, so
     their predictives are equal exactly; other values stand for themselves.
     """
     negatives = posterior._negatives()
-    key = posterior._key(instance)
+    swappable = [p.family is None or p.family.symmetric for p in posterior.parameters]
+    in_negatives = [frozenset(n[k] for n in negatives) for k in range(len(swappable))]
     classes = []
-    for k, (p, value) in enumerate(zip(posterior.parameters, key)):
-        if (p.family is None or p.family.symmetric) and all(n[k] != value for n in negatives):
-            classes.append((_SWAPPABLE, p.weights.evidence.counts.get(value, 0),
-                            value in p.hard))
-        else:
-            classes.append(value)
-    return tuple(classes)
+    for instance in instances:
+        key = posterior._key(instance)
+        classes.append(tuple(
+            (_SWAPPABLE, p.weights.evidence.counts.get(value, 0), value in p.hard)
+            if swappable[k] and value not in in_negatives[k] else value
+            for k, (p, value) in enumerate(zip(posterior.parameters, key))))
+    return classes
 
 
 _SWAPPABLE = object()   # a token no value equals: stands for "any value of this class"

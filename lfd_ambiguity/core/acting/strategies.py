@@ -31,7 +31,7 @@ from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
-from .exact_posterior import ExactPosterior, near_ties, symmetry_class
+from .exact_posterior import ExactPosterior, near_ties, symmetry_classes
 from .intents import factorised_best_instance
 from ..bayes.posterior import Posterior, PosteriorUnavailable
 from ..feedback.budget import ComplexityError, compute_budget, remaining
@@ -158,9 +158,11 @@ def exact_ties(posterior: Posterior, instances: Sequence[Instance],
             for group in groups:
                 # Instances equal by symmetry tie exactly: one stands for its class, summed
                 # exactly only when the group holds more than one class.
+                members_of = sorted(group)
                 classes: dict[tuple, list[int]] = {}
-                for k in sorted(group):
-                    classes.setdefault(symmetry_class(posterior, instances[k]), []).append(k)
+                for k, name in zip(members_of, symmetry_classes(
+                        posterior, [instances[k] for k in members_of])):
+                    classes.setdefault(name, []).append(k)
                 for members in classes.values():
                     score = (exact.predictive(instances[members[0]]) if len(classes) > 1
                              else probabilities[members[0]])
