@@ -26,11 +26,14 @@ configure and activate at start, the managed one (:mod:`.lifecycle_node`) on eac
 from dataclasses import dataclass
 from itertools import groupby
 import sys
+import time
 from typing import Any, Callable, Optional
 
+from builtin_interfaces.msg import Time
 from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.clock_type import ClockType
 from rclpy.exceptions import InvalidTopicNameException
 from rclpy.logging import LoggingSeverity
 from rclpy.node import Node
@@ -309,9 +312,22 @@ class AmbiguityParts:
             return   # activate publishes every latched state
         name = report.primitive
         self._send(self._entity(ambiguity_topic(name).name), self._messages.message(
-            report, self.get_clock().now().to_msg(), self._max_decimal_digits))
+            report, self._stamp(), self._max_decimal_digits))
         self._send(self._entity(intent_topic(name).name),
                    self._intents.message(self.session.intent(name), self._intent_type))
+
+    def _stamp(self) -> Time:
+        """
+        Return the node clock's time now, as a message.
+
+        While ROS time is not active (use_sim_time false) the node's ROS clock reads the
+        system clock, which ``time.time_ns`` reads without rclpy's Time objects in between.
+        """
+        clock = self.get_clock()
+        if clock.clock_type != ClockType.ROS_TIME or clock.ros_time_is_active:
+            return clock.now().to_msg()
+        sec, nanosec = divmod(time.time_ns(), 1_000_000_000)
+        return Time(sec=sec, nanosec=nanosec)
 
     def _send(self, publisher: Publisher, msg: Any) -> None:
         """
