@@ -15,6 +15,8 @@
 """The journal in the core: durable, private, replayed exactly, refused when it does not fit."""
 
 from contextlib import closing
+import hashlib
+import json
 import logging
 import os
 from pathlib import Path
@@ -665,3 +667,19 @@ def test_a_wal_lost_after_a_crash_is_refused_and_salvage_goes_on(tmp_path):
     assert Journal.salvage(copy) == 1
     with Journal(copy) as journal:
         assert [e.event.event_id for e in journal.entries()] == ['d0']
+
+
+_JSON_VALUES = st.recursive(
+    st.none() | st.booleans() | st.integers() | st.text(),
+    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.text(), inner, max_size=3),
+    max_leaves=8)
+
+
+@given(st.text(), st.text(), st.text(), st.dictionaries(st.text(), _JSON_VALUES, max_size=4))
+def test_an_events_content_and_digest_are_the_canonical_json_of_kind_primitive_payload(
+        kind, primitive, event_id, payload):
+    event = Event(kind, primitive, event_id, payload)
+    plain = json.dumps([kind, primitive, payload], sort_keys=True, separators=(',', ':'))
+    assert event.content() == plain
+    assert event.payload_json == json.dumps(payload, sort_keys=True, separators=(',', ':'))
+    assert event.digest() == hashlib.blake2b(plain.encode('utf-8'), digest_size=16).digest()

@@ -44,9 +44,20 @@ class Event:
     event_id: str
     payload: Mapping[str, Any] = field(default_factory=dict)
 
+    @property
+    def payload_json(self) -> str:
+        """Canonical JSON of the payload, as journaled: built once per event (never mutated)."""
+        kept = self.__dict__   # not a field: equality and hashing ignore it
+        text = kept.get('_payload_json')
+        if text is None:
+            text = kept['_payload_json'] = canonical_json(self.payload)
+        return text
+
     def content(self) -> str:
         """Canonical JSON of what the event says: two deliveries with equal content are one."""
-        return canonical_json([self.kind, self.primitive, self.payload])
+        # What canonical_json([kind, primitive, payload]) writes, the payload's part reused.
+        return f'[{_ENCODER.encode(self.kind)},{_ENCODER.encode(self.primitive)},' \
+               f'{self.payload_json}]'
 
     def digest(self) -> bytes:
         """Short hash of the content, kept per id to recognise a re-sent event."""
@@ -69,6 +80,10 @@ class Applied:
     demonstrations_cleared: int = 0
 
 
+#: json.dumps(value, sort_keys=True, separators=(',', ':')), built once, not per call.
+_ENCODER = json.JSONEncoder(sort_keys=True, separators=(',', ':'))
+
+
 def canonical_json(value: Any) -> str:
     """Serialise deterministically (sorted keys, no spaces), as journal and fingerprints do."""
-    return json.dumps(value, sort_keys=True, separators=(',', ':'))
+    return _ENCODER.encode(value)

@@ -852,7 +852,7 @@ class Journal:
     def _rows(self, events: Sequence[Event], stamp: float) -> list[tuple[str, tuple]]:
         rows = []
         for sequence, event in enumerate(events, self._last_sequence + 1):
-            payload = canonical_json(event.payload)
+            payload = event.payload_json
             rows.append((_INSERT, (sequence, stamp, event.kind, event.primitive,
                                    event.event_id, payload,
                                    event_checksum(sequence, stamp, event.kind, event.primitive,
