@@ -26,6 +26,7 @@ method that builds its Event; journaling, replay and idempotence then come with 
 
 from collections import Counter, OrderedDict
 from collections.abc import Mapping   # typing.Mapping's isinstance is much slower
+from functools import lru_cache
 import time
 from typing import Any, Callable, Iterable, Iterator, NamedTuple, Optional, Sequence
 import uuid
@@ -90,6 +91,9 @@ class TeachingSession:
         self.learners: dict[str, IntentionLearner] = {
             name: config.learner() for name, config in configs.items()}
         self.journal = journal
+        #: The configured names check_known accepts (all of them in a valid configuration).
+        self._checked_names = frozenset(name for name in self.learners if _known_name(
+            name, self.primitives))
         #: Inputs of this run by ``<kind>.<outcome>``: received, accepted, duplicate, refused.
         self.tally: Counter[str] = Counter()
         #: Refusals of this run by reason code.
@@ -137,6 +141,10 @@ class TeachingSession:
 
     def learner(self, primitive: str) -> IntentionLearner:
         """Return the learner of ``primitive``; refuse an unknown or empty name."""
+        if type(primitive) is str:   # a configured name passes check_known: looked up at once
+            found = self.learners.get(primitive)
+            if found is not None and primitive in self._checked_names:
+                return found
         return self.learners[check_known(primitive, self.primitives, 'primitive',
                                          'unknown_primitive')]
 
@@ -157,7 +165,7 @@ class TeachingSession:
 
     def outcomes(self, kind: str) -> dict[str, int]:
         """Return this run's count of each outcome of one event kind (0 for none yet)."""
-        return {outcome: self.tally[f'{kind}.{outcome}'] for outcome in OUTCOMES}
+        return dict(zip(OUTCOMES, map(self.tally.__getitem__, _tally_keys(kind))))
 
     def counts(self) -> list[tuple[str, int]]:
         """Return this run's inputs by kind and outcome, refusals by reason, events replayed."""
@@ -184,15 +192,16 @@ class TeachingSession:
         admitted: list[tuple[int, Event]] = []   # (index in taken, event) awaiting the record
         pending: dict[tuple[str, str], bytes] = {}
         for event in events:
-            tally[f'{event.kind}.received'] += 1
+            received, _, duplicate, refused = _tally_keys(event.kind)
+            tally[received] += 1
             try:
                 event, known = self._admit(event, pending)
             except LfdError as error:
-                tally[f'{event.kind}.refused'] += 1
+                tally[refused] += 1
                 taken.append(refuse(error))
                 continue
             if known is not None:
-                tally[f'{event.kind}.duplicate'] += 1
+                tally[duplicate] += 1
             else:
                 pending[(event.kind, event.event_id)] = event.digest()
                 admitted.append((len(taken), event))
@@ -203,7 +212,7 @@ class TeachingSession:
         except LfdError as error:
             self._consistent = True
             for index, event in admitted:
-                tally[f'{event.kind}.refused'] += 1
+                tally[_tally_keys(event.kind)[3]] += 1
                 taken[index] = refuse(error)
             return taken
         for (index, event), sequence in zip(admitted, sequences):
@@ -213,7 +222,7 @@ class TeachingSession:
             if sequence is not None:
                 self._events += 1
                 self._sequence = sequence
-            tally[f'{event.kind}.accepted'] += 1
+            tally[_tally_keys(event.kind)[1]] += 1
             taken[index] = _Taken(event, False, sequence, cleared)
         self._consistent = True
         if live and self._snapshot_due():
@@ -635,6 +644,21 @@ class TeachingSession:
                 self.journal.close()
 
 
+@lru_cache(maxsize=64)
+def _tally_keys(kind: str) -> tuple[str, ...]:
+    """Return the tally's keys of one event kind, in the order of OUTCOMES (built once)."""
+    return tuple(f'{kind}.{outcome}' for outcome in OUTCOMES)
+
+
+def _known_name(name: str, primitives: Sequence[str]) -> bool:
+    """Tell whether check_known accepts a configured primitive name."""
+    try:
+        check_known(name, primitives, 'primitive', 'unknown_primitive')
+    except LfdError:
+        return False
+    return True
+
+
 def _anonymous(event_id: Optional[str]) -> str:
     """Give an event without an id one nobody else can send, so it is never a duplicate."""
     return f'anonymous:{uuid.uuid4().hex}' if event_id is None else event_id
@@ -657,7 +681,13 @@ def _payload_pairs(payload: Mapping[str, Any], key: str) -> list[tuple[str, str]
     """Read named values from a payload: a name-to-value mapping or a list of pairs."""
     raw = payload.get(key)
     items = _items(raw) if isinstance(raw, (Mapping, list, tuple)) else None
-    if items is None or not all(isinstance(p, (list, tuple)) and len(p) == 2
-                                and all(isinstance(x, str) for x in p) for p in items):
+    if items is None:
         raise DemonstrationError(f'payload {key!r} must be named string values', 'bad_payload')
-    return [(name, value) for name, value in items]
+    pairs = []
+    for p in items:   # a loop, not nested all(): this runs for every demonstration
+        if not (isinstance(p, (list, tuple)) and len(p) == 2
+                and isinstance(p[0], str) and isinstance(p[1], str)):
+            raise DemonstrationError(f'payload {key!r} must be named string values',
+                                     'bad_payload')
+        pairs.append((p[0], p[1]))
+    return pairs
