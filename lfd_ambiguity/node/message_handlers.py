@@ -164,6 +164,8 @@ def on_demonstrations(session: TeachingSession, msgs: Sequence[Demonstration],
     """
     results = session.apply_many([demonstration_event(m) for m in msgs])
     after = f' after its burst of {len(msgs)}'
+    if len(msgs) == 1:   # one message: it carries its state (no later one to defer to)
+        return [_demonstrated(msgs[0], results[0], log_accepted, after)]
     outcomes = [_demonstrated(msg, result, log_accepted, after)
                 for msg, result in zip(msgs, results)]
     latest = {o.report.primitive: index for index, o in enumerate(outcomes)
