@@ -139,6 +139,7 @@ class AmbiguityParts:
         self._refusals = RefusalLog()
         self._burst_limits: dict[str, int] = {}   # per topic: short after a refused burst
         self._oversized = False   # input refused for its size since the heap was given back
+        self._state_topics: dict[str, tuple[str, str]] = {}   # per primitive: its two topics
         self.parameters.on_change('demonstration_log', self._set_demonstration_log)
         self.parameters.on_change('max_decimal_digits', self._set_max_decimal_digits)
         self.parameters.on_change('choose_strategy', self._set_choose_strategy)
@@ -311,9 +312,13 @@ class AmbiguityParts:
         if not self._active:
             return   # activate publishes every latched state
         name = report.primitive
-        self._send(self._entity(ambiguity_topic(name).name), self._messages.message(
+        keys = self._state_topics.get(name)
+        if keys is None:
+            keys = self._state_topics[name] = (ambiguity_topic(name).name,
+                                               intent_topic(name).name)
+        self._send(self._entity(keys[0]), self._messages.message(
             report, self._stamp(), self._max_decimal_digits))
-        self._send(self._entity(intent_topic(name).name),
+        self._send(self._entity(keys[1]),
                    self._intents.message(self.session.intent(name), self._intent_type))
 
     def _stamp(self) -> Time:
