@@ -105,6 +105,8 @@ ALTER TABLE events ADD COLUMN checksum BLOB NOT NULL DEFAULT x'';
 _INSERT = ('INSERT INTO events (sequence, stamp, kind, primitive, event_id, payload, checksum) '
            'VALUES (?, ?, ?, ?, ?, ?, ?)')
 _COLUMNS = 'sequence, stamp, kind, primitive, event_id, payload, checksum'
+_BY_ID = (f'SELECT {_COLUMNS} FROM events INDEXED BY events_by_id '
+          "WHERE kind = ? AND event_id = ? AND event_id != ''")
 #: What reading a damaged file can raise besides JournalError.
 _DAMAGE = (sqlite3.Error, UnicodeError, ValueError, TypeError, KeyError, OverflowError,
            IndexError, RecursionError)
@@ -766,9 +768,7 @@ class Journal:
         if not event_id:
             return None
         try:
-            row = self._db.execute(f'SELECT {_COLUMNS} FROM events INDEXED BY events_by_id '
-                                   "WHERE kind = ? AND event_id = ? AND event_id != ''",
-                                   (kind, event_id)).fetchone()
+            row = self._db.execute(_BY_ID, (kind, event_id)).fetchone()
             if row is None:
                 return None
             entry = _verified(self.path, row)
