@@ -52,12 +52,20 @@ from .ros_client import demonstration
 CONFIG = Path(__file__).resolve().parent.parent / 'config' / 'grip.yaml'
 PARTS = ('handler', 'ambiguity fill', 'intent (core)', 'intent fill', 'serialise both')
 #: Steps inside the handler, timed with --inside: (label, owner, method name).
-INSIDE = (('admit: validate + digest', TeachingSession, '_admit'),
-          ('  of it the digest', Event, 'digest'),
+#: The second call of IntentionLearner.report per demonstration is the intent's (after the
+#: handler), which returns the kept report: one _new_report per demonstration.
+INSIDE = (('message to event', message_handlers, 'demonstration_event'),
+          ('admit: validate (+ digest if known)', TeachingSession, '_admit'),
+          ('  of it the validation', TeachingSession, '_check_demonstration'),
+          ('  of it the id lookup', TeachingSession, '_known'),
+          ('digest (pending id)', Event, 'digest'),
           ('journal record', TeachingSession, '_record_burst'),
           ('apply: demonstrate', IntentionLearner, 'demonstrate'),
           ('  of it validation again', IntentionLearner, 'check_demonstration'),
-          ('report with posterior', IntentionLearner, 'report'),
+          ('applied: its report', TeachingSession, '_applied'),
+          ('  report with posterior', IntentionLearner, 'report'),
+          ('    of it new reports', IntentionLearner, '_new_report'),
+          ('      of it the posterior', IntentionLearner, '_posterior_report'),
           ('outcome and its text', message_handlers, '_demonstrated'))
 
 
@@ -180,7 +188,7 @@ def main(argv: Optional[list[str]] = None) -> int:
               'steps are part of the step above):')
         runs = args.count + args.warmup
         for label, _, _ in INSIDE:
-            print(f'  {label:<28} {statistics.median(inside.samples[label]) * 1e6:8.1f} us'
+            print(f'  {label:<36} {statistics.median(inside.samples[label]) * 1e6:8.1f} us'
                   f'  ({inside.calls[label] / runs:.1f} calls)')
     if profiler is not None:
         pstats.Stats(profiler, stream=sys.stdout).sort_stats('cumulative').print_stats(25)
