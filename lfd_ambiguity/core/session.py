@@ -59,6 +59,9 @@ SNAPSHOT_EVERY = 5_000
 SNAPSHOT_SHARE = 10
 #: With a journal, the ids the session keeps in memory; older ones are asked of the journal.
 RECENT_IDS = 4096
+#: Most normalised demonstrations (one per primitive and instance) kept with their JSON and
+#: digest, for a repeated instance's event to reuse; the memo starts afresh when full.
+EVENT_TEMPLATES = 4096
 
 
 class ReplayInterrupted(KeyboardInterrupt):
@@ -119,6 +122,8 @@ class TeachingSession:
         self._snapshot_at = 0        # events held at the last snapshot
         self._consistent = True      # false while an event is between journal and state
         self._uncounted: Counter[str] = Counter()   # what replay would tally: nothing kept
+        #: (primitive, instance) -> its normalised demonstration (JSON and digest computed).
+        self._templates: dict[tuple[str, tuple[str, ...]], Event] = {}
         #: Per event kind: validate (return the normalised event), then apply (return the
         #: demonstrations it forgot).
         self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], int]]] = {
@@ -474,8 +479,16 @@ class TeachingSession:
         pairs = _payload_pairs(event.payload, 'parameters')
         check_pairs(pairs, event.primitive)
         instance = learner.check_demonstration(pairs)
-        return Event(DEMONSTRATION, event.primitive, event.event_id,
-                     {'parameters': learner.primitive.named(instance)})
+        key = (event.primitive, instance)
+        template = self._templates.get(key)
+        if template is None:   # teachers repeat instances: their JSON and digest are reused
+            template = Event(DEMONSTRATION, event.primitive, '',
+                             {'parameters': learner.primitive.named(instance)})
+            template.digest()
+            if len(self._templates) >= EVENT_TEMPLATES:
+                self._templates.clear()
+            self._templates[key] = template
+        return template.with_id(event.event_id)
 
     def _apply_demonstration(self, event: Event) -> int:
         # Admitted: its payload is the checked instance, named in parameter order.

@@ -683,3 +683,33 @@ def test_an_events_content_and_digest_are_the_canonical_json_of_kind_primitive_p
     assert event.content() == plain
     assert event.payload_json == json.dumps(payload, sort_keys=True, separators=(',', ':'))
     assert event.digest() == hashlib.blake2b(plain.encode('utf-8'), digest_size=16).digest()
+
+
+@given(st.text(), st.dictionaries(st.text(), _JSON_VALUES, max_size=4), st.text(), st.text())
+def test_the_same_content_under_another_id_has_the_digest_a_fresh_event_has(
+        primitive, payload, first_id, other_id):
+    template = Event(DEMONSTRATION, primitive, first_id, payload)
+    template.digest()
+    other = template.with_id(other_id)
+    fresh = Event(DEMONSTRATION, primitive, other_id, payload)
+    assert other == fresh and other.event_id == other_id
+    assert (other.content(), other.payload_json, other.digest()) == (
+        fresh.content(), fresh.payload_json, fresh.digest())
+
+
+def test_a_repeated_instance_under_a_new_id_is_journaled_exactly_as_a_fresh_one(tmp_path):
+    session = TeachingSession(configs(), Journal(tmp_path / 'j.sqlite3'))
+    for ident in ('a', 'b', 'c'):
+        session.demonstrate('grip', [('type', 'ball'), ('colour', 'red')], ident)
+    session.demonstrate('grip', [('colour', 'red'), ('type', 'ball')], 'b')   # a re-send
+    with pytest.raises(LfdError) as refused:
+        session.demonstrate('grip', [('type', 'cube'), ('colour', 'red')], 'c')
+    assert refused.value.reason == 'id_conflict'
+    journal = session.journal
+    fresh = Event(DEMONSTRATION, 'grip', 'c', {'parameters': {'type': 'ball', 'colour': 'red'}})
+    assert journal.digest(DEMONSTRATION, 'c') == fresh.digest()
+    assert [(e.event.event_id, e.event.payload) for e in journal.entries()] == [
+        (ident, {'parameters': {'type': 'ball', 'colour': 'red'}}) for ident in 'abc']
+    assert session.outcomes(DEMONSTRATION) == {'received': 5, 'accepted': 3, 'duplicate': 1,
+                                                'refused': 1}
+    session.close()

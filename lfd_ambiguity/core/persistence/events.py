@@ -61,7 +61,23 @@ class Event:
 
     def digest(self) -> bytes:
         """Short hash of the content, kept per id to recognise a re-sent event."""
-        return hashlib.blake2b(self.content().encode('utf-8'), digest_size=16).digest()
+        kept = self.__dict__.get('_digest')
+        if kept is None:
+            kept = self.__dict__['_digest'] = hashlib.blake2b(
+                self.content().encode('utf-8'), digest_size=16).digest()
+        return kept
+
+    def with_id(self, event_id: str) -> 'Event':
+        """
+        Return the same content under another id: its JSON and digest reused, not rebuilt.
+
+        The content (kind, primitive, payload) does not hold the id, so both are equal.
+        """
+        other = Event(self.kind, self.primitive, event_id, self.payload)
+        for key in ('_payload_json', '_digest'):
+            if key in self.__dict__:
+                other.__dict__[key] = self.__dict__[key]
+        return other
 
 
 @dataclass(frozen=True)
