@@ -124,6 +124,8 @@ class TeachingSession:
         self._uncounted: Counter[str] = Counter()   # what replay would tally: nothing kept
         #: (primitive, instance) -> its normalised demonstration (JSON and digest computed).
         self._templates: dict[tuple[str, tuple[str, ...]], Event] = {}
+        #: Named values (as a message gives them: a list of pairs) that passed their checks.
+        self._checked: set[tuple[tuple[str, str], ...]] = set()
         #: Per event kind: validate (return the normalised event), then apply (return the
         #: demonstrations it forgot).
         self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], int]]] = {
@@ -476,8 +478,7 @@ class TeachingSession:
     def _check_demonstration(self, event: Event) -> Event:
         learner = self.learner(event.primitive)
         self._event_id(event, 'demonstration')
-        pairs = _payload_pairs(event.payload, 'parameters')
-        check_pairs(pairs, event.primitive)
+        pairs = self._checked_pairs(event)
         instance = learner.check_demonstration(pairs)
         key = (event.primitive, instance)
         template = self._templates.get(key)
@@ -489,6 +490,23 @@ class TeachingSession:
                 self._templates.clear()
             self._templates[key] = template
         return template.with_id(event.event_id)
+
+    def _checked_pairs(self, event: Event) -> Sequence[tuple[str, str]]:
+        """Read and check an event's named values; pairs that passed before pass at once."""
+        raw = event.payload.get('parameters') if isinstance(event.payload, Mapping) else None
+        try:
+            known = type(raw) is list and tuple(raw) in self._checked
+        except TypeError:   # unhashable pieces (lists): checked in full below
+            known = False
+        if known:   # the same pairs always pass the same checks (they depend on nothing else)
+            return raw
+        pairs = _payload_pairs(event.payload, 'parameters')
+        check_pairs(pairs, event.primitive)
+        if type(raw) is list and all(type(p) is tuple for p in raw):
+            if len(self._checked) >= EVENT_TEMPLATES:
+                self._checked.clear()
+            self._checked.add(tuple(raw))
+        return pairs
 
     def _apply_demonstration(self, event: Event) -> int:
         # Admitted: its payload is the checked instance, named in parameter order.
