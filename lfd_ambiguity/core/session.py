@@ -478,8 +478,12 @@ class TeachingSession:
     def _check_demonstration(self, event: Event) -> Event:
         learner = self.learner(event.primitive)
         self._event_id(event, 'demonstration')
-        pairs = self._checked_pairs(event)
+        pairs, unchecked = self._checked_pairs(event)
         instance = learner.check_demonstration(pairs)
+        if unchecked is not None:   # kept only once they named an instance: bounded in size
+            if len(self._checked) >= EVENT_TEMPLATES:
+                self._checked.clear()
+            self._checked.add(unchecked)
         key = (event.primitive, instance)
         template = self._templates.get(key)
         if template is None:   # teachers repeat instances: their JSON and digest are reused
@@ -491,22 +495,26 @@ class TeachingSession:
             self._templates[key] = template
         return template.with_id(event.event_id)
 
-    def _checked_pairs(self, event: Event) -> Sequence[tuple[str, str]]:
-        """Read and check an event's named values; pairs that passed before pass at once."""
+    def _checked_pairs(self, event: Event
+                       ) -> tuple[Sequence[tuple[str, str]], Optional[tuple]]:
+        """
+        Read and check an event's named values; pairs that passed before pass at once.
+
+        Return them, and the key to remember them by if they were checked now (else None).
+        """
         raw = event.payload.get('parameters') if isinstance(event.payload, Mapping) else None
         try:
-            known = type(raw) is list and tuple(raw) in self._checked
+            key = tuple(raw) if type(raw) is list else None
+            known = key in self._checked
         except TypeError:   # unhashable pieces (lists): checked in full below
-            known = False
+            key, known = None, False
         if known:   # the same pairs always pass the same checks (they depend on nothing else)
-            return raw
+            return raw, None
         pairs = _payload_pairs(event.payload, 'parameters')
         check_pairs(pairs, event.primitive)
-        if type(raw) is list and all(type(p) is tuple for p in raw):
-            if len(self._checked) >= EVENT_TEMPLATES:
-                self._checked.clear()
-            self._checked.add(tuple(raw))
-        return pairs
+        if key is not None and not all(type(p) is tuple for p in raw):
+            key = None
+        return pairs, key
 
     def _apply_demonstration(self, event: Event) -> int:
         # Admitted: its payload is the checked instance, named in parameter order.

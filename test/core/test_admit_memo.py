@@ -67,3 +67,12 @@ def test_an_instance_marked_wrong_is_refused_even_though_its_pairs_passed_before
     with pytest.raises(LfdError) as refused:
         session.apply(demonstration('b', [('type', 'cube'), ('colour', 'blue')]))
     assert refused.value.reason == 'contradicts_feedback'
+
+
+def test_a_flood_of_refused_values_keeps_nothing_in_the_memo():
+    session = TeachingSession(primitives_config(CONFIG))
+    for k in range(50):
+        with pytest.raises(LfdError):
+            session.apply(demonstration(f'bad-{k}', [('type', 'ball'), ('colour', f'c{k}')]))
+    session.apply(demonstration('good', [('type', 'ball'), ('colour', 'red')]))
+    assert len(session._checked) == 1 and len(session._templates) == 1
