@@ -45,7 +45,7 @@ from .limits import check_choice, check_known, check_pairs, check_text, MAX_TOP_
 from .persistence import snapshots
 from .persistence.events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
 from .persistence.fingerprint import describe, fingerprint
-from .persistence.journal import Journal, JournalEntry, JournalHealth
+from .persistence.journal import IdJournaled, Journal, JournalEntry, JournalHealth
 
 Pairs = Sequence[tuple[str, str]]
 #: What happens to an input, as tallied per event kind (``<kind>.<outcome>``).
@@ -192,36 +192,29 @@ class TeachingSession:
         applied only after it returned; if it fails, all of them are refused. A re-sent event
         (same kind and id, same content) is a duplicate and changes nothing; the same id with
         other content is refused (``id_conflict``). Replay (``live`` false) counts nothing.
+
+        With a journal, an id that is not among the recent ones held in memory is not looked
+        up before the commit: the journal's unique index refuses the commit of an id it holds
+        (IdJournaled, nothing written), and only then is each id asked of the journal and the
+        events admitted again.
         """
         tally = self.tally if live else self._uncounted
         refuse = self.refuse if live else _same
-        taken: list[_Taken | LfdError] = []
-        admitted: list[tuple[int, Event]] = []   # (index in taken, event) awaiting the record
-        pending: dict[tuple[str, str], bytes] = {}
-        for event in events:
-            received, _, duplicate, refused = _tally_keys(event.kind)
-            tally[received] += 1
-            try:
-                event, known = self._admit(event, pending)
-            except LfdError as error:
-                tally[refused] += 1
-                taken.append(refuse(error))
-                continue
-            if known is not None:
-                tally[duplicate] += 1
-            else:
-                pending[(event.kind, event.event_id)] = event.digest()
-                admitted.append((len(taken), event))
-            taken.append(_Taken(event, known is not None))
+        taken, admitted, pending = self._admit_all(events, False)
         self._consistent = False   # until every recorded event is applied
         try:
-            sequences = record([event for _, event in admitted])
+            try:
+                sequences = record([event for _, event in admitted])
+            except IdJournaled:   # an id of an earlier run: look every id up, then commit
+                taken, admitted, pending = self._admit_all(events, True)
+                sequences = record([event for _, event in admitted])
         except LfdError as error:
             self._consistent = True
             for index, event in admitted:
-                tally[_tally_keys(event.kind)[3]] += 1
-                taken[index] = refuse(error)
+                taken[index] = error
+            self._count_admission(events, taken, tally, refuse)
             return taken
+        self._count_admission(events, taken, tally, refuse)
         for (index, event), sequence in zip(admitted, sequences):
             key = (event.kind, event.event_id)
             cleared = self._kinds[event.kind][1](event)
@@ -236,33 +229,76 @@ class TeachingSession:
             self._write_snapshot()
         return taken
 
-    def _admit(self, event: Event, pending: Mapping[tuple[str, str], bytes]
-               ) -> tuple[Event, Optional[bytes]]:
+    def _admit_all(self, events: Sequence[Event], lookup: bool
+                   ) -> tuple[list[_Taken | LfdError], list[tuple[int, Event]],
+                              dict[tuple[str, str], bytes]]:
+        """
+        Admit each event alone; return what became of each, the admitted ones and their digests.
+
+        ``lookup``: ask the journal for ids not held in memory (else its commit decides).
+        Nothing is counted here: the events may be admitted again after IdJournaled.
+        """
+        taken: list[_Taken | LfdError] = []
+        admitted: list[tuple[int, Event]] = []   # (index in taken, event) awaiting the record
+        pending: dict[tuple[str, str], bytes] = {}
+        for event in events:
+            try:
+                event, known = self._admit(event, pending, lookup)
+            except LfdError as error:
+                taken.append(error)
+                continue
+            if known is None:
+                pending[(event.kind, event.event_id)] = event.digest()
+                admitted.append((len(taken), event))
+            taken.append(_Taken(event, known is not None))
+        return taken, admitted, pending
+
+    def _count_admission(self, events: Sequence[Event], taken: list[_Taken | LfdError],
+                         tally: Counter, refuse: Callable[[LfdError], LfdError]) -> None:
+        """Tally what became of each event (received, duplicate or refused) and count refusals."""
+        for index, (event, outcome) in enumerate(zip(events, taken)):
+            received, _, duplicate, refused = _tally_keys(event.kind)
+            tally[received] += 1
+            if isinstance(outcome, LfdError):
+                tally[refused] += 1
+                taken[index] = refuse(outcome)
+            elif outcome.duplicate:
+                tally[duplicate] += 1
+
+    def _admit(self, event: Event, pending: Mapping[tuple[str, str], bytes],
+               lookup: bool = True) -> tuple[Event, Optional[bytes]]:
         """
         Validate and normalise an event; return it with the digest its id already has, if any.
 
-        The same id already used for other content is refused (``id_conflict``).
+        The same id already used for other content is refused (``id_conflict``). Without
+        ``lookup`` an id not held in memory is taken for new (the journal's commit decides).
         """
         handlers = self._kinds.get(event.kind)
         if handlers is None:
             raise LfdError(f'unknown event kind {event.kind!r}', 'unknown_event_kind')
         event = handlers[0](event)
         key = (event.kind, event.event_id)
-        seen = pending.get(key) or self._known(key)
+        seen = pending.get(key) or self._known(key, lookup)
         if seen is not None and seen != event.digest():
             raise LfdError(f'{event.kind} id {event.event_id!r} was already used with other '
                            f'content; a re-sent {event.kind} must repeat it exactly',
                            'id_conflict')
         return event, seen
 
-    def _known(self, key: tuple[str, str]) -> Optional[bytes]:
-        """Return the digest of the event journaled or applied under ``key``, or None."""
+    def _known(self, key: tuple[str, str], lookup: bool = True) -> Optional[bytes]:
+        """
+        Return the digest of the event journaled or applied under ``key``, or None.
+
+        Without ``lookup``, only the ids held in memory (the journal's commit refuses others).
+        """
         digest = self._seen.get(key)
         if not self._lookup:
             return digest
         if digest is not None:
             self._seen.move_to_end(key)
             return digest
+        if not lookup:
+            return None
         digest = self.journal.digest(*key)   # the unique index: ids of earlier runs
         if digest is not None:
             self._remember(key, digest)

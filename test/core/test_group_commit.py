@@ -90,3 +90,62 @@ def test_a_failed_burst_commit_refuses_all_of_it_and_changes_nothing(tmp_path):
         journal._db.execute(f'PRAGMA max_page_count={pages * 100}')
         assert not any(isinstance(r, LfdError) for r in session.apply_many(burst[:-1]))
         assert session.report('place').demonstrations == 60
+
+
+@settings(max_examples=40, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(st.lists(_demonstrations(), max_size=10),
+       st.lists(st.lists(_demonstrations(), max_size=8), max_size=3))
+def test_ids_of_an_earlier_run_not_held_in_memory_are_recognised_at_the_commit(
+        tmp_path_factory, earlier, bursts):
+    from lfd_ambiguity.core import session as session_module
+    path = tmp_path_factory.mktemp('ids') / 'journal.sqlite3'
+    oracle = TeachingSession(primitives_config(CONFIG))
+    expected_earlier = _one_by_one(oracle, earlier)
+    with Journal(path) as journal:
+        first = TeachingSession(primitives_config(CONFIG), journal)
+        assert _one_by_one(first, earlier) == expected_earlier
+    held, session_module.RECENT_IDS = session_module.RECENT_IDS, 1   # every id but one asked
+    try:
+        with Journal(path) as journal:
+            live = TeachingSession(primitives_config(CONFIG), journal)
+            before = dict(oracle.tally)
+            for burst in bursts:
+                expected = _one_by_one(oracle, burst)
+                results = live.apply_many(burst)
+                assert [r.reason if isinstance(r, LfdError) else r.duplicate
+                        for r in results] == expected
+            assert {k: live.tally[k] for k in oracle.tally} == {
+                k: oracle.tally[k] - before.get(k, 0) for k in oracle.tally}
+            assert states(live) == states(oracle)
+            assert journal.health().status == 'ok'
+    finally:
+        session_module.RECENT_IDS = held
+
+
+def test_a_new_id_is_not_looked_up_and_an_old_one_only_after_the_commit_refused_it(tmp_path):
+    path = tmp_path / 'journal.sqlite3'
+    ball = {'type': 'ball', 'colour': 'red'}
+    with Journal(path) as journal:
+        TeachingSession(primitives_config(CONFIG), journal).apply(
+            Event(DEMONSTRATION, 'grip', 'old', {'parameters': ball}))
+    with Journal(path) as journal:
+        session = TeachingSession(primitives_config(CONFIG), journal)
+        session._seen.clear()   # as if 'old' had left the recent ids
+        asked = []
+        lookup = journal.digest
+        journal.digest = lambda kind, ident: asked.append(ident) or lookup(kind, ident)
+        session.apply_many([Event(DEMONSTRATION, 'grip', 'new', {'parameters': ball})])
+        assert asked == []
+        results = session.apply_many([
+            Event(DEMONSTRATION, 'grip', f'n{k}', {'parameters': ball}) for k in range(2)] + [
+            Event(DEMONSTRATION, 'grip', 'old', {'parameters': ball}),
+            Event(DEMONSTRATION, 'grip', 'old', {'parameters': {'type': 'cube',
+                                                                'colour': 'red'}})])
+        assert [r.reason if isinstance(r, LfdError) else r.duplicate for r in results] == [
+            False, False, True, 'id_conflict']
+        assert sorted(asked) == ['n0', 'n1', 'old']
+        assert [e.event.event_id for e in journal.entries()] == ['old', 'new', 'n0', 'n1']
+        assert session.outcomes(DEMONSTRATION) == {'received': 5, 'accepted': 3,
+                                                    'duplicate': 1, 'refused': 1}
+        assert journal.health().status == 'ok' and journal.errors == 0

@@ -111,6 +111,24 @@ _BY_ID = (f'SELECT {_COLUMNS} FROM events INDEXED BY events_by_id '
 _DAMAGE = (sqlite3.Error, UnicodeError, ValueError, TypeError, KeyError, OverflowError,
            IndexError, RecursionError)
 
+
+
+class IdJournaled(JournalError):
+    """
+    An event's (kind, id) is journaled already: the unique index refused the commit.
+
+    Nothing was written and the journal is healthy: the session looks the ids up and commits
+    again without the ones already journaled.
+    """
+
+
+def _id_taken(error: sqlite3.Error) -> bool:
+    """Tell whether SQLite refused a write for an event id the unique index already holds."""
+    return (isinstance(error, sqlite3.IntegrityError)
+            and getattr(error, 'sqlite_errorname', '') == 'SQLITE_CONSTRAINT_UNIQUE'
+            and 'events.event_id' in str(error))
+
+
 #: Logs one line at a level ('warning' or 'error'); the node passes its ROS logger.
 Log = Callable[[str, str], None]
 
@@ -831,6 +849,9 @@ class Journal:
         except sqlite3.Error as error:
             if db.in_transaction:
                 db.execute('ROLLBACK')
+            if _id_taken(error):   # not a failure: the caller asked for it by not looking up
+                raise IdJournaled(f'journal {self.path}: {what}: an id is journaled already',
+                                  'id_journaled') from None
             raise self._write_error(error, what) from None
         # Moved during the commit: the copy restored now holds it too. If it cannot be
         # restored, this event is still committed in the open file, which the copy will
@@ -868,6 +889,7 @@ class Journal:
         Record several events in ONE transaction (one fsync); return their sequences.
 
         Group commit: all are durable on return, or none is (the transaction is rolled back).
+        An event whose (kind, id) is journaled already writes nothing and raises IdJournaled.
         """
         if not events:
             return []
