@@ -156,6 +156,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     p.add_argument('--warmup', type=int, default=30)
     p.add_argument('--journal', type=Path, default=None,
                    help='journal in a fresh file in this folder (default: no journal)')
+    p.add_argument('--journal-sync', choices=('full', 'normal'), default='full',
+                   help="the journal's journal_sync (normal: no fsync, the CPU shows)")
     p.add_argument('--profile', action='store_true', help='print cProfile top 25 (cumulative)')
     p.add_argument('--inside', action='store_true',
                    help="time named steps inside the handler (adds each wrapper's cost)")
@@ -163,7 +165,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     inside = Inside() if args.inside else None
     mapping = large_mapping() if args.large else load_params_file(str(args.config))
     with tempfile.TemporaryDirectory(dir=args.journal) as folder:
-        journal = Journal(Path(folder) / 'j.sqlite3') if args.journal else None
+        journal = (Journal(Path(folder) / 'j.sqlite3', sync=args.journal_sync)
+                   if args.journal else None)
         path = CallbackPath(mapping, journal)
         for _ in range(args.warmup):
             path.one(keep=False, inside=inside)
