@@ -146,6 +146,6 @@ def test_a_new_id_is_not_looked_up_and_an_old_one_only_after_the_commit_refused_
             False, False, True, 'id_conflict']
         assert sorted(asked) == ['n0', 'n1', 'old']
         assert [e.event.event_id for e in journal.entries()] == ['old', 'new', 'n0', 'n1']
-        assert session.outcomes(DEMONSTRATION) == {'received': 5, 'accepted': 3,
-                                                    'duplicate': 1, 'refused': 1}
+        assert session.outcomes(DEMONSTRATION) == {
+            'received': 5, 'accepted': 3, 'duplicate': 1, 'refused': 1}
         assert journal.health().status == 'ok' and journal.errors == 0

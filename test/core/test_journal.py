@@ -710,6 +710,6 @@ def test_a_repeated_instance_under_a_new_id_is_journaled_exactly_as_a_fresh_one(
     assert journal.digest(DEMONSTRATION, 'c') == fresh.digest()
     assert [(e.event.event_id, e.event.payload) for e in journal.entries()] == [
         (ident, {'parameters': {'type': 'ball', 'colour': 'red'}}) for ident in 'abc']
-    assert session.outcomes(DEMONSTRATION) == {'received': 5, 'accepted': 3, 'duplicate': 1,
-                                                'refused': 1}
+    assert session.outcomes(DEMONSTRATION) == {
+        'received': 5, 'accepted': 3, 'duplicate': 1, 'refused': 1}
     session.close()

@@ -18,9 +18,8 @@ import time
 
 from builtin_interfaces.msg import Time
 from rclpy.qos import QoSProfile, ReliabilityPolicy
-from rosgraph_msgs.msg import Clock
-
 from ros_peer import NodeProcess, write_params
+from rosgraph_msgs.msg import Clock
 
 SIM_SECONDS = 4242
 
@@ -40,8 +39,8 @@ def test_without_sim_time_each_state_is_stamped_with_the_system_time(node, peer)
     assert 0 <= state.stamp.nanosec < 1_000_000_000
 
 
-def test_with_sim_time_each_state_is_stamped_with_the_time_on_clock(ros, tmp_path, grip_config,
-                                                                     peer):
+def test_with_sim_time_each_state_is_stamped_with_the_time_on_clock(
+        ros, tmp_path, grip_config, peer):
     process = NodeProcess(write_params(tmp_path / 'params.yaml', grip_config),
                           tmp_path / 'node.log', ['-p', 'use_sim_time:=true'])
     try:

@@ -112,7 +112,6 @@ _DAMAGE = (sqlite3.Error, UnicodeError, ValueError, TypeError, KeyError, Overflo
            IndexError, RecursionError)
 
 
-
 class IdJournaled(JournalError):
     """
     An event's (kind, id) is journaled already: the unique index refused the commit.
