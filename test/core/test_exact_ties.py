@@ -18,8 +18,15 @@ from fractions import Fraction
 
 from hypothesis import given, settings
 from lfd_ambiguity.core import primitives_config, TeachingSession
-from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior, symmetry_classes
+from lfd_ambiguity.core.acting.exact_posterior import (as_fraction, ExactPosterior,
+                                                       ExactWeights, RELATIVE_ERROR,
+                                                       symmetry_classes)
+from lfd_ambiguity.core.acting.suggestions import suggest
+from lfd_ambiguity.core.feedback.budget import check_deadline, ComplexityError
+from lfd_ambiguity.core.feedback.hypothesis_search import best_by_bound
+from lfd_ambiguity.core.spaces.hypothesis_spaces import CartesianSpace
 import oracles
+import pytest
 from test_strategies import _choose, learners
 
 
@@ -104,3 +111,159 @@ def test_instances_of_one_symmetry_class_have_the_same_enumerated_predictive(cas
     for x, name in zip(candidates, symmetry_classes(posterior, candidates)):
         by_class.setdefault(name, set()).add(oracles.predictive(space, exact_weights, x))
     assert all(len(values) == 1 for values in by_class.values()), by_class
+
+
+def _explicit_x_and_y() -> TeachingSession:
+    return TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['x', 'y'],
+        'x': {'values': ['a', 'b', 'c'], 'prior_relevant': 0.8,
+              'cart_set': 'explicit', 'members': ['a', 'a, b, c', 'c', 'a, b', 'b']},
+        'y': {'values': ['p', 'q']}}}))
+
+
+def test_bayesian_without_candidates_after_negatives_breaks_an_exact_tie_by_value_order():
+    # (a, q) and (b, q) are both in the intention with probability 11/21 exactly; the floats
+    # of the programme over the negatives made (b, q) look a rounding step likelier.
+    session = _explicit_x_and_y()
+    for negative in (('b', 'p'), ('a', 'p')):
+        session.feedback('grip', [('x', negative[0]), ('y', negative[1])], False)
+    choice = session.choose('grip', strategy='bayesian')
+    assert [p.value for p in choice.assignment] == ['a', 'q']
+    assert choice.confidence == float(Fraction(11, 21))
+    assert session.intent('grip').chosen == {'x': 'a', 'y': 'q'}
+
+
+def _first_key(learner):
+    """Order instances as the search does: certain values first, then value-set order."""
+    primitive = learner.primitive
+    if not isinstance(learner.initial_space, CartesianSpace):
+        return primitive.order_key
+    certain = [set() for _ in primitive.parameters]
+    for x in list(learner.confirmed) + (
+            list(learner.demonstrated) if not learner.preference.noise else []):
+        for k, value in enumerate(x):
+            certain[k].add(value)
+    return lambda x: tuple((value not in certain[k], primitive.value_sets[k].position(value))
+                           for k, value in enumerate(x))
+
+
+@settings(max_examples=200, deadline=None)
+@given(learners())
+def test_bayesian_without_candidates_is_the_first_of_the_enumerated_most_probable(case):
+    learner, space, _, _, _, _, negatives = case
+    exact_weights = _exact_weights(learner, space, negatives)
+    if not exact_weights:
+        return
+    p = {x: oracles.predictive(space, exact_weights, x) for x in oracles.all_instances(space)}
+    top = max(p.values())
+    first = min((x for x in p if p[x] == top), key=_first_key(learner))
+    choice = _choose(learner, 'bayesian', [])
+    assert tuple(a.value for a in choice.assignment) == first
+    assert choice.confidence == pytest.approx(float(top), abs=1e-12)
+
+
+def test_suggest_by_entropy_ranks_equal_gains_by_index():
+    # P(a) = P(b) = 11/15 and P(c) = 1/3: c splits best; a and b teach exactly as much.
+    session = _explicit_x()
+    result = session.suggest('grip', [[('x', v)] for v in 'acab'], 'entropy')
+    assert [s.index for s in result.ranked] == [1, 0, 2, 3]
+    gains = [s.information_gain_bits for s in result.ranked]
+    assert gains[1] == gains[2] == gains[3] < gains[0]
+    assert 'candidate 1 of 4' in result.message
+
+
+@settings(max_examples=200, deadline=None)
+@given(learners())
+def test_suggest_by_entropy_is_the_exact_order_of_the_answers_entropy(case):
+    # The answer is a function of the intention, so its information gain is H2(p): ordered
+    # as q = min(p, 1 - p), a fraction; equal q tie (lower index first) and publish one gain.
+    learner, space, _, _, candidates, _, negatives = case
+    exact_weights = _exact_weights(learner, space, negatives)
+    if not exact_weights:
+        return
+    q = [min(p, 1 - p) for p in (oracles.predictive(space, exact_weights, x)
+                                 for x in candidates)]
+    ranked = suggest(learner, candidates, 'entropy').ranked
+    assert [s.index for s in ranked] == sorted(range(len(candidates)), key=lambda k: (-q[k], k))
+    gains = {}
+    for s in ranked:
+        assert gains.setdefault(q[s.index], s.information_gain_bits) == s.information_gain_bits
+    published = [s.information_gain_bits for s in ranked]
+    assert published == sorted(published, reverse=True)
+
+
+def _exact_sums_spend_the_budget(monkeypatch):
+    """Make every sum in fractions (not the bounded one) run until the budget is spent."""
+    measure = ExactWeights._measure
+
+    def slow(self, required, forbidden):
+        if not getattr(self, 'bounded', False):
+            while True:
+                check_deadline('the exact posterior')
+        return measure(self, required, forbidden)
+    monkeypatch.setattr(ExactWeights, '_measure', slow)
+
+
+def test_an_exact_tie_past_the_budget_is_refused_not_ranked_by_float(monkeypatch):
+    _exact_sums_spend_the_budget(monkeypatch)
+    learner = _explicit_x().learner('grip')
+    for strategy_candidates in ([('a',), ('b',)], []):
+        with pytest.raises(ComplexityError) as refused:
+            _choose(learner, 'bayesian', strategy_candidates)
+        assert refused.value.reason == 'too_complex'
+        assert 'compute budget' in str(refused.value) or 's; give' in str(refused.value)
+        assert 'demonstrations that tell them apart' in str(refused.value)
+    with pytest.raises(ComplexityError) as refused:
+        suggest(learner, [('a',), ('b',), ('c',)], 'entropy')
+    assert 'use the ambiguity criterion' in str(refused.value)
+    intent = learner.intent()
+    assert intent.chosen == {} and 'equally probable' in intent.note
+
+
+def test_the_support_search_never_skips_a_score_a_rounding_step_above_the_best():
+    # Candidate 1 beats candidate 0 by 10^-15: as floats within the old slack, "at most a tie".
+    scores = [Fraction(1, 2), Fraction(1, 2) + Fraction(1, 10 ** 15)]
+    bounds = [Fraction(3, 5), scores[1]]
+    best, score = best_by_bound([0, 1], bounds.__getitem__, scores.__getitem__)
+    assert (best, score) == (1, scores[1])
+
+
+@settings(max_examples=200, deadline=None)
+@given(learners())
+def test_the_bounded_sums_are_within_their_error_of_the_enumerated_fractions(case):
+    # What lets near-ties be ordered without fractions: every bound holds the exact value.
+    learner, space, _, _, candidates, _, negatives = case
+    exact_weights = _exact_weights(learner, space, negatives)
+    if not exact_weights:
+        return
+    bounded = ExactPosterior(learner.posterior(), bounded=True)
+    z = as_fraction(bounded.normaliser())
+    for x in candidates:
+        p = oracles.predictive(space, exact_weights, x)
+        approx = as_fraction(bounded.mass(x)) / z
+        assert abs(approx - p) <= 4 * RELATIVE_ERROR * p, x
+
+
+def test_a_value_shown_more_often_wins_a_float_tie_among_a_thousand_values():
+    # With noise, v2 (9 demonstrations) is likelier than v1 (8), but both floats are 1.0 and
+    # the fractions over 1 000 values exceeded the budget: the float order named v1.
+    values = [f'v{i}' for i in range(1000)]
+    session = TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['x', 'y'], 'noise': 0.05,
+        'x': {'values': values}, 'y': {'values': ['p', 'q']}}}))
+    for value, times in (('v1', 8), ('v2', 9)):
+        for _ in range(times):
+            session.demonstrate('grip', [('x', value), ('y', 'p')])
+    posterior = session.learner('grip').posterior()
+    shown = [('v1', 'p'), ('v2', 'p')]
+    assert [posterior.predictive(x) for x in shown] == [1.0, 1.0]
+    choice = session.choose('grip', [[('x', v), ('y', y)] for v, y in shown], 'bayesian')
+    assert choice.chosen_candidate == 1 and choice.ranking.order == (1, 0)
+    alone = session.choose('grip', strategy='bayesian')
+    assert [p.value for p in alone.assignment] == ['v2', 'p']
+    assert session.intent('grip').chosen == {'x': 'v2', 'y': 'p'}
+    ranked = session.suggest('grip', [[('x', v), ('y', y)] for v, y in shown], 'entropy').ranked
+    assert [s.index for s in ranked] == [0, 1]   # v1, less certain, teaches more
+    bounded = ExactPosterior(posterior, bounded=True)
+    first, second = (as_fraction(bounded.mass(x)) for x in shown)
+    assert second > first * (1 + 4 * RELATIVE_ERROR)   # v2 is likelier, beyond any rounding

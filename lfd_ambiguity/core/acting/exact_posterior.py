@@ -13,35 +13,47 @@
 # limitations under the License.
 
 """
-The posterior predictive as an exact fraction, to rank instances whose floats nearly tie.
+The posterior predictive in exact or rigorously bounded arithmetic, to rank near-tied instances.
 
 The posterior is computed in log-space floats (:mod:`posterior`): two instances of exactly
 equal probability can come out one rounding step apart, and a ranking by those floats would
-break the tie by rounding rather than by index. Here the same model is summed in fractions:
-the prior relevance and the noise rate are read as the decimals they were written as (0.8 is
-4/5), each member's weight is prior x likelihood exactly, and negatives go through the same
-exact programme as the count (:mod:`negatives`). Only near-tied instances are summed so, under
-the compute budget; past it the float order stands.
+break the tie by rounding rather than by index. Here the same model is summed again: the prior
+relevance and the noise rate are read as the decimals they were written as (0.8 is 4/5), each
+member's weight is prior x likelihood, and negatives go through the same programme as the count
+(:mod:`negatives`). First in binary floating point of PRECISION bits: every quantity is a sum of
+products of positive numbers, so the result is within RELATIVE_ERROR of the true value, which
+separates any two values that differ at all beyond that; only values that still overlap (in
+practice exact ties) are summed in fractions. Past the compute budget the request is refused
+(too_complex); a float order is never passed off as exact.
 """
 
 from dataclasses import replace
 from fractions import Fraction
-from functools import lru_cache
 from math import comb
-from typing import Hashable, Optional, Sequence
+from numbers import Real
+from typing import Callable, Hashable, Optional, Sequence
+
+import gmpy2
 
 from ..bayes.interval_sums import IntervalWeights
 from ..bayes.member_lists import ListedWeights, SingleOrWildcardWeights
 from ..bayes.member_weights import Evidence, MemberWeights, PowerSetWeights
-from ..bayes.posterior import Posterior
+from ..bayes.posterior import Posterior, TIE_TOLERANCE
 from ..feedback.budget import check_deadline
 from ..feedback.negatives import constrained_total
 from ..feedback.semirings import CountSemiring
 from ..spaces.value_sets import Instance
 
+__all__ = ['as_fraction', 'decimal_fraction', 'exact_order_keys', 'exact_scores', 'ExactPosterior',
+           'ExactWeights', 'near_ties', 'symmetry_classes', 'TIE_TOLERANCE']
+
 Values = frozenset[Hashable]
-#: Two float probabilities this close (relative) may be an exact tie: compare them exactly.
-TIE_TOLERANCE = 1e-9
+Number = Callable[[Real], Real]
+#: Bits of the bounded arithmetic. Each operation rounds by at most 2^-PRECISION relative and
+#: all terms are positive, so n operations err by at most about n 2^-PRECISION: far below
+#: RELATIVE_ERROR for any count of operations a compute budget allows.
+PRECISION = 320
+RELATIVE_ERROR = Fraction(1, 1 << 200)
 
 
 def decimal_fraction(x: float) -> Fraction:
@@ -49,45 +61,78 @@ def decimal_fraction(x: float) -> Fraction:
     return Fraction(repr(float(x)))
 
 
-def _likelihood(evidence: Evidence, noise: Fraction, size: int, inside: int) -> Fraction:
+def _exact(x: Real) -> Real:
+    return x
+
+
+def _bounded(x: Real) -> Real:
+    return gmpy2.mpfr(x)
+
+
+def as_fraction(x: Real) -> Fraction:
+    """Return a float, bounded float or fraction as the exact fraction it is."""
+    return Fraction(x) if isinstance(x, (int, Fraction)) else Fraction(*x.as_integer_ratio())
+
+
+def _precise():
+    """Return the context of the bounded arithmetic (PRECISION bits, this thread)."""
+    return gmpy2.context(gmpy2.get_context(), precision=PRECISION)
+
+
+def _likelihood(evidence: Evidence, noise: Fraction, size: int, inside: int,
+                number: Number = _exact) -> Real:
     """Strong sampling with noise: n demonstrations, ``inside`` of them in a member of ``size``."""
     outside = evidence.n - inside
     if outside and not noise:
-        return Fraction(0)
+        return 0
     universe = evidence.universe
-    return ((1 - noise) / size + noise / universe) ** inside * (noise / universe) ** outside
+    return (number((1 - noise) / size + noise / universe) ** inside
+            * number(noise / universe) ** outside)
 
 
 class ExactWeights:
-    """One parameter's member weights in fractions: measure(R, X) as MemberWeights has it."""
+    """
+    One parameter's member weights: measure(R, X) as MemberWeights has it, exactly.
 
-    def __init__(self, weights: MemberWeights, relevant: Optional[float]) -> None:
+    With ``bounded`` the sums are in PRECISION-bit floats (within RELATIVE_ERROR) instead of
+    fractions: far cheaper, and enough to order any two values that are not equal.
+    """
+
+    def __init__(self, weights: MemberWeights, relevant: Optional[float],
+                 bounded: bool = False) -> None:
         self.weights = weights
         self.evidence = weights.evidence
         self.noise = decimal_fraction(self.evidence.noise)
         self.relevant = None if relevant is None else decimal_fraction(relevant)
-        self._cache: dict[tuple, Fraction] = {}
+        self.bounded = bounded
+        self.number: Number = _bounded if bounded else _exact
+        self._cache: dict[tuple, Real] = {}
 
-    def measure(self, required: Values, forbidden: Values) -> Fraction:
-        """Return the exact total weight of the members containing R and avoiding X."""
+    def measure(self, required: Values, forbidden: Values) -> Real:
+        """Return the total weight of the members containing R and avoiding X."""
         key = (required, forbidden)
         if key not in self._cache:
-            self._cache[key] = self._measure(required, forbidden)
+            if self.bounded:
+                with _precise():
+                    self._cache[key] = self._measure(required, forbidden)
+            else:
+                self._cache[key] = self._measure(required, forbidden)
         return self._cache[key]
 
-    def _weigh(self, members, prior) -> Fraction:
-        total = Fraction(0)
+    def _weigh(self, members, prior) -> Real:
+        total, number = 0, self.number
         counts = self.evidence.counts
         for k, member in enumerate(members):
             if k % 256 == 0:
                 check_deadline('the exact posterior')
             inside = sum(c for v, c in counts.items() if v in member)
-            total += prior(member) * _likelihood(self.evidence, self.noise, len(member), inside)
+            total += number(prior(member)) * _likelihood(self.evidence, self.noise,
+                                                         len(member), inside, number)
         return total
 
-    def _measure(self, required: Values, forbidden: Values) -> Fraction:
+    def _measure(self, required: Values, forbidden: Values) -> Real:
         if required & forbidden:
-            return Fraction(0)
+            return 0
         w = self.weights
         if isinstance(w, PowerSetWeights):
             return self._power_set(required, forbidden)
@@ -116,12 +161,12 @@ class ExactWeights:
             return self._weigh(w.family.members_by_size(required, forbidden), prior)
         raise TypeError(f'no exact weights for {type(w).__name__}')
 
-    def _power_set(self, required: Values, forbidden: Values) -> Fraction:
+    def _power_set(self, required: Values, forbidden: Values) -> Real:
         """Sum by classes that weigh alike: demonstrated values picked, and how many others."""
         counts, evidence, universe = self.evidence.counts, self.evidence, self.evidence.universe
         if not self.noise:
             if any(v in forbidden for v in counts):
-                return Fraction(0)
+                return 0
             required = required | frozenset(counts)
         free = [counts[v] for v in counts if v not in required and v not in forbidden]
         others = universe - len(required) - len(forbidden) - len(free)
@@ -132,27 +177,65 @@ class ExactWeights:
             for (t, c), number in ways.items():
                 grown[t + 1, c + count] = grown.get((t + 1, c + count), 0) + number
             ways = grown
-        total = Fraction(0)
+        if self.bounded:
+            return self._bounded_power_set(len(required), others, inside0, ways)
+        total = 0
         for (t, c), number in ways.items():
+            first = len(required) + t
+            # number x comb(others, j) and comb(universe, size), both stepped exactly with j.
+            picked, subsets = number, comb(universe, first)
             for j in range(others + 1):
                 if j % 256 == 0:
                     check_deadline('the exact posterior')
-                size = len(required) + t + j
+                size = first + j
                 if size:
-                    total += number * comb(others, j) * _size_prior(
-                        universe, size, self.relevant) * _likelihood(
-                            evidence, self.noise, size, inside0 + c)
+                    total += picked * self._size_prior(universe, size, subsets) * _likelihood(
+                        evidence, self.noise, size, inside0 + c)
+                picked = picked * (others - j) // (j + 1)
+                subsets = subsets * (universe - size) // (size + 1)
         return total
 
+    def _bounded_power_set(self, required: int, others: int, inside0: int,
+                           ways: dict[tuple[int, int], int]) -> Real:
+        """Sum as :meth:`_power_set` does, in PRECISION-bit floats: positive terms only."""
+        mpfr, universe, n = gmpy2.mpfr, self.evidence.universe, self.evidence.n
+        noise, relevant = self.noise, self.relevant
+        uniform = relevant is None or universe == 1   # Ĥ: uniform over sizes
+        per_subset = mpfr(Fraction(1, universe) if uniform else relevant / (universe - 1))
+        wildcard = None if uniform else mpfr(1 - relevant)
+        kept, spread = mpfr(1 - noise), mpfr(noise / universe)
+        by_picked: dict[int, list[tuple[int, int]]] = {}   # t -> (inside, ways)
+        for (t, c), number in ways.items():
+            if noise or inside0 + c == n:   # without noise every demonstration must be inside
+                by_picked.setdefault(t, []).append((inside0 + c, number))
+        total = mpfr(0)
+        for t, classes in by_picked.items():
+            first = required + t
+            outside = [spread ** (n - inside) * number for inside, number in classes]
+            # comb(others, j) and comb(universe, size), stepped with j.
+            picked, subsets = mpfr(1), mpfr(comb(universe, first))
+            for j in range(others + 1):
+                if j % 256 == 0:
+                    check_deadline('the exact posterior')
+                size = first + j
+                if size:
+                    prior = wildcard if size == universe and wildcard is not None else (
+                        per_subset / subsets)
+                    base = kept / size + spread
+                    total += picked * prior * sum(
+                        base ** inside * rest for (inside, _), rest in zip(classes, outside))
+                picked = picked * (others - j) / (j + 1)
+                subsets = subsets * (universe - size) / (size + 1)
+        return total
 
-@lru_cache(maxsize=4096)
-def _size_prior(universe: int, size: int, relevant: Optional[Fraction]) -> Fraction:
-    """Return the prior of one subset of ``size``: uniform over sizes (Ĥ), or by relevance."""
-    if relevant is None or universe == 1:
-        return Fraction(1, universe * comb(universe, size))
-    if size == universe:
-        return 1 - relevant
-    return relevant / (universe - 1) / comb(universe, size)
+    def _size_prior(self, universe: int, size: int, subsets: int) -> Fraction:
+        """Return the prior of one subset of ``size`` (one of ``subsets``): relevance or Ĥ."""
+        relevant = self.relevant
+        if relevant is None or universe == 1:   # Ĥ: uniform over sizes
+            return Fraction(1, universe * subsets)
+        if size == universe:
+            return 1 - relevant
+        return relevant / ((universe - 1) * subsets)
 
 
 def _listed_prior(members: Sequence[Values], universe: int, relevant: Fraction):
@@ -170,40 +253,101 @@ def _listed_prior(members: Sequence[Values], universe: int, relevant: Fraction):
 
 
 class ExactPosterior:
-    """The predictive p(x in h | data) of one posterior, summed in fractions."""
+    """The predictive p(x in h | data) of one posterior, in fractions (or bounded floats)."""
 
-    def __init__(self, posterior: Posterior) -> None:
+    def __init__(self, posterior: Posterior, bounded: bool = False) -> None:
         self.posterior = posterior
+        self.bounded = bounded
         primitive = posterior.primitive
         if posterior.cartesian:
-            self.exact = [ExactWeights(p.weights, posterior.preference.relevance(v.parameter))
+            self.exact = [ExactWeights(p.weights, posterior.preference.relevance(v.parameter),
+                                       bounded)
                           for p, v in zip(posterior.parameters, primitive.value_sets)]
         else:
-            self.exact = [ExactWeights(posterior.parameters[0].weights, None)]
-        self._z: Optional[Fraction] = None
+            self.exact = [ExactWeights(posterior.parameters[0].weights, None, bounded)]
+        self._z: Optional[Real] = None
 
-    def _total(self, extra: Optional[Instance]) -> Fraction:
-        """Sum the posterior's terms (the same hard values and counts) in exact weights."""
+    def mass(self, extra: Optional[Instance] = None) -> Real:
+        """Return the unnormalised mass of the hypotheses (containing ``extra``, if given)."""
         posterior = self.posterior
         terms = [replace(t, measure=w.measure)
                  for t, w in zip(posterior._terms(extra), self.exact)]
-        return constrained_total(terms, posterior._negatives(), CountSemiring())
+        if not self.bounded:
+            return constrained_total(terms, posterior._negatives(), CountSemiring())
+        with _precise():
+            return constrained_total(terms, posterior._negatives(), CountSemiring())
+
+    def normaliser(self) -> Real:
+        """Return the evidence Z (computed once)."""
+        if self._z is None:
+            self._z = self.mass()
+        return self._z
 
     def predictive(self, instance: Instance) -> Fraction:
-        """Return p(instance in h | data) exactly (0 when nothing has weight)."""
-        if self._z is None:
-            self._z = self._total(None)
-        if not self._z:
-            return Fraction(0)
-        return self._total(instance) / self._z
+        """Return p(instance in h | data) as a fraction (0 when nothing has weight)."""
+        z = as_fraction(self.normaliser())
+        return as_fraction(self.mass(instance)) / z if z else Fraction(0)
+
+
+def exact_order_keys(count: int, bounded: Callable[[int], Real],
+                     exact: Callable[[int], Real]) -> list[Fraction]:
+    """
+    Return per item a fraction ordered as the items' true values, equal exactly when they are.
+
+    ``bounded(i)`` is item i's value within RELATIVE_ERROR (positive sums in PRECISION bits),
+    ``exact(i)`` the value itself. Items whose bounds overlap a neighbour's are weighed
+    exactly; the others keep their bounded value, which no other item's true value crosses.
+    """
+    approx = [as_fraction(bounded(i)) for i in range(count)]
+    keys = list(approx)
+    order = sorted(range(count), key=approx.__getitem__)
+    margin = 2 * RELATIVE_ERROR
+    cluster = order[:1]
+    for before, i in zip(order, order[1:]):
+        if approx[i] and approx[before] * (1 + margin) >= approx[i] * (1 - margin):
+            cluster.append(i)   # the bounds overlap: only exact values can order these
+            continue
+        _weigh_exactly(cluster, keys, exact)
+        cluster = [i]
+    _weigh_exactly(cluster, keys, exact)
+    return keys
+
+
+def _weigh_exactly(cluster: Sequence[int], keys: list, exact: Callable[[int], Real]) -> None:
+    if len(cluster) > 1:
+        for i in cluster:
+            keys[i] = as_fraction(exact(i))
+
+
+def exact_scores(posterior: Posterior, instances: Sequence[Instance],
+                 probabilities: Sequence[float]) -> list[Real]:
+    """
+    Return the predictives of near-tied instances, ordered exactly, equal ones equal.
+
+    One instance per symmetry class is weighed (bounded, then exactly where needed); the
+    scores are fractions within RELATIVE_ERROR of the true predictive (their floats are what
+    is published), or the given float itself when every instance is in one class.
+    """
+    classes = symmetry_classes(posterior, instances)
+    first = {name: k for k, name in reversed(list(enumerate(classes)))}
+    if len(first) == 1:
+        return [probabilities[0]] * len(instances)
+    chosen = [instances[k] for k in first.values()]
+    bounded, exact = ExactPosterior(posterior, bounded=True), ExactPosterior(posterior)
+    keys = exact_order_keys(len(chosen), lambda i: bounded.mass(chosen[i]),
+                            lambda i: exact.mass(chosen[i]))
+    z = as_fraction(bounded.normaliser())
+    score = {name: min(Fraction(1), key / z) for name, key in zip(first, keys)}
+    return [score[name] for name in classes]
 
 
 def symmetry_classes(posterior: Posterior, instances: Sequence[Instance]) -> list[tuple]:
     """
     Name, per instance, the class of instances exactly as probable as it by symmetry.
 
-    In a symmetric family (and in Ĥ) two values with the same count of demonstrations and the
-    same certainty, neither in a negative, can be swapped without changing any weight, so
+    A value every member with weight holds (certain) weighs as any other certain value of its
+    parameter. In a symmetric family (and in Ĥ) two values with the same count of
+    demonstrations, neither in a negative, can be swapped without changing any weight, so
     their predictives are equal exactly; other values stand for themselves.
     """
     negatives = posterior._negatives()
@@ -213,13 +357,15 @@ def symmetry_classes(posterior: Posterior, instances: Sequence[Instance]) -> lis
     for instance in instances:
         key = posterior._key(instance)
         classes.append(tuple(
-            (_SWAPPABLE, p.weights.evidence.counts.get(value, 0), value in p.hard)
+            _CERTAIN if value in p.hard
+            else (_SWAPPABLE, p.weights.evidence.counts.get(value, 0))
             if swappable[k] and value not in in_negatives[k] else value
             for k, (p, value) in enumerate(zip(posterior.parameters, key))))
     return classes
 
 
 _SWAPPABLE = object()   # a token no value equals: stands for "any value of this class"
+_CERTAIN = object()     # a token no value equals: "any value every member with weight holds"
 
 
 def near_ties(values: Sequence[float]) -> list[list[int]]:

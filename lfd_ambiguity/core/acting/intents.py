@@ -24,15 +24,15 @@ most probable instance takes, per parameter, the value most probably in its cart
 
 from dataclasses import dataclass, field
 import math
-from typing import Mapping, Sequence
+from typing import Mapping, Optional, Sequence
 
-from .exact_posterior import ExactWeights, TIE_TOLERANCE
+from .exact_posterior import exact_order_keys, ExactWeights, TIE_TOLERANCE
 from ..bayes.posterior_factors import PosteriorFactors
 from ..feedback.budget import ComplexityError, compute_budget
 from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
-#: CPU seconds an intent may spend weighing near-tied values exactly (else the float order).
+#: CPU seconds an intent may spend weighing near-tied values exactly (else too_complex).
 TIE_BUDGET_SECONDS = 0.2
 
 
@@ -93,26 +93,56 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
         weights = factor.weights()
         values = factor.family.representative_values(_EMPTY, set(factor.counts))
         masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
-        best.append(values[_first_best(weights, factor.relevant, values, masses)])
+        best.append(values[_first_best(weights, factor.relevant, values, masses,
+                                       factor.counts if factor.family.symmetric else None)])
     return tuple(best)
 
 
-def _first_best(weights, relevant: float, values: Sequence, masses: Sequence[float]) -> int:
+def _first_best(weights, relevant: float, values: Sequence, masses: Sequence[float],
+                counts: Optional[Mapping] = None) -> int:
     """
     Return the index of the heaviest value, the first of equals: near-ties compared exactly.
 
-    The log masses are floats; values within TIE_TOLERANCE of the top are weighed again in
-    fractions (:mod:`exact_posterior`), so an exact tie goes to the first, as documented.
+    The log masses are floats; values within TIE_TOLERANCE of the top are weighed again
+    (:func:`exact_order_keys`: bounded floats, fractions where those overlap), so an exact tie
+    goes to the first, as documented. Past TIE_BUDGET_SECONDS: too_complex, never the floats.
+    With ``counts`` (a symmetric family, no value certain) no sum is needed (:func:`_by_count`).
     """
     top = max(masses)
     near = [k for k, m in enumerate(masses) if top - m <= TIE_TOLERANCE * max(1.0, abs(top))]
     if len(near) == 1 or top == -math.inf:
         return near[0]
-    exact = ExactWeights(weights, relevant)
+    if counts is not None:
+        return _by_count(weights, values, near, counts)
+    bounded, exact = ExactWeights(weights, relevant, bounded=True), ExactWeights(weights, relevant)
+
+    def single(k: int) -> frozenset:
+        return frozenset((values[near[k]],))
     try:
         with compute_budget(TIE_BUDGET_SECONDS):
-            sums = {k: exact.measure(frozenset((values[k],)), _EMPTY) for k in near}
+            keys = exact_order_keys(len(near), lambda k: bounded.measure(single(k), _EMPTY),
+                                    lambda k: exact.measure(single(k), _EMPTY))
     except ComplexityError:
-        return masses.index(top)
-    heaviest = max(sums.values())
-    return next(k for k in near if sums[k] == heaviest)
+        raise ComplexityError(
+            f'{len(near)} values of {weights.evidence.universe} are equally probable to within '
+            f'{TIE_TOLERANCE:g}, and weighing them exactly would take more than '
+            f'{TIE_BUDGET_SECONDS:g} s; give candidates, or demonstrations that tell them '
+            'apart') from None
+    heaviest = max(keys)
+    return near[keys.index(heaviest)]
+
+
+def _by_count(weights, values: Sequence, near: Sequence[int], counts: Mapping) -> int:
+    """
+    Return the first heaviest of ``near`` in a symmetric family, from demonstration counts.
+
+    Swapping two values a and b maps the members holding a but not b onto those holding b but
+    not a with the same prior, and each demonstration of b inside one multiplies its
+    likelihood by more than 1: so b is strictly heavier than a when shown more often, unless
+    no member with weight holds a without b, and then they weigh the same.
+    """
+    shown = [counts.get(values[k], 0) for k in near]
+    most = max(shown)
+    heaviest = values[near[shown.index(most)]]
+    return next(k for k, c in zip(near, shown) if c == most or weights.measure(
+        frozenset((heaviest,)), frozenset((values[k],))).log_total == -math.inf)

@@ -31,18 +31,16 @@ from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
-from .exact_posterior import ExactPosterior, near_ties, symmetry_classes
+from .exact_posterior import exact_scores, near_ties, TIE_TOLERANCE
 from .intents import factorised_best_instance
 from ..bayes.posterior import Posterior, PosteriorUnavailable
-from ..feedback.budget import ComplexityError, compute_budget, remaining
+from ..feedback.budget import ComplexityError, compute_budget
 from ..limits import check_choice
 from ..spaces.hypothesis_spaces import HypothesisSpace
 from ..spaces.value_sets import Instance, Primitive
 
 STRATEGIES = ('support', 'most_specific', 'bayesian')
 DEFAULT_STRATEGY = 'support'
-#: Share of the budget left that breaking near-ties exactly may spend.
-TIE_BUDGET_SHARE = 0.5
 
 
 def _assignment(primitive: Primitive, accepted: Sequence[frozenset],
@@ -143,33 +141,25 @@ def _map_assignment(posterior: Posterior, instance: Instance) -> tuple:
 def exact_ties(posterior: Posterior, instances: Sequence[Instance],
                probabilities: Sequence[float]) -> list[Real]:
     """
-    Replace near-tied float probabilities by exact fractions, so ties rank by index.
+    Replace near-tied float probabilities by exactly ordered scores, so ties rank by index.
 
-    Past the compute budget set aside for it the floats stand (the ranking is then as exact
-    as the floats are).
+    Each group of floats within TIE_TOLERANCE is weighed again (:func:`exact_scores`); when that
+    would exceed the compute budget the request is refused (too_complex), never ranked by float.
     """
-    groups = near_ties(probabilities)
-    if not groups:
-        return list(probabilities)
-    exact = ExactPosterior(posterior)
     scores: list[Real] = list(probabilities)
-    try:
-        with compute_budget(TIE_BUDGET_SHARE * remaining()):
-            for group in groups:
-                # Instances equal by symmetry tie exactly: one stands for its class, summed
-                # exactly only when the group holds more than one class.
-                members_of = sorted(group)
-                classes: dict[tuple, list[int]] = {}
-                for k, name in zip(members_of, symmetry_classes(
-                        posterior, [instances[k] for k in members_of])):
-                    classes.setdefault(name, []).append(k)
-                for members in classes.values():
-                    score = (exact.predictive(instances[members[0]]) if len(classes) > 1
-                             else probabilities[members[0]])
-                    for k in members:
-                        scores[k] = score
-    except ComplexityError:
-        return list(probabilities)
+    for group in near_ties(probabilities):
+        members = sorted(group)
+        try:
+            exact = exact_scores(posterior, [instances[k] for k in members],
+                                 [probabilities[k] for k in members])
+        except ComplexityError:
+            raise ComplexityError(
+                f'{posterior.primitive.name}: {len(members)} candidates are equally probable '
+                f'to within {TIE_TOLERANCE:g}, and weighing them exactly would take more than '
+                'the compute budget; give only one of them, or demonstrations that tell them '
+                'apart') from None
+        for k, score in zip(members, exact):
+            scores[k] = score
     return scores
 
 

@@ -24,22 +24,28 @@ wrong (those without x stay). Two criteria, both exact:
 - ``entropy``: p = posterior probability that the intention contains x; the expected posterior
   entropy after the answer is p H(x in h) + (1 - p) H(x not in h), and the best x maximises the
   information gain H - that (the mutual information of the answer; x is treated as a membership
-  answer, so the size principle does not count it as a demonstration).
+  answer, so the size principle does not count it as a demonstration). The answer is a function
+  of the intention, so that gain is the answer's own entropy, H2(p) = H2(q) with q = min(p,
+  1 - p), increasing in q: candidates rank by q, a ratio of posterior masses, compared exactly
+  where the floats nearly tie (:mod:`exact_posterior`), equal gains to the lower index.
 
 Without candidates, one instance per class of interchangeable instances is tried (values no
 demonstration or feedback mentions are symmetric), which is exact for the named families; an
 interval family offers every value of its order (no two are interchangeable there).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from itertools import product
 import math
+from numbers import Real
 from typing import Optional, Sequence
 
-from ..bayes.posterior import Observations, PosteriorUnavailable
+from .exact_posterior import (as_fraction, exact_order_keys, ExactPosterior, near_ties,
+                              symmetry_classes)
+from ..bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from ..errors import LfdError
-from ..feedback.budget import check_deadline, compute_budget
+from ..feedback.budget import check_deadline, ComplexityError, compute_budget
 from ..feedback.feedback_space import with_negatives
 from ..limits import check_choice
 from ..spaces.ambiguity import Ambiguity
@@ -124,6 +130,7 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
         except PosteriorUnavailable as error:
             raise LfdError(f'{error}; use the ambiguity criterion', error.reason) from None
     suggestions = []
+    answered: list[tuple[Optional[Posterior], float]] = []   # per candidate: if wrong; q
     for index, x in enumerate(candidates):
         check_deadline('ranking the suggestions')
         shown = space.successor(x).ambiguity()
@@ -133,7 +140,9 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
         if total.value is not None and shown.value is not None and wrong.value is not None \
                 and total.value:
             expected = Fraction(shown.value ** 2 + wrong.value ** 2, total.value)
-            log2_expected = math.log2(expected) if expected else -math.inf
+            # log2 of numerator and denominator: the fraction itself may exceed a float.
+            log2_expected = (math.log2(expected.numerator) - math.log2(expected.denominator)
+                             if expected else -math.inf)
         else:
             expected = None
             mix = float(support) ** 2 + (1 - float(support)) ** 2
@@ -141,20 +150,27 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
         extra = {}
         if posterior is not None:
             p = posterior.predictive(x)
-            h_yes = _entropy(learner, confirmed=x) if p > 0 else 0.0
-            h_no = _entropy(learner, negative=x) if p < 1 else 0.0
+            yes = _answered(learner, confirmed=x) if p > 0 else None
+            # Even when p rounds to 1, the mass without x may be positive: weigh it directly.
+            no = _answered(learner, negative=x)
+            h_yes = yes.entropy_bits() if yes is not None else 0.0
+            h_no = no.entropy_bits() if no is not None and p < 1 else 0.0
             expected_h = p * h_yes + (1 - p) * h_no
+            p_no = 0.0 if no is None else math.exp(
+                no.normaliser.log_total - posterior.normaliser.log_total)
+            answered.append((no, min(p, p_no)))
             extra = {'probability': p, 'expected_entropy_bits': expected_h,
                      'information_gain_bits': entropy - expected_h}
         suggestions.append(Suggestion(index, x, support, shown, wrong, expected,
                                       log2_expected, **extra))
     if criterion == 'ambiguity':
+        # expected = |H| x (s^2 + (1 - s)^2) for support s: one exact key, even where |H| is
+        # too large to hold exactly.
         ranked = sorted(suggestions, key=lambda s: (
-            s.expected_ambiguity if s.expected_ambiguity is not None
-            else s.expected_log2_ambiguity, s.index))
+            s.support ** 2 + (1 - s.support) ** 2, s.index))
         note = 'least expected ambiguity after the answer'
     else:
-        ranked = sorted(suggestions, key=lambda s: (-s.information_gain_bits, s.index))
+        ranked = _by_information_gain(posterior, candidates, answered, suggestions)
         note = 'largest expected information gain about the intention'
     what = 'candidate' if given else 'class representative'
     message = (f'{what} {ranked[0].index} of {len(ranked)}: {note}' if ranked
@@ -162,14 +178,77 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
     return Suggestions(criterion, tuple(ranked), message)
 
 
-def _entropy(learner, confirmed: Optional[Instance] = None,
-             negative: Optional[Instance] = None) -> float:
-    """Posterior entropy after one more membership answer about an instance."""
+def _answered(learner, confirmed: Optional[Instance] = None,
+              negative: Optional[Instance] = None) -> Optional[Posterior]:
+    """Return the posterior after one more membership answer (None when nothing has weight)."""
     observations = Observations(
         dict(learner.demonstrated),
         learner.confirmed | ({confirmed} if confirmed is not None else set()),
         learner.negatives | ({negative} if negative is not None else set()))
     try:
-        return learner.posterior(observations).entropy_bits()
+        answer = learner.posterior(observations)
+        answer.normaliser
+        return answer
     except PosteriorUnavailable:
-        return 0.0
+        return None
+
+
+def _answer_entropy(q: Real) -> float:
+    """Return H2(q) in bits, the entropy of an answer whose rarer side has probability q."""
+    q = float(q)   # log1p: for q below a rounding step 1 - q is 1, yet adds q / ln 2
+    return 0.0 if q <= 0 else -(q * math.log2(q) + (1 - q) * math.log1p(-q) / math.log(2))
+
+
+def _by_information_gain(posterior: Posterior, candidates: Sequence[Instance],
+                         answered: Sequence[tuple[Optional[Posterior], float]],
+                         suggestions: Sequence[Suggestion]) -> list[Suggestion]:
+    """
+    Rank by the exact information gain, H2(q): by q, near-ties weighed exactly, ties by index.
+
+    The published gain is H2 of each q (equal q, equal gains), kept non-increasing down the
+    ranking: H2's floats can invert two q a rounding step apart, which the exact order does not.
+    """
+    scores: list[Real] = [q for _, q in answered]
+    for group in near_ties(scores):
+        for k, score in zip(group, _exact_rarer_answers(
+                posterior, [candidates[k] for k in group], [answered[k][0] for k in group],
+                [scores[k] for k in group])):
+            scores[k] = score
+    ranked = sorted(suggestions, key=lambda s: (-scores[s.index], s.index))
+    published, last = [], math.inf
+    for s in ranked:
+        last = min(last, _answer_entropy(scores[s.index]))
+        published.append(replace(s, information_gain_bits=last))
+    return published
+
+
+def _exact_rarer_answers(posterior: Posterior, instances: Sequence[Instance],
+                         if_wrong: Sequence[Optional[Posterior]], floats: Sequence[float]
+                         ) -> list[Real]:
+    """Return q = min(p, 1 - p) of near-tied instances, ordered exactly (equal ones equal)."""
+    classes = symmetry_classes(posterior, instances)
+    first = {name: k for k, name in reversed(list(enumerate(classes)))}
+    if len(first) == 1:
+        return [floats[0]] * len(instances)
+    chosen = list(first.values())
+    bounded, exact = ExactPosterior(posterior, bounded=True), ExactPosterior(posterior)
+
+    def bounded_q(i: int) -> Real:
+        k = chosen[i]
+        no = if_wrong[k]
+        without = ExactPosterior(no, bounded=True).normaliser() if no is not None else 0
+        return min(bounded.mass(instances[k]), without)
+
+    def exact_q(i: int) -> Fraction:
+        with_it = exact.mass(instances[chosen[i]])
+        return min(with_it, exact.normaliser() - with_it)
+    try:
+        keys = exact_order_keys(len(chosen), bounded_q, exact_q)
+    except ComplexityError:
+        raise ComplexityError(
+            f'{posterior.primitive.name}: {len(instances)} candidates teach equally much to '
+            'within rounding, and weighing them exactly would take more than the compute '
+            'budget; give only one of them, or use the ambiguity criterion') from None
+    z = as_fraction(bounded.normaliser())
+    q = {name: key / z for name, key in zip(first, keys)}
+    return [q[name] for name in classes]

@@ -38,7 +38,8 @@ from .member_weights import (Evidence, MemberWeights, no_weight, POSTERIOR_MAX_U
                              PosteriorUnavailable, PowerSetWeights, value_set_too_large)
 from .posterior_factors import effective_hypotheses, PosteriorFactors, PosteriorSummary
 from .preference import Preference
-from ..feedback.hypothesis_search import best_by_bound, best_first, contains_any, Found
+from ..feedback.budget import check_deadline, compute_budget
+from ..feedback.hypothesis_search import best_first, contains_any, Found
 from ..feedback.negatives import ComplexityError, constrained_total, normalise, ParameterTerms
 from ..feedback.semirings import WeightSemiring, WeightSum
 from ..limits import BEST_INSTANCE_BUDGET
@@ -48,10 +49,14 @@ from ..spaces.value_sets import Instance, Primitive
 
 _LN2 = math.log(2)
 _EMPTY: frozenset = frozenset()
+#: Two float probabilities this close (relative) may be an exact tie: compare them exactly.
+TIE_TOLERANCE = 1e-9
+#: How far a float upper bound may fall below the float it bounds (rounding).
+_BOUND_SLACK = 1e-12
 
 __all__ = ['effective_hypotheses', 'family_weights', 'no_weight', 'Observations', 'Posterior',
            'POSTERIOR_MAX_UNIVERSE', 'PosteriorSummary', 'PosteriorUnavailable',
-           'value_set_too_large']
+           'TIE_TOLERANCE', 'value_set_too_large']
 
 
 @dataclass(frozen=True)
@@ -193,7 +198,8 @@ class Posterior:
         """
         Return the instance most probably in the intention and that probability.
 
-        Ties prefer values every hypothesis holds (demonstrated), then value-set order.
+        Ranked by exact value (near-ties of the floats weighed again, :mod:`exact_posterior`);
+        ties prefer values every hypothesis holds (demonstrated), then value-set order.
         """
         self.normaliser   # refuse early when there is no posterior
         if not self.cartesian:
@@ -220,14 +226,41 @@ class Posterior:
             log_mass = sum(p.weights.measure(t.hard | {v}, f).log_total for p, t, v, f in zip(
                 self.parameters, terms, key, norm.forbidden))
             return min(1.0, math.exp(log_mass - log_z)) if log_mass > -math.inf else 0.0
-        best, probability = best_by_bound(candidates, upper, self.predictive)
-        return best, probability
+        with compute_budget():
+            near = _near_best(candidates, upper, self.predictive)
+            if len(near) == 1:
+                return candidates[near[0][0]], near[0][1]
+            # The exact sums build on this module, so they are imported where they are used.
+            from ..acting.exact_posterior import exact_scores
+            scores = exact_scores(self, [candidates[k] for k, _ in near], [p for _, p in near])
+        best = max(range(len(near)), key=lambda i: (scores[i], -i))
+        return candidates[near[best][0]], float(scores[best])
 
     def _representatives(self, k: int) -> list[Hashable]:
         """Pick one value per class of equally probable values, certain ones first."""
         p = self.parameters[k]
         marked = set(p.weights.evidence.counts) | {n[k] for n in self.observations.negatives}
         return p.family.representative_values(p.hard, marked)
+
+
+def _near_best(candidates: Sequence[Instance], upper, score) -> list[tuple[int, float]]:
+    """
+    Return (index, float score) of every candidate within TIE_TOLERANCE of the best, in order.
+
+    ``upper(c)`` bounds ``score(c)`` (within rounding); candidates are scored in order of their
+    bound until no bound can come within the tolerance of the best score.
+    """
+    bounds = [upper(c) for c in candidates]
+    scored: dict[int, float] = {}
+    top = -math.inf
+    for k in sorted(range(len(candidates)), key=lambda k: (-bounds[k], k)):
+        check_deadline('comparing the instances left by the negatives')
+        if bounds[k] < top * (1 - TIE_TOLERANCE) - _BOUND_SLACK:
+            break   # sorted by bound: nothing after can come near the best
+        scored[k] = score(candidates[k])
+        top = max(top, scored[k])
+    return [(k, p) for k, p in sorted(scored.items())
+            if p >= top - TIE_TOLERANCE * abs(top) and (p > 0 or top == 0)]
 
 
 class _LazyInstances:

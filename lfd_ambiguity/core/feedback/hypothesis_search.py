@@ -110,11 +110,12 @@ def contains_any(members: Sequence[Member], negatives: Sequence[Sequence[Hashabl
 
 
 def best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
-                  evaluations: Optional[int] = None, slack: float = 1e-12):
+                  evaluations: Optional[int] = None, slack: float = 0):
     """
     Return (candidate, score) maximising ``exact`` (ties: earliest candidate), bound-pruned.
 
-    ``upper(c) >= exact(c)`` must hold (within ``slack``); candidates are scored exactly in
+    ``upper(c) >= exact(c)`` must hold (within ``slack``: 0 for exact fractions, so a score a
+    rounding step above the best is never skipped as a tie); candidates are scored exactly in
     order of their bound, and the search stops once no bound can beat or tie the best. It is
     refused (too_complex) past ``evaluations`` exact scores, if given, or the compute budget.
     """
@@ -124,14 +125,14 @@ def best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
 
 def _best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
                    evaluations: Optional[int], slack: float):
-    bounds = [float(upper(c)) for c in candidates]
+    bounds = [upper(c) for c in candidates]
     order = sorted(range(len(candidates)), key=lambda k: (-bounds[k], k))
     best: Optional[tuple[int, object]] = None
     spent = 0
     for k in order:
         check_deadline('comparing the instances left by the negatives')
         if best is not None:
-            top = float(best[1])
+            top = best[1]
             if bounds[k] < top * (1 - slack) - slack:
                 break       # sorted by bound: nothing after can reach the best
             if k > best[0] and bounds[k] <= top * (1 + slack) + slack:
