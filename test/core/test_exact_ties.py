@@ -14,13 +14,15 @@
 
 """Exact ties: every strategy ranks by exact values, equal ones by index (issue 12)."""
 
+from collections import Counter
 from fractions import Fraction
 
-from hypothesis import given, settings
+from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import primitives_config, TeachingSession
 from lfd_ambiguity.core.acting.exact_posterior import (as_fraction, ExactPosterior,
                                                        ExactWeights, RELATIVE_ERROR,
                                                        symmetry_classes)
+from lfd_ambiguity.core.acting.explanations import explain
 from lfd_ambiguity.core.acting.suggestions import suggest
 from lfd_ambiguity.core.feedback.budget import check_deadline, ComplexityError
 from lfd_ambiguity.core.feedback.hypothesis_search import best_by_bound
@@ -267,3 +269,30 @@ def test_a_value_shown_more_often_wins_a_float_tie_among_a_thousand_values():
     bounded = ExactPosterior(posterior, bounded=True)
     first, second = (as_fraction(bounded.mass(x)) for x in shown)
     assert second > first * (1 + 4 * RELATIVE_ERROR)   # v2 is likelier, beyond any rounding
+
+
+def _explained_key(space, explanation) -> tuple:
+    if isinstance(space, CartesianSpace):
+        return tuple(frozenset(s.values) for s in explanation.parameter_sets)
+    return (frozenset(explanation.instances),)
+
+
+@settings(max_examples=200, deadline=None)
+@given(learners(), st.integers(1, 8))
+def test_explanations_rank_by_exact_weight_and_equal_ones_publish_one_probability(case, limit):
+    learner, space, _, _, _, _, negatives = case
+    exact_weights = _exact_weights(learner, space, negatives)
+    if not exact_weights:
+        return
+    total = sum(exact_weights.values())
+    listed = explain(learner.posterior(), limit).hypotheses
+    weights = [exact_weights[_explained_key(space, e)] for e in listed]
+    assert weights == sorted(weights, reverse=True)
+    assert len(listed) == min(limit, sum(1 for w in exact_weights.values() if w))
+    left_out = Counter(w for w in exact_weights.values() if w) - Counter(weights)
+    assert all(w <= weights[-1] for w in left_out)   # the cut keeps the heaviest
+    published = [e.probability for e in listed]
+    assert published == sorted(published, reverse=True)
+    for w, p in zip(weights, published):
+        assert p == pytest.approx(float(w / total), rel=1e-9)
+        assert p == published[weights.index(w)]   # equal weights, one probability

@@ -27,11 +27,13 @@ practice exact ties) are summed in fractions. Past the compute budget the reques
 (too_complex); a float order is never passed off as exact.
 """
 
+from contextlib import contextmanager
 from dataclasses import replace
 from fractions import Fraction
+import math
 from math import comb
 from numbers import Real
-from typing import Callable, Hashable, Optional, Sequence
+from typing import Callable, Hashable, Iterator, Optional, Sequence
 
 import gmpy2
 
@@ -44,8 +46,9 @@ from ..feedback.negatives import constrained_total
 from ..feedback.semirings import CountSemiring
 from ..spaces.value_sets import Instance
 
-__all__ = ['as_fraction', 'decimal_fraction', 'exact_order_keys', 'exact_scores', 'ExactPosterior',
-           'ExactWeights', 'near_ties', 'symmetry_classes', 'TIE_TOLERANCE']
+__all__ = ['as_fraction', 'decimal_fraction', 'exact_hypothesis_order', 'exact_order_keys',
+           'exact_scores', 'ExactPosterior', 'ExactWeights', 'near_ties', 'parameter_weights',
+           'symmetry_classes', 'TIE_TOLERANCE']
 
 Values = frozenset[Hashable]
 Number = Callable[[Real], Real]
@@ -77,6 +80,11 @@ def as_fraction(x: Real) -> Fraction:
 def _precise():
     """Return the context of the bounded arithmetic (PRECISION bits, this thread)."""
     return gmpy2.context(gmpy2.get_context(), precision=PRECISION)
+
+
+@contextmanager
+def _no_context() -> Iterator[None]:
+    yield
 
 
 def _likelihood(evidence: Evidence, noise: Fraction, size: int, inside: int,
@@ -118,6 +126,23 @@ class ExactWeights:
             else:
                 self._cache[key] = self._measure(required, forbidden)
         return self._cache[key]
+
+    def member(self, member: Values) -> Real:
+        """Return the weight (prior x likelihood) of one member, exactly or bounded."""
+        w = self.weights
+        if isinstance(w, PowerSetWeights):   # a single term of the sum over sizes
+            counts, universe, size = self.evidence.counts, self.evidence.universe, len(member)
+            with _precise() if self.bounded else _no_context():
+                return self.number(self._size_prior(universe, size, comb(
+                    universe, size))) * _likelihood(self.evidence, self.noise, size, sum(
+                        c for v, c in counts.items() if v in member), self.number)
+        if isinstance(w, ListedWeights):
+            universe = frozenset().union(*w.members)
+        elif isinstance(w, SingleOrWildcardWeights):
+            universe = frozenset(w.values)
+        else:
+            universe = frozenset(w.family.value_set.values)
+        return self.measure(member, universe - member)   # no other member holds it and no more
 
     def _weigh(self, members, prior) -> Real:
         total, number = 0, self.number
@@ -252,19 +277,21 @@ def _listed_prior(members: Sequence[Values], universe: int, relevant: Fraction):
     return prior
 
 
+def parameter_weights(posterior: Posterior, bounded: bool) -> list[ExactWeights]:
+    """Return the exact (or bounded) weights of each parameter of a posterior (Ĥ: one)."""
+    if not posterior.cartesian:
+        return [ExactWeights(posterior.parameters[0].weights, None, bounded)]
+    return [ExactWeights(p.weights, posterior.preference.relevance(v.parameter), bounded)
+            for p, v in zip(posterior.parameters, posterior.primitive.value_sets)]
+
+
 class ExactPosterior:
     """The predictive p(x in h | data) of one posterior, in fractions (or bounded floats)."""
 
     def __init__(self, posterior: Posterior, bounded: bool = False) -> None:
         self.posterior = posterior
         self.bounded = bounded
-        primitive = posterior.primitive
-        if posterior.cartesian:
-            self.exact = [ExactWeights(p.weights, posterior.preference.relevance(v.parameter),
-                                       bounded)
-                          for p, v in zip(posterior.parameters, primitive.value_sets)]
-        else:
-            self.exact = [ExactWeights(posterior.parameters[0].weights, None, bounded)]
+        self.exact = parameter_weights(posterior, bounded)
         self._z: Optional[Real] = None
 
     def mass(self, extra: Optional[Instance] = None) -> Real:
@@ -339,6 +366,43 @@ def exact_scores(posterior: Posterior, instances: Sequence[Instance],
     z = as_fraction(bounded.normaliser())
     score = {name: min(Fraction(1), key / z) for name, key in zip(first, keys)}
     return [score[name] for name in classes]
+
+
+def exact_hypothesis_order(posterior: Posterior, hypotheses: Sequence[tuple],
+                           probabilities: Sequence[float]) -> list[tuple[tuple, float]]:
+    """
+    Order found hypotheses (best first, by float) exactly; equal ones keep the search's order.
+
+    A hypothesis weighs the product of its members' weights: near-tied runs are weighed again
+    (bounded, then exactly where needed) and sorted by that, each exact class published with
+    one probability, kept non-increasing down the list (a rounding step at most).
+    """
+    bounded, exact = parameter_weights(posterior, True), parameter_weights(posterior, False)
+
+    def weight(members: tuple, weights: Sequence[ExactWeights]) -> Real:
+        with _precise():
+            total = 1
+            for w, m in zip(weights, members):
+                total = total * w.member(m)
+            return total
+    order = list(range(len(hypotheses)))
+    keys: list[Real] = [-p for p in probabilities]
+    for group in near_ties(probabilities):
+        group = sorted(group)
+        found = exact_order_keys(len(group), lambda i: weight(hypotheses[group[i]], bounded),
+                                 lambda i: weight(hypotheses[group[i]], exact))
+        for k, key in zip(group, found):
+            keys[k] = (-probabilities[group[0]], -key)   # one run: one place, then exact
+    for k, key in enumerate(keys):
+        if not isinstance(key, tuple):
+            keys[k] = (key, 0)
+    order.sort(key=lambda k: (keys[k], k))
+    result, last, published = [], math.inf, {}
+    for k in order:
+        p = published.setdefault(keys[k], min(last, probabilities[k]))
+        last = p
+        result.append((hypotheses[k], p))
+    return result
 
 
 def symmetry_classes(posterior: Posterior, instances: Sequence[Instance]) -> list[tuple]:

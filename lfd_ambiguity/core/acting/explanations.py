@@ -27,12 +27,16 @@ from dataclasses import dataclass
 from math import prod
 from typing import Optional, Sequence
 
+from .exact_posterior import exact_hypothesis_order, TIE_TOLERANCE
 from ..bayes.posterior import Posterior
-from ..feedback.budget import compute_budget
+from ..feedback.budget import ComplexityError, compute_budget
+from ..feedback.hypothesis_search import Found
 from ..spaces.value_sets import Instance, Primitive
 
 #: Instances listed per hypothesis of the unrestricted space.
 MAX_LISTED_INSTANCES = 50
+#: Hypotheses beyond the cut fetched while their floats tie the last one kept.
+MAX_TIED_BEYOND = 1000
 
 
 @dataclass(frozen=True)
@@ -166,14 +170,41 @@ def explain(posterior: Posterior, limit: int,
         return _explain(posterior, limit, containing)
 
 
+def _top_past_ties(posterior: Posterior, limit: int, containing: Optional[Instance]) -> Found:
+    """
+    Return the ``limit`` best hypotheses and every one beyond whose float ties the last.
+
+    The exact order may lift one of those above the cut. A run of near-ties longer than
+    MAX_TIED_BEYOND past the cut keeps the search's order there.
+    """
+    wanted = limit
+    while True:
+        found = posterior.top(wanted + 1, containing)
+        scores = [score for score, _ in found.hypotheses]
+        if len(scores) <= limit or found.truncated or wanted >= limit + MAX_TIED_BEYOND:
+            return found
+        edge, beyond = posterior.probability(scores[limit - 1]), posterior.probability(
+            scores[-1])
+        if edge - beyond > TIE_TOLERANCE * edge:
+            return found
+        wanted = min(2 * wanted, limit + MAX_TIED_BEYOND)
+
+
 def _explain(posterior: Posterior, limit: int, containing: Optional[Instance]) -> Explanations:
     primitive = posterior.primitive
     noun = posterior.preference.noun_parameter
-    found = posterior.top(limit, containing)
+    found = _top_past_ties(posterior, limit, containing)
     families = [p.family for p in posterior.parameters] if posterior.cartesian else []
     result = []
-    for score, members in found.hypotheses:
-        probability = posterior.probability(score)
+    hypotheses = [members for _, members in found.hypotheses]
+    probabilities = [posterior.probability(score) for score, _ in found.hypotheses]
+    # Found beyond the cut, the search was complete for the ones kept.
+    truncated = found.truncated and len(hypotheses) < limit
+    try:
+        ordered = exact_hypothesis_order(posterior, hypotheses, probabilities)[:limit]
+    except ComplexityError:   # the budget ran out: the search's order, and say it is cut
+        ordered, truncated = list(zip(hypotheses, probabilities))[:limit], True
+    for members, probability in ordered:
         if posterior.cartesian:
             sets = _sets(primitive, members, families)
             result.append(Explanation(phrase(primitive, sets, noun), probability,
@@ -183,4 +214,4 @@ def _explain(posterior: Posterior, limit: int, containing: Optional[Instance]) -
             result.append(Explanation(_unrestricted_phrase(primitive, instances, noun),
                                       probability, len(instances), (),
                                       instances[:MAX_LISTED_INSTANCES]))
-    return Explanations(primitive.name, tuple(result), found.truncated)
+    return Explanations(primitive.name, tuple(result), truncated)
