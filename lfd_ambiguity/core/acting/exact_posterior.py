@@ -34,6 +34,7 @@ import math
 from math import comb
 from numbers import Real
 from typing import Callable, Hashable, Iterator, Optional, Sequence
+from weakref import WeakKeyDictionary
 
 import gmpy2
 
@@ -115,6 +116,7 @@ class ExactWeights:
         self.bounded = bounded
         self.number: Number = _bounded if bounded else _exact
         self._cache: dict[tuple, Real] = {}
+        self._members: dict[tuple[int, int], Real] = {}
 
     def measure(self, required: Values, forbidden: Values) -> Real:
         """Return the total weight of the members containing R and avoiding X."""
@@ -129,6 +131,13 @@ class ExactWeights:
 
     def member(self, member: Values) -> Real:
         """Return the weight (prior x likelihood) of one member, exactly or bounded."""
+        inside = sum(c for v, c in self.evidence.counts.items() if v in member)
+        key = (len(member), inside)   # what a member's weight depends on
+        if key not in self._members:
+            self._members[key] = self._member(member)
+        return self._members[key]
+
+    def _member(self, member: Values) -> Real:
         w = self.weights
         if isinstance(w, PowerSetWeights):   # a single term of the sum over sizes
             counts, universe, size = self.evidence.counts, self.evidence.universe, len(member)
@@ -278,11 +287,23 @@ def _listed_prior(members: Sequence[Values], universe: int, relevant: Fraction):
 
 
 def parameter_weights(posterior: Posterior, bounded: bool) -> list[ExactWeights]:
-    """Return the exact (or bounded) weights of each parameter of a posterior (Ĥ: one)."""
-    if not posterior.cartesian:
-        return [ExactWeights(posterior.parameters[0].weights, None, bounded)]
-    return [ExactWeights(p.weights, posterior.preference.relevance(v.parameter), bounded)
-            for p, v in zip(posterior.parameters, posterior.primitive.value_sets)]
+    """
+    Return the exact (or bounded) weights of each parameter of a posterior (Ĥ: one).
+
+    Kept while the posterior lives, so requests on one state share their sums.
+    """
+    kept = _kept.setdefault(posterior, {})
+    if bounded not in kept:
+        if not posterior.cartesian:
+            kept[bounded] = [ExactWeights(posterior.parameters[0].weights, None, bounded)]
+        else:
+            kept[bounded] = [
+                ExactWeights(p.weights, posterior.preference.relevance(v.parameter), bounded)
+                for p, v in zip(posterior.parameters, posterior.primitive.value_sets)]
+    return kept[bounded]
+
+
+_kept: 'WeakKeyDictionary[Posterior, dict[bool, list[ExactWeights]]]' = WeakKeyDictionary()
 
 
 class ExactPosterior:
@@ -373,36 +394,40 @@ def exact_hypothesis_order(posterior: Posterior, hypotheses: Sequence[tuple],
     """
     Order found hypotheses (best first, by float) exactly; equal ones keep the search's order.
 
-    A hypothesis weighs the product of its members' weights: near-tied runs are weighed again
-    (bounded, then exactly where needed) and sorted by that, each exact class published with
-    one probability, kept non-increasing down the list (a rounding step at most).
+    A member's weight depends only on its size and how many demonstrations it holds (the prior
+    by size, the likelihood by both): one exact term per such class and parameter
+    (:meth:`ExactWeights.member`), so a near-tied run is sorted by the exact products of
+    those. Each exact weight publishes one probability, kept non-increasing down the list (a
+    rounding step at most).
     """
-    bounded, exact = parameter_weights(posterior, True), parameter_weights(posterior, False)
+    exact = parameter_weights(posterior, False)
+    signatures = [_signature(exact, h) for h in hypotheses]
 
-    def weight(members: tuple, weights: Sequence[ExactWeights]) -> Real:
-        with _precise():
-            total = 1
-            for w, m in zip(weights, members):
-                total = total * w.member(m)
-            return total
-    order = list(range(len(hypotheses)))
-    keys: list[Real] = [-p for p in probabilities]
+    def weight(k: int) -> Real:
+        total = 1
+        for w, m in zip(exact, hypotheses[k]):
+            total = total * w.member(m)
+        return total
+    keys: list[tuple] = [(-p, 0) for p in probabilities]
     for group in near_ties(probabilities):
         group = sorted(group)
-        found = exact_order_keys(len(group), lambda i: weight(hypotheses[group[i]], bounded),
-                                 lambda i: weight(hypotheses[group[i]], exact))
-        for k, key in zip(group, found):
-            keys[k] = (-probabilities[group[0]], -key)   # one run: one place, then exact
-    for k, key in enumerate(keys):
-        if not isinstance(key, tuple):
-            keys[k] = (key, 0)
-    order.sort(key=lambda k: (keys[k], k))
+        first = {signatures[k]: k for k in reversed(group)}   # one hypothesis per class
+        found = {s: weight(k) for s, k in first.items()} if len(first) > 1 else dict.fromkeys(
+            first, 0)
+        for k in group:   # one run: one place (its best float), then the exact order
+            keys[k] = (-probabilities[group[0]], -found[signatures[k]])
+    order = sorted(range(len(hypotheses)), key=lambda k: (keys[k], k))
     result, last, published = [], math.inf, {}
     for k in order:
-        p = published.setdefault(keys[k], min(last, probabilities[k]))
-        last = p
-        result.append((hypotheses[k], p))
+        last = published.setdefault(keys[k], min(last, probabilities[k]))
+        result.append((hypotheses[k], last))
     return result
+
+
+def _signature(weights: Sequence[ExactWeights], hypothesis: tuple) -> tuple:
+    """Return what a hypothesis's weight depends on: per member its size and demonstrations."""
+    return tuple((len(m), sum(c for v, c in w.evidence.counts.items() if v in m))
+                 for w, m in zip(weights, hypothesis))
 
 
 def symmetry_classes(posterior: Posterior, instances: Sequence[Instance]) -> list[tuple]:

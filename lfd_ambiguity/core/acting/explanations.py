@@ -35,8 +35,8 @@ from ..spaces.value_sets import Instance, Primitive
 
 #: Instances listed per hypothesis of the unrestricted space.
 MAX_LISTED_INSTANCES = 50
-#: Hypotheses beyond the cut fetched while their floats tie the last one kept.
-MAX_TIED_BEYOND = 1000
+#: Hypotheses beyond the cut fetched in case their floats tie the last one kept.
+MAX_TIED_BEYOND = 8
 
 
 @dataclass(frozen=True)
@@ -172,22 +172,20 @@ def explain(posterior: Posterior, limit: int,
 
 def _top_past_ties(posterior: Posterior, limit: int, containing: Optional[Instance]) -> Found:
     """
-    Return the ``limit`` best hypotheses and every one beyond whose float ties the last.
+    Return the ``limit`` best hypotheses and up to MAX_TIED_BEYOND more, for the exact order.
 
-    The exact order may lift one of those above the cut. A run of near-ties longer than
-    MAX_TIED_BEYOND past the cut keeps the search's order there.
+    One of those beyond the cut may weigh exactly more than the last one kept while its float
+    ties it; fetched with them, the exact order can lift it above the cut. (Each member a
+    stream yields can cost a pass over the value set, so only a few are fetched.)
     """
-    wanted = limit
-    while True:
-        found = posterior.top(wanted + 1, containing)
-        scores = [score for score, _ in found.hypotheses]
-        if len(scores) <= limit or found.truncated or wanted >= limit + MAX_TIED_BEYOND:
-            return found
-        edge, beyond = posterior.probability(scores[limit - 1]), posterior.probability(
-            scores[-1])
-        if edge - beyond > TIE_TOLERANCE * edge:
-            return found
-        wanted = min(2 * wanted, limit + MAX_TIED_BEYOND)
+    found = posterior.top(limit + MAX_TIED_BEYOND, containing)
+    scores = [score for score, _ in found.hypotheses]
+    if len(scores) > limit:   # keep beyond the cut only what ties the last one kept
+        edge = posterior.probability(scores[limit - 1])
+        kept = limit + sum(1 for score in scores[limit:]
+                           if edge - posterior.probability(score) <= TIE_TOLERANCE * edge)
+        found = Found(found.hypotheses[:kept], found.truncated)
+    return found
 
 
 def _explain(posterior: Posterior, limit: int, containing: Optional[Instance]) -> Explanations:

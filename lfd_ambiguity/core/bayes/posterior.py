@@ -216,6 +216,9 @@ class Posterior:
                 raise ComplexityError('too many distinct values to find the most probable '
                                       'instance exactly; give candidates instead')
             candidates = list(product(*choices))
+            if all(c and c[0] in p.hard for c, p in zip(choices, self.parameters)):
+                # Certain in every parameter: probability 1 exactly, and first of equals.
+                return candidates[0], self.predictive(candidates[0])
         terms = self._terms(None)
         norm = normalise(terms, self._negatives())
         log_z = self.normaliser.log_total
