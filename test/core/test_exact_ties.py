@@ -296,3 +296,18 @@ def test_explanations_rank_by_exact_weight_and_equal_ones_publish_one_probabilit
     for w, p in zip(weights, published):
         assert p == pytest.approx(float(w / total), rel=1e-9)
         assert p == published[weights.index(w)]   # equal weights, one probability
+
+
+def test_the_two_middle_sizes_of_an_even_interval_tie_by_their_mirror_image():
+    # Reversing the order maps ranges onto ranges: s499 and s500 of 1 000 weigh the same, with
+    # no sum over the half million ranges (which the budget would refuse).
+    session = TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['x', 'size'], 'x': {'values': ['a', 'b']},
+        'size': {'values': [f's{i}' for i in range(1000)], 'cart_set': 'interval'}}}))
+    assert session.intent('grip').chosen == {'x': 'a', 'size': 's499'}
+    choice = session.choose('grip', strategy='bayesian')
+    assert [p.value for p in choice.assignment] == ['a', 's499']
+    tied = session.choose('grip', [[('x', 'a'), ('size', s)] for s in ('s500', 's499')],
+                          'bayesian')
+    assert tied.chosen_candidate == 0 and tied.ranking.order == (0, 1)
+    assert tied.ranking.confidence[0] == tied.ranking.confidence[1]

@@ -33,7 +33,7 @@ from fractions import Fraction
 import math
 from math import comb
 from numbers import Real
-from typing import Callable, Hashable, Iterator, Optional, Sequence
+from typing import Callable, Hashable, Iterator, Mapping, Optional, Sequence
 from weakref import WeakKeyDictionary
 
 import gmpy2
@@ -48,8 +48,8 @@ from ..feedback.semirings import CountSemiring
 from ..spaces.value_sets import Instance
 
 __all__ = ['as_fraction', 'decimal_fraction', 'exact_hypothesis_order', 'exact_order_keys',
-           'exact_scores', 'ExactPosterior', 'ExactWeights', 'near_ties', 'parameter_weights',
-           'symmetry_classes', 'TIE_TOLERANCE']
+           'exact_scores', 'ExactPosterior', 'ExactWeights', 'mirror_class', 'near_ties',
+           'parameter_weights', 'symmetry_classes', 'TIE_TOLERANCE']
 
 Values = frozenset[Hashable]
 Number = Callable[[Real], Real]
@@ -437,23 +437,55 @@ def symmetry_classes(posterior: Posterior, instances: Sequence[Instance]) -> lis
     A value every member with weight holds (certain) weighs as any other certain value of its
     parameter. In a symmetric family (and in Ĥ) two values with the same count of
     demonstrations, neither in a negative, can be swapped without changing any weight, so
-    their predictives are equal exactly; other values stand for themselves.
+    their predictives are equal exactly; in an ordered family a value and its mirror image
+    when the evidence reads alike reversed (:func:`mirror_class`); other values stand for
+    themselves.
     """
     negatives = posterior._negatives()
     swappable = [p.family is None or p.family.symmetric for p in posterior.parameters]
     in_negatives = [frozenset(n[k] for n in negatives) for k in range(len(swappable))]
+    mirrored = [mirror_class(p.family, p.weights.evidence.counts, p.hard, negatives, k)
+                for k, p in enumerate(posterior.parameters)]
     classes = []
     for instance in instances:
         key = posterior._key(instance)
         classes.append(tuple(
             _CERTAIN if value in p.hard
             else (_SWAPPABLE, p.weights.evidence.counts.get(value, 0))
-            if swappable[k] and value not in in_negatives[k] else value
+            if swappable[k] and value not in in_negatives[k]
+            else mirrored[k](value) if mirrored[k] is not None else value
             for k, (p, value) in enumerate(zip(posterior.parameters, key))))
     return classes
 
 
+def mirror_class(family, counts: Mapping, hard: Values = frozenset(),
+                 negatives: Sequence[tuple] = (), axis: int = 0) -> Optional[Callable]:
+    """
+    Return value -> its mirror class in an ordered family whose evidence reads alike reversed.
+
+    Reversing the order maps the ranges onto ranges of the same sizes; when each value has the
+    demonstrations of its mirror image, certainty too, and the negatives (at ``axis``) are
+    mirrored among themselves, the i-th value and the i-th from the end weigh the same
+    exactly. None when the family is not ordered or the evidence is not symmetric.
+    """
+    if family is None or not family.ordered:
+        return None
+    value_set = family.value_set
+    values, last = value_set.values, len(value_set) - 1
+
+    def mirror(v):
+        return values[last - value_set.position(v)]
+    if any(counts.get(mirror(v), 0) != c for v, c in counts.items()) or any(
+            mirror(v) not in hard for v in hard):
+        return None
+    listed = set(negatives)
+    if any(n[:axis] + (mirror(n[axis]),) + n[axis + 1:] not in listed for n in listed):
+        return None
+    return lambda v: (_MIRROR, min(value_set.position(v), last - value_set.position(v)))
+
+
 _SWAPPABLE = object()   # a token no value equals: stands for "any value of this class"
+_MIRROR = object()      # a token no value equals: "a value or its mirror image"
 _CERTAIN = object()     # a token no value equals: "any value every member with weight holds"
 
 

@@ -24,9 +24,9 @@ most probable instance takes, per parameter, the value most probably in its cart
 
 from dataclasses import dataclass, field
 import math
-from typing import Mapping, Optional, Sequence
+from typing import Mapping, Sequence
 
-from .exact_posterior import exact_order_keys, ExactWeights, TIE_TOLERANCE
+from .exact_posterior import exact_order_keys, ExactWeights, mirror_class, TIE_TOLERANCE
 from ..bayes.posterior_factors import PosteriorFactors
 from ..feedback.budget import ComplexityError, compute_budget
 from ..spaces.value_sets import Instance, Primitive
@@ -93,27 +93,32 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
         weights = factor.weights()
         values = factor.family.representative_values(_EMPTY, set(factor.counts))
         masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
-        best.append(values[_first_best(weights, factor.relevant, values, masses,
-                                       factor.counts if factor.family.symmetric else None)])
+        best.append(values[_first_best(factor, weights, values, masses)])
     return tuple(best)
 
 
-def _first_best(weights, relevant: float, values: Sequence, masses: Sequence[float],
-                counts: Optional[Mapping] = None) -> int:
+def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> int:
     """
     Return the index of the heaviest value, the first of equals: near-ties compared exactly.
 
     The log masses are floats; values within TIE_TOLERANCE of the top are weighed again
     (:func:`exact_order_keys`: bounded floats, fractions where those overlap), so an exact tie
     goes to the first, as documented. Past TIE_BUDGET_SECONDS: too_complex, never the floats.
-    With ``counts`` (a symmetric family, no value certain) no sum is needed (:func:`_by_count`).
+    A symmetric family needs no sum (:func:`_by_count`); an ordered one weighs one value per
+    mirror pair when the evidence allows (:func:`mirror_class`).
     """
     top = max(masses)
     near = [k for k, m in enumerate(masses) if top - m <= TIE_TOLERANCE * max(1.0, abs(top))]
     if len(near) == 1 or top == -math.inf:
         return near[0]
-    if counts is not None:
-        return _by_count(weights, values, near, counts)
+    if factor.family.symmetric:
+        return _by_count(weights, values, near, factor.counts)
+    mirrored = mirror_class(factor.family, factor.counts)
+    if mirrored is not None:   # the first of each mirror pair stands for both
+        near = sorted({mirrored(values[k]): k for k in reversed(near)}.values())
+        if len(near) == 1:
+            return near[0]
+    relevant = factor.relevant
     bounded, exact = ExactWeights(weights, relevant, bounded=True), ExactWeights(weights, relevant)
 
     def single(k: int) -> frozenset:

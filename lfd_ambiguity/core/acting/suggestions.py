@@ -164,10 +164,11 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
         suggestions.append(Suggestion(index, x, support, shown, wrong, expected,
                                       log2_expected, **extra))
     if criterion == 'ambiguity':
-        # expected = |H| x (s^2 + (1 - s)^2) for support s: one exact key, even where |H| is
-        # too large to hold exactly.
-        ranked = sorted(suggestions, key=lambda s: (
-            s.support ** 2 + (1 - s.support) ** 2, s.index))
+        if all(s.expected_ambiguity is not None for s in suggestions):
+            ranked = sorted(suggestions, key=lambda s: (s.expected_ambiguity, s.index))
+        else:   # |H| too large to hold: expected = |H| (s^2 + (1 - s)^2), s the exact support
+            ranked = sorted(suggestions, key=lambda s: (
+                s.support ** 2 + (1 - s.support) ** 2, s.index))
         note = 'least expected ambiguity after the answer'
     else:
         ranked = _by_information_gain(posterior, candidates, answered, suggestions)
