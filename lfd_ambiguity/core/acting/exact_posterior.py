@@ -48,8 +48,8 @@ from ..feedback.semirings import CountSemiring
 from ..spaces.value_sets import Instance
 
 __all__ = ['as_fraction', 'decimal_fraction', 'exact_hypothesis_order', 'exact_order_keys',
-           'exact_scores', 'ExactPosterior', 'ExactWeights', 'mirror_class', 'near_ties',
-           'parameter_weights', 'symmetry_classes', 'TIE_TOLERANCE']
+           'exact_scores', 'ExactPosterior', 'ExactWeights', 'first_of_each', 'mirror_class',
+           'near_ties', 'parameter_weights', 'symmetry_classes', 'TIE_TOLERANCE']
 
 Values = frozenset[Hashable]
 Number = Callable[[Real], Real]
@@ -367,6 +367,15 @@ def _weigh_exactly(cluster: Sequence[int], keys: list, exact: Callable[[int], Re
             keys[i] = as_fraction(exact(i))
 
 
+def first_of_each(classes: Sequence[Hashable], indices: Optional[Sequence[int]] = None
+                  ) -> dict[Hashable, int]:
+    """Map each class to the index of its first member (``indices[i]`` for item i, if given)."""
+    first: dict[Hashable, int] = {}
+    for i, name in enumerate(classes):
+        first.setdefault(name, i if indices is None else indices[i])
+    return first
+
+
 def exact_scores(posterior: Posterior, instances: Sequence[Instance],
                  probabilities: Sequence[float]) -> list[Real]:
     """
@@ -377,7 +386,7 @@ def exact_scores(posterior: Posterior, instances: Sequence[Instance],
     is published), or the given float itself when every instance is in one class.
     """
     classes = symmetry_classes(posterior, instances)
-    first = {name: k for k, name in reversed(list(enumerate(classes)))}
+    first = first_of_each(classes)
     if len(first) == 1:
         return [probabilities[0]] * len(instances)
     chosen = [instances[k] for k in first.values()]
@@ -411,7 +420,7 @@ def exact_hypothesis_order(posterior: Posterior, hypotheses: Sequence[tuple],
     keys: list[tuple] = [(-p, 0) for p in probabilities]
     for group in near_ties(probabilities):
         group = sorted(group)
-        first = {signatures[k]: k for k in reversed(group)}   # one hypothesis per class
+        first = first_of_each([signatures[k] for k in group], group)   # one per class
         found = {s: weight(k) for s, k in first.items()} if len(first) > 1 else dict.fromkeys(
             first, 0)
         for k in group:   # one run: one place (its best float), then the exact order

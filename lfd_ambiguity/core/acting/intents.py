@@ -26,7 +26,8 @@ from dataclasses import dataclass, field
 import math
 from typing import Mapping, Sequence
 
-from .exact_posterior import exact_order_keys, ExactWeights, mirror_class, TIE_TOLERANCE
+from .exact_posterior import (exact_order_keys, ExactWeights, first_of_each, mirror_class,
+                              TIE_TOLERANCE)
 from ..bayes.posterior_factors import PosteriorFactors
 from ..feedback.budget import ComplexityError, compute_budget
 from ..spaces.value_sets import Instance, Primitive
@@ -115,7 +116,7 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
         return _by_count(weights, values, near, factor.counts)
     mirrored = mirror_class(factor.family, factor.counts)
     if mirrored is not None:   # the first of each mirror pair stands for both
-        near = sorted({mirrored(values[k]): k for k in reversed(near)}.values())
+        near = list(first_of_each([mirrored(values[k]) for k in near], near).values())
         if len(near) == 1:
             return near[0]
     relevant = factor.relevant

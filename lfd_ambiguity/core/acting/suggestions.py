@@ -41,8 +41,8 @@ import math
 from numbers import Real
 from typing import Optional, Sequence
 
-from .exact_posterior import (as_fraction, exact_order_keys, ExactPosterior, near_ties,
-                              symmetry_classes)
+from .exact_posterior import (as_fraction, exact_order_keys, ExactPosterior, first_of_each,
+                              near_ties, symmetry_classes)
 from ..bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from ..errors import LfdError
 from ..feedback.budget import check_deadline, ComplexityError, compute_budget
@@ -228,7 +228,7 @@ def _exact_rarer_answers(posterior: Posterior, instances: Sequence[Instance],
                          ) -> list[Real]:
     """Return q = min(p, 1 - p) of near-tied instances, ordered exactly (equal ones equal)."""
     classes = symmetry_classes(posterior, instances)
-    first = {name: k for k, name in reversed(list(enumerate(classes)))}
+    first = first_of_each(classes)
     if len(first) == 1:
         return [floats[0]] * len(instances)
     chosen = list(first.values())
