@@ -311,3 +311,23 @@ def test_the_two_middle_sizes_of_an_even_interval_tie_by_their_mirror_image():
                           'bayesian')
     assert tied.chosen_candidate == 0 and tied.ranking.order == (0, 1)
     assert tied.ranking.confidence[0] == tied.ranking.confidence[1]
+
+
+def test_probabilities_below_the_smallest_float_still_rank_and_are_acceptable():
+    # After 1 100 demonstrations of a, any hypothesis holding b or c is below 10^-300: both
+    # floats were 0.0, so the two tied by index and neither was acceptable.
+    session = TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['x'], 'noise': 0.05,
+        'x': {'values': ['a', 'b', 'c', 'd']}}}))
+    session.demonstrate('grip', [('x', 'b')])
+    for _ in range(1100):
+        session.demonstrate('grip', [('x', 'a')])
+    learner = session.learner('grip')
+    weights = _exact_weights(learner, learner.initial_space, [])
+    p = [oracles.predictive(learner.initial_space, weights, (v,)) for v in 'cb']
+    assert 0 < p[0] < p[1] < Fraction(1, 10 ** 300)
+    choice = session.choose('grip', [[('x', 'c')], [('x', 'b')]], 'bayesian')
+    assert choice.ranking.order == (1, 0) and choice.chosen_candidate == 1
+    assert choice.ranking.acceptable == (True, True)
+    ranked = session.suggest('grip', [[('x', 'c')], [('x', 'b')]], 'entropy').ranked
+    assert [s.index for s in ranked] == [1, 0]   # b is less unlikely: its answer teaches more

@@ -49,7 +49,8 @@ from ..spaces.value_sets import Instance
 
 __all__ = ['as_fraction', 'decimal_fraction', 'exact_hypothesis_order', 'exact_order_keys',
            'exact_scores', 'ExactPosterior', 'ExactWeights', 'first_of_each', 'mirror_class',
-           'near_ties', 'parameter_weights', 'symmetry_classes', 'TIE_TOLERANCE']
+           'near_ties', 'parameter_weights', 'probability_score', 'symmetry_classes',
+           'TIE_TOLERANCE']
 
 Values = frozenset[Hashable]
 Number = Callable[[Real], Real]
@@ -493,18 +494,37 @@ def mirror_class(family, counts: Mapping, hard: Values = frozenset(),
     return lambda v: (_MIRROR, min(value_set.position(v), last - value_set.position(v)))
 
 
+_TOLERANCE_OF = {float: TIE_TOLERANCE, Fraction: Fraction(TIE_TOLERANCE)}
 _SWAPPABLE = object()   # a token no value equals: stands for "any value of this class"
 _MIRROR = object()      # a token no value equals: "a value or its mirror image"
 _CERTAIN = object()     # a token no value equals: "any value every member with weight holds"
 
 
-def near_ties(values: Sequence[float]) -> list[list[int]]:
-    """Group indices whose floats lie within TIE_TOLERANCE of a neighbour (groups of two+)."""
+#: Below this a probability's float is subnormal or 0: it is kept as a fraction instead.
+_SMALLEST_LOG = -700.0
+
+
+def probability_score(log_p: float) -> Real:
+    """
+    Return a probability from its natural log: a float, or a fraction where that would underflow.
+
+    So probabilities of 10^-400 and 10^-500 still rank apart (their floats are both 0.0).
+    """
+    if log_p >= _SMALLEST_LOG or log_p == -math.inf:
+        return math.exp(log_p)
+    with _precise():
+        return as_fraction(gmpy2.exp(gmpy2.mpfr(log_p)))
+
+
+def near_ties(values: Sequence[Real]) -> list[list[int]]:
+    """Group indices whose values lie within TIE_TOLERANCE of a neighbour (groups of two+)."""
     order = sorted(range(len(values)), key=values.__getitem__)
     groups, current = [], order[:1]
     for before, k in zip(order, order[1:]):
         a, b = values[before], values[k]
-        if b - a <= TIE_TOLERANCE * max(abs(a), abs(b)) and b > 0:
+        if not isinstance(a, float) or not isinstance(b, float):   # fractions: stay exact
+            a, b = Fraction(a), Fraction(b)
+        if b - a <= max(abs(a), abs(b)) * _TOLERANCE_OF[type(a)] and b > 0:
             current.append(k)
         else:
             if len(current) > 1:

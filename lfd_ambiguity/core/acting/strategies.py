@@ -31,7 +31,7 @@ from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
-from .exact_posterior import exact_scores, near_ties, TIE_TOLERANCE
+from .exact_posterior import exact_scores, near_ties, probability_score, TIE_TOLERANCE
 from .intents import factorised_best_instance
 from ..bayes.posterior import Posterior, PosteriorUnavailable
 from ..feedback.budget import ComplexityError, compute_budget
@@ -182,8 +182,9 @@ def _bayesian(primitive: Primitive, posterior_of: Callable[[], Posterior],
         return with_hypothesis(Choice(True, f'the instance of {name!r} most probably in the '
                                             'intention (posterior predictive)', assignment,
                                       -1, probability, Ranking(), strategy), primitive, listed)
-    probabilities = exact_ties(posterior, candidates.distinct,
-                               [posterior.predictive(x) for x in candidates.distinct])
+    # From the log: a probability whose float underflows to 0 still ranks (and is acceptable).
+    probabilities = exact_ties(posterior, candidates.distinct, [
+        probability_score(posterior.log_predictive(x)) for x in candidates.distinct])
     ranking = rank(candidates, probabilities, [p > 0 for p in probabilities])
     best = ranking.order[0]
     confidence = ranking.confidence[best]

@@ -42,7 +42,7 @@ from numbers import Real
 from typing import Optional, Sequence
 
 from .exact_posterior import (as_fraction, exact_order_keys, ExactPosterior, first_of_each,
-                              near_ties, symmetry_classes)
+                              near_ties, probability_score, symmetry_classes)
 from ..bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from ..errors import LfdError
 from ..feedback.budget import check_deadline, ComplexityError, compute_budget
@@ -130,7 +130,7 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
         except PosteriorUnavailable as error:
             raise LfdError(f'{error}; use the ambiguity criterion', error.reason) from None
     suggestions = []
-    answered: list[tuple[Optional[Posterior], float]] = []   # per candidate: if wrong; q
+    answered: list[tuple[Optional[Posterior], Real]] = []   # per candidate: if wrong; q
     for index, x in enumerate(candidates):
         check_deadline('ranking the suggestions')
         shown = space.successor(x).ambiguity()
@@ -156,9 +156,10 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
             h_yes = yes.entropy_bits() if yes is not None else 0.0
             h_no = no.entropy_bits() if no is not None and p < 1 else 0.0
             expected_h = p * h_yes + (1 - p) * h_no
-            p_no = 0.0 if no is None else math.exp(
+            # q = min(p, 1 - p) from logs: a rare answer's float may underflow, not its rank.
+            log_no = -math.inf if no is None else (
                 no.normaliser.log_total - posterior.normaliser.log_total)
-            answered.append((no, min(p, p_no)))
+            answered.append((no, probability_score(min(posterior.log_predictive(x), log_no))))
             extra = {'probability': p, 'expected_entropy_bits': expected_h,
                      'information_gain_bits': entropy - expected_h}
         suggestions.append(Suggestion(index, x, support, shown, wrong, expected,
@@ -201,7 +202,7 @@ def _answer_entropy(q: Real) -> float:
 
 
 def _by_information_gain(posterior: Posterior, candidates: Sequence[Instance],
-                         answered: Sequence[tuple[Optional[Posterior], float]],
+                         answered: Sequence[tuple[Optional[Posterior], Real]],
                          suggestions: Sequence[Suggestion]) -> list[Suggestion]:
     """
     Rank by the exact information gain, H2(q): by q, near-ties weighed exactly, ties by index.
@@ -224,7 +225,7 @@ def _by_information_gain(posterior: Posterior, candidates: Sequence[Instance],
 
 
 def _exact_rarer_answers(posterior: Posterior, instances: Sequence[Instance],
-                         if_wrong: Sequence[Optional[Posterior]], floats: Sequence[float]
+                         if_wrong: Sequence[Optional[Posterior]], floats: Sequence[Real]
                          ) -> list[Real]:
     """Return q = min(p, 1 - p) of near-tied instances, ordered exactly (equal ones equal)."""
     classes = symmetry_classes(posterior, instances)

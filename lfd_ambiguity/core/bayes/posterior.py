@@ -180,6 +180,12 @@ class Posterior:
         return 0.0 if with_it == -math.inf else min(1.0, math.exp(
             with_it - self.normaliser.log_total))
 
+    def log_predictive(self, instance: Instance) -> float:
+        """Return the natural log of :meth:`predictive` (-inf for 0): it never underflows."""
+        with_it = self.total(instance).log_total
+        return -math.inf if with_it == -math.inf else min(
+            0.0, with_it - self.normaliser.log_total)
+
     def probability(self, log_weight: float) -> float:
         """Normalise one hypothesis's log weight."""
         return math.exp(log_weight - self.normaliser.log_total)
