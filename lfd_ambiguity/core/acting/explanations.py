@@ -27,12 +27,16 @@ from dataclasses import dataclass
 from math import prod
 from typing import Optional, Sequence
 
+from .exact_posterior import exact_hypothesis_order, TIE_TOLERANCE
 from ..bayes.posterior import Posterior
-from ..feedback.budget import compute_budget
+from ..feedback.budget import ComplexityError, compute_budget
+from ..feedback.hypothesis_search import Found
 from ..spaces.value_sets import Instance, Primitive
 
 #: Instances listed per hypothesis of the unrestricted space.
 MAX_LISTED_INSTANCES = 50
+#: Hypotheses beyond the cut fetched in case their floats tie the last one kept.
+MAX_TIED_BEYOND = 8
 
 
 @dataclass(frozen=True)
@@ -166,14 +170,39 @@ def explain(posterior: Posterior, limit: int,
         return _explain(posterior, limit, containing)
 
 
+def _top_past_ties(posterior: Posterior, limit: int, containing: Optional[Instance]) -> Found:
+    """
+    Return the ``limit`` best hypotheses and up to MAX_TIED_BEYOND more, for the exact order.
+
+    One of those beyond the cut may weigh exactly more than the last one kept while its float
+    ties it; fetched with them, the exact order can lift it above the cut. (Each member a
+    stream yields can cost a pass over the value set, so only a few are fetched.)
+    """
+    found = posterior.top(limit + MAX_TIED_BEYOND, containing)
+    scores = [score for score, _ in found.hypotheses]
+    if len(scores) > limit:   # keep beyond the cut only what ties the last one kept
+        edge = posterior.probability(scores[limit - 1])
+        kept = limit + sum(1 for score in scores[limit:]
+                           if edge - posterior.probability(score) <= TIE_TOLERANCE * edge)
+        found = Found(found.hypotheses[:kept], found.truncated)
+    return found
+
+
 def _explain(posterior: Posterior, limit: int, containing: Optional[Instance]) -> Explanations:
     primitive = posterior.primitive
     noun = posterior.preference.noun_parameter
-    found = posterior.top(limit, containing)
+    found = _top_past_ties(posterior, limit, containing)
     families = [p.family for p in posterior.parameters] if posterior.cartesian else []
     result = []
-    for score, members in found.hypotheses:
-        probability = posterior.probability(score)
+    hypotheses = [members for _, members in found.hypotheses]
+    probabilities = [posterior.probability(score) for score, _ in found.hypotheses]
+    # Found beyond the cut, the search was complete for the ones kept.
+    truncated = found.truncated and len(hypotheses) < limit
+    try:
+        ordered = exact_hypothesis_order(posterior, hypotheses, probabilities)[:limit]
+    except ComplexityError:   # the budget ran out: the search's order, and say it is cut
+        ordered, truncated = list(zip(hypotheses, probabilities))[:limit], True
+    for members, probability in ordered:
         if posterior.cartesian:
             sets = _sets(primitive, members, families)
             result.append(Explanation(phrase(primitive, sets, noun), probability,
@@ -183,4 +212,4 @@ def _explain(posterior: Posterior, limit: int, containing: Optional[Instance]) -
             result.append(Explanation(_unrestricted_phrase(primitive, instances, noun),
                                       probability, len(instances), (),
                                       instances[:MAX_LISTED_INSTANCES]))
-    return Explanations(primitive.name, tuple(result), found.truncated)
+    return Explanations(primitive.name, tuple(result), truncated)
