@@ -58,6 +58,10 @@ MAX_BURST = 256
 #: Most taken at once after a burst that was mostly refused: refusals share no commit, and a
 #: short burst lets the services answer in between (a flood of bad input must not stall them).
 REFUSED_BURST = 16
+#: Most short bursts taken in one callback during a refusal flood, the waiting requests
+#: answered after each: an executor wake-up (a new wait set) costs more than a short burst,
+#: and the executor answers a service only after the subscriptions of its wake-up.
+REFUSED_ROUNDS = 16
 
 PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
 #: A service's pure handler: fills the response, returns what to log and publish.
@@ -385,20 +389,52 @@ class AmbiguityParts:
                 self._held.append((topic, msg))
                 return
             # Group commit: take what the subscription already holds, journal it in one commit.
-            burst = [msg]
             subscription = self._entity(topic)
-            limit = self._burst_limits.get(topic, MAX_BURST)
-            while len(burst) < limit:
-                with subscription.handle:
-                    taken = subscription.handle.take_message(subscription.msg_type, False)
-                if taken is None:
+            burst = [msg]
+            for _ in range(REFUSED_ROUNDS):
+                limit = self._burst_limits.get(topic, MAX_BURST)
+                while len(burst) < limit:
+                    with subscription.handle:
+                        taken = subscription.handle.take_message(subscription.msg_type, False)
+                    if taken is None:
+                        break
+                    burst.append(taken[0])
+                refused = self._intake(topic, burst)
+                mostly_refused = 2 * refused > len(burst)
+                self._burst_limits[topic] = REFUSED_BURST if mostly_refused else MAX_BURST
+                full = len(burst) == limit
+                burst.clear()   # freed before the heap is given back
+                self._give_back_after_oversized()
+                if not mostly_refused or STOP():
                     break
-                burst.append(taken[0])
-            refused = self._intake(topic, burst)
-            self._burst_limits[topic] = REFUSED_BURST if 2 * refused > len(burst) else MAX_BURST
-            burst.clear()   # freed before the heap is given back
-            self._give_back_after_oversized()
+                self._serve_waiting()   # a flood's requests never wait behind it
+                if not full:
+                    break
         return on_demonstration
+
+    def _serve_waiting(self) -> None:
+        """
+        Answer the requests already waiting, as the executor would, service by service.
+
+        At most a short burst's worth of each, so a flood of requests cannot stall the
+        demonstrations either.
+        """
+        for role, service in list(self._created.values()):
+            if role != SERVICE:
+                continue
+            for _ in range(REFUSED_BURST):
+                with service.handle:
+                    request, header = service.handle.service_take_request(
+                        service.srv_type.Request)
+                if header is None:
+                    break
+                response = service.callback(request, service.srv_type.Response())
+                try:
+                    service.send_response(response, header)
+                except RuntimeError:   # rclpy shut down under the callback (Ctrl-C)
+                    if self.context.ok():
+                        raise
+                    return
 
     def _intake(self, topic: str, burst: list[Demonstration]) -> int:
         """Apply a burst of one topic with one journal commit, count it; return the refused."""

@@ -23,13 +23,16 @@ from collections import Counter
 import os
 from pathlib import Path
 import re
+import signal
 
 from bad_input_catalogue import GRIP
 from lfd_ambiguity.core import LfdError, primitives_config, TeachingSession
 from lfd_ambiguity.core.limits import check_text
+from lfd_ambiguity.node.interfaces import RESET
 from lfd_ambiguity.node.memory import PROFILES, use_node_profiles
 from lfd_ambiguity.node.message_handlers import Outcome, RefusalLog
 from lfd_ambiguity_msgs.msg import Demonstration, ParameterValue
+from lfd_ambiguity_msgs.srv import Reset
 import pytest
 from rclpy.serialization import serialize_message
 
@@ -239,6 +242,41 @@ def test_choose_parameters_answers_during_a_flood_of_refused_demonstrations(peer
     assert all(answer.success for answer in answers), [a.message for a in answers]
     peer.wait_diagnostics(lambda d: peer.counter('refused.unknown_value') == sent, timeout=120)
     assert os.path.getsize(grip_node.log_path) < 200 * 1000
+
+
+def flood_with_one_accepted_in_16(peer, start: int, groups: int) -> None:
+    """Publish ``groups`` x (1 accepted, 15 refused) demonstrations: mostly refused bursts."""
+    for group in range(start, start + groups):
+        peer.publisher.publish(demonstration(f'red-{group}', 'red'))
+        for index in range(15):
+            peer.publisher.publish(demonstration(f'purple-{group}-{index}', 'purple'))
+
+
+def test_requests_waiting_during_a_refusal_flood_are_answered_before_more_of_it(
+        peer, grip_node):
+    # The node is held still while a flood, then 8 resets, then more flood reach it: the
+    # resets wait together. Each reset says how many accepted demonstrations it cleared; one
+    # of every 16 is accepted, so any burst taken between two answers would clear some.
+    peer.wait_ready()
+    resets = peer.client.service(RESET)
+    assert peer.spin_until(resets.service_is_ready)
+    os.kill(grip_node.process.pid, signal.SIGSTOP)
+    try:
+        flood_with_one_accepted_in_16(peer, 0, 8)
+        futures = [resets.call_async(Reset.Request(primitive='grip', id=f'r{k}'))
+                   for k in range(8)]
+        flood_with_one_accepted_in_16(peer, 8, 20)
+    finally:
+        os.kill(grip_node.process.pid, signal.SIGCONT)
+    assert peer.spin_until(lambda: all(f.done() for f in futures), 60)
+    answers = [f.result() for f in futures]
+    assert all(a.success and not a.duplicate for a in answers), [a.message for a in answers]
+    assert [a.demonstrations_cleared for a in answers[1:]] == [0] * 7, answers
+    # Nothing accepted lost, nothing refused twice, in order: the last accepted one counts.
+    peer.wait_diagnostics(lambda d: peer.counter('demonstration.accepted') == 28
+                          and peer.counter('refused.unknown_value') == 28 * 15, timeout=60)
+    cleared = answers[0].demonstrations_cleared
+    assert peer.wait_demonstrations(28 - cleared).demonstrations == 28 - cleared
 
 
 def test_a_refusal_lists_a_few_values_of_a_large_value_set_not_all():
