@@ -14,9 +14,8 @@
 
 """The node's short path: ``python -m lfd_ambiguity.ambiguity_node --ros-args ...``."""
 
-import sys
-
 from lfd_ambiguity.node.ambiguity_node import main
+from lfd_ambiguity.node.stopping import leave
 
 if __name__ == '__main__':
-    sys.exit(main())
+    leave(main())

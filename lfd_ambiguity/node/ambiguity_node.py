@@ -46,8 +46,8 @@ from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic
 from .memory import give_back_freed_memory, SIZE_REASONS, use_node_profiles
 from .message_handlers import Outcome, RefusalLog
 from .parameters import check_params_files, declare_primitives, NODE_PARAMETERS, ParameterGuard
-from .spinning import spin_until_shutdown
-from .stopping import STOP, stoppable
+from .spinning import release, spin_until_shutdown
+from .stopping import leave, STOP, stoppable
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
 from ..core.persistence.journal import resolve_journal_path
@@ -502,7 +502,9 @@ def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] =
         if STOP():                 # rclpy shut the context down under the start-up
             return 0
         raise
-    return spin_until_shutdown(node, node.executor_kind)
+    code = spin_until_shutdown(node, node.executor_kind)
+    release(node.context)
+    return code
 
 
 def main(args: Optional[list[str]] = None) -> int:
@@ -511,4 +513,4 @@ def main(args: Optional[list[str]] = None) -> int:
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    leave(main())

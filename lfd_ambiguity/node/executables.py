@@ -23,7 +23,7 @@ after them is a stop request like any other.
 from importlib import import_module
 import sys
 
-from .stopping import STOP
+from .stopping import leave, STOP
 
 
 def _run(module: str) -> int:
@@ -34,9 +34,10 @@ def _run(module: str) -> int:
             main = import_module(f'.{module}', __package__).main
         finally:
             STOP.leave_at_once = False
-        return 0 if STOP() else main()
+        code = 0 if STOP() else main()
     finally:
         STOP.ignore()
+    leave(code)   # everything is closed: nothing left for Python's finalisation to do
 
 
 def ambiguity_node() -> int:

@@ -69,6 +69,18 @@ def spin(node: Node, kind: str) -> None:
         executor.shutdown(timeout_sec=1.0)
 
 
+def release(context: rclpy.Context) -> None:
+    """
+    Close the ROS log and delete the context's DDS participant now, before the process leaves.
+
+    A signal shuts the context down from rclpy's C handler, which leaves the log to be closed
+    by Python's finalisation; :func:`.stopping.leave` skips that.
+    """
+    with context._lock:   # as Context.shutdown closes it
+        context._logging_fini()
+    context.destroy()
+
+
 def spin_until_shutdown(node: Node, kind: str) -> int:
     """Spin ``node`` until Ctrl-C or shutdown, then destroy it and shut rclpy down; return 0."""
     try:

@@ -24,8 +24,9 @@ before each event.
 import functools
 import os
 import signal
+import sys
 from types import FrameType
-from typing import Any, Callable, Optional
+from typing import Any, Callable, NoReturn, Optional
 
 
 class StopRequest:
@@ -77,3 +78,18 @@ def stoppable(run: Callable[..., int]) -> Callable[..., int]:
         finally:
             STOP.ignore()
     return stopping
+
+
+def leave(code: int) -> NoReturn:
+    """
+    End the process with ``code`` now: the node has closed its journal and DDS participant.
+
+    What Python's finalisation would still do (tear down every module, run Fast DDS's static
+    destructors, one of which sleeps) only delays the exit a supervisor waits for.
+    """
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):   # closed, or its reader went away
+            pass
+    os._exit(code)

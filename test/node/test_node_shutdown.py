@@ -13,14 +13,22 @@
 # limitations under the License.
 
 
-"""A callback still running when Ctrl-C shuts rclpy down must not crash the node."""
+"""
+A callback still running when Ctrl-C shuts rclpy down must not crash the node; a stop closes
+everything the node opened, then the process leaves at once.
+"""
 
+import os
+from pathlib import Path
 import signal
+import subprocess
+import sys
 
 from lfd_ambiguity.core import Journal
 from lfd_ambiguity.node import spinning
 from lfd_ambiguity.node.ambiguity_node import AmbiguityNode
-from lfd_ambiguity.tools.launching import PACKAGE_ROOT
+from lfd_ambiguity.tools.launching import (PACKAGE_ROOT, ros_environment, start_ambiguity_node,
+                                           start_module)
 import pytest
 import rclpy
 from rclpy.context import Context
@@ -77,3 +85,55 @@ def test_a_stop_request_ends_the_spin_and_the_clean_stop_snapshots(tmp_path, mon
         context.try_shutdown()
     with Journal(journal) as opened:
         assert opened.latest_snapshot()[0] == 1   # written by the clean stop
+
+
+#: Loaded by every Python process started with it on PYTHONPATH: says when finalisation runs.
+FINALISATION_PROBE = ("import atexit, sys\n"
+                      "atexit.register(lambda: print('python finalisation ran', "
+                      "file=sys.stderr, flush=True))\n")
+
+
+@pytest.mark.parametrize('how', [('lfd_ambiguity.node.ambiguity_node', signal.SIGINT),
+                                 ('lfd_ambiguity.node.executables', signal.SIGTERM)])
+def test_a_stopped_node_closes_what_it_opened_then_leaves_without_python_finalisation(
+        how, peer, tmp_path: Path):
+    module, number = how
+    probe = tmp_path / 'site'
+    probe.mkdir()
+    (probe / 'sitecustomize.py').write_text(FINALISATION_PROBE)
+    env = ros_environment(int(os.environ['ROS_DOMAIN_ID']))
+    env['PYTHONPATH'] = f'{probe}{os.pathsep}{env["PYTHONPATH"]}'
+    journal, log = tmp_path / 'journal.sqlite3', tmp_path / 'node.log'
+    args = ['--params-file', str(PACKAGE_ROOT / 'config' / 'grip.yaml'),
+            '-p', f'journal_path:={journal}']
+    with open(log, 'wb') as out:
+        process = (start_ambiguity_node(str(args[1]), env, args[2:], stdout=out,
+                                        stderr=subprocess.STDOUT)
+                   if module.endswith('ambiguity_node') else
+                   start_module(module, args, env, stdout=out, stderr=subprocess.STDOUT))
+        try:
+            peer.wait_ready(timeout=60)
+            for index in range(3):
+                peer.demonstrate(ident=f'd{index}', type='ball', colour='red')
+            peer.wait_demonstrations(3)
+        finally:
+            os.killpg(process.pid, number)
+            code = process.wait(60)
+    text = log.read_text()
+    assert code == 0, text
+    assert 'python finalisation ran' not in text, text
+    assert 'Traceback' not in text, text
+    assert not Path(f'{journal}-wal').exists()   # checkpointed: one file is the journal
+    with Journal(journal) as opened:
+        assert opened.latest_snapshot()[0] == 3   # the clean stop's snapshot
+    # Its DDS participant was deleted, not left to time out: the peer sees the node go.
+    assert peer.spin_until(lambda: 'ambiguity_node' not in peer.get_node_names(), 30)
+
+
+def test_without_a_stop_python_still_finalises_a_started_process(tmp_path: Path):
+    probe = tmp_path / 'site'
+    probe.mkdir()
+    (probe / 'sitecustomize.py').write_text(FINALISATION_PROBE)
+    done = subprocess.run([sys.executable, '-c', 'pass'], capture_output=True, text=True,
+                          env={**os.environ, 'PYTHONPATH': str(probe)})
+    assert 'python finalisation ran' in done.stderr   # the probe itself works
