@@ -14,8 +14,9 @@
 
 
 """
-A callback still running when Ctrl-C shuts rclpy down must not crash the node; a stop closes
-everything the node opened, then the process leaves at once.
+A stop never crashes the node; it closes everything the node opened, then leaves at once.
+
+A callback still running when Ctrl-C shuts rclpy down must not crash the node.
 """
 
 import os
@@ -88,9 +89,10 @@ def test_a_stop_request_ends_the_spin_and_the_clean_stop_snapshots(tmp_path, mon
 
 
 #: Loaded by every Python process started with it on PYTHONPATH: says when finalisation runs.
-FINALISATION_PROBE = ("import atexit, sys\n"
-                      "atexit.register(lambda: print('python finalisation ran', "
-                      "file=sys.stderr, flush=True))\n")
+FINALISATION_PROBE = '\n'.join([
+    'import atexit, sys',
+    'atexit.register(lambda: print("python finalisation ran", file=sys.stderr, flush=True))',
+    ''])
 
 
 @pytest.mark.parametrize('how', [('lfd_ambiguity.node.ambiguity_node', signal.SIGINT),
