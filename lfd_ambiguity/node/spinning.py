@@ -41,10 +41,22 @@ EXECUTOR_KINDS = ('single_threaded', 'events')
 EVENTS_SLICE = 1.0
 
 
+class QuietSingleThreadedExecutor(SingleThreadedExecutor):
+    """
+    rclpy's single-threaded executor, but one a signal cut short while it was made goes quietly.
+
+    Made on a context a signal just shut down, rclpy's fails before it sets ``_sigint_gc``,
+    which its ``__del__`` reads: a traceback on stderr ("Exception ignored in ...") as the node
+    exits 0. The default here is what ``__del__`` expects of an executor with nothing to free.
+    """
+
+    _sigint_gc = None
+
+
 def make_executor(kind: str, context: Optional[rclpy.Context] = None) -> Executor:
     """Return a new executor of ``kind`` (one of EXECUTOR_KINDS)."""
     if kind == 'single_threaded':
-        return SingleThreadedExecutor(context=context)
+        return QuietSingleThreadedExecutor(context=context)
     if kind == 'events':
         from rclpy.experimental import EventsExecutor
         return EventsExecutor(context=context)

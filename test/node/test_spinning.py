@@ -15,10 +15,28 @@
 """The node on rclpy's experimental EventsExecutor: it learns, answers and stops on Ctrl-C."""
 
 from pathlib import Path
+import subprocess
+import sys
 
+from lfd_ambiguity.tools.launching import PACKAGE_ROOT
 import pytest
 
 from ros_peer import NodeProcess, Peer, write_params
+
+#: What a stop just after start-up does: the spin makes its executor on a context the signal
+#: has shut down already.
+LATE_EXECUTOR = """
+import rclpy
+from rclpy.context import Context
+from lfd_ambiguity.node.spinning import make_executor
+context = Context()
+rclpy.init(context=context)
+context.try_shutdown()
+try:
+    make_executor('single_threaded', context)
+except Exception as error:
+    print('refused:', type(error).__name__)
+"""
 
 
 def test_node_on_the_events_executor(ros, tmp_path: Path, grip_config: dict):
@@ -40,3 +58,12 @@ def test_node_on_the_events_executor(ros, tmp_path: Path, grip_config: dict):
         peer.destroy_node()
         code = node.stop()
     assert code == 0, node.log()   # Ctrl-C ends it cleanly (no kill needed)
+
+
+def test_an_executor_made_after_a_signal_shut_rclpy_down_fails_without_a_traceback():
+    done = subprocess.run([sys.executable, '-c', LATE_EXECUTOR], capture_output=True,
+                          text=True, cwd=PACKAGE_ROOT, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert 'refused: RCLError' in done.stdout   # spin_until_shutdown takes it as the stop
+    assert 'Traceback' not in done.stderr and 'Exception ignored' not in done.stderr, \
+        done.stderr
