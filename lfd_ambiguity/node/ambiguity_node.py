@@ -49,8 +49,8 @@ from .interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, demonstration_topic
 from .memory import give_back_freed_memory, SIZE_REASONS, use_node_profiles
 from .message_handlers import Outcome, RefusalLog
 from .parameters import check_params_files, declare_primitives, NODE_PARAMETERS, ParameterGuard
-from .spinning import spin_until_shutdown
-from .stopping import STOP, stoppable
+from .spinning import release, spin_until_shutdown
+from .stopping import leave, STOP, stoppable
 from ..core import (ConfigError, DEMONSTRATION, Journal, JournalError, primitives_config,
                     SpaceReport, TeachingSession)
 from ..core.persistence.journal import resolve_journal_path
@@ -61,6 +61,10 @@ MAX_BURST = 256
 #: Most taken at once after a burst that was mostly refused: refusals share no commit, and a
 #: short burst lets the services answer in between (a flood of bad input must not stall them).
 REFUSED_BURST = 16
+#: Most short bursts taken in one callback during a refusal flood, the waiting requests
+#: answered after each: an executor wake-up (a new wait set) costs more than a short burst,
+#: and the executor answers a service only after the subscriptions of its wake-up.
+REFUSED_ROUNDS = 16
 
 PUBLISHER, SUBSCRIPTION, SERVICE, TIMER = 'publisher', 'subscription', 'service', 'timer'
 #: A service's pure handler: fills the response, returns what to log and publish.
@@ -406,20 +410,52 @@ class AmbiguityParts:
                 self._held.append((topic, msg))
                 return
             # Group commit: take what the subscription already holds, journal it in one commit.
-            burst = [msg]
             subscription = self._entity(topic)
-            limit = self._burst_limits.get(topic, MAX_BURST)
-            while len(burst) < limit:
-                with subscription.handle:
-                    taken = subscription.handle.take_message(subscription.msg_type, False)
-                if taken is None:
+            burst = [msg]
+            for _ in range(REFUSED_ROUNDS):
+                limit = self._burst_limits.get(topic, MAX_BURST)
+                while len(burst) < limit:
+                    with subscription.handle:
+                        taken = subscription.handle.take_message(subscription.msg_type, False)
+                    if taken is None:
+                        break
+                    burst.append(taken[0])
+                refused = self._intake(topic, burst)
+                mostly_refused = 2 * refused > len(burst)
+                self._burst_limits[topic] = REFUSED_BURST if mostly_refused else MAX_BURST
+                full = len(burst) == limit
+                burst.clear()   # freed before the heap is given back
+                self._give_back_after_oversized()
+                if not mostly_refused or STOP():
                     break
-                burst.append(taken[0])
-            refused = self._intake(topic, burst)
-            self._burst_limits[topic] = REFUSED_BURST if 2 * refused > len(burst) else MAX_BURST
-            burst.clear()   # freed before the heap is given back
-            self._give_back_after_oversized()
+                self._serve_waiting()   # a flood's requests never wait behind it
+                if not full:
+                    break
         return on_demonstration
+
+    def _serve_waiting(self) -> None:
+        """
+        Answer the requests already waiting, as the executor would, service by service.
+
+        At most a short burst's worth of each, so a flood of requests cannot stall the
+        demonstrations either.
+        """
+        for role, service in list(self._created.values()):
+            if role != SERVICE:
+                continue
+            for _ in range(REFUSED_BURST):
+                with service.handle:
+                    request, header = service.handle.service_take_request(
+                        service.srv_type.Request)
+                if header is None:
+                    break
+                response = service.callback(request, service.srv_type.Response())
+                try:
+                    service.send_response(response, header)
+                except RuntimeError:   # rclpy shut down under the callback (Ctrl-C)
+                    if self.context.ok():
+                        raise
+                    return
 
     def _intake(self, topic: str, burst: list[Demonstration]) -> int:
         """Apply a burst of one topic with one journal commit, count it; return the refused."""
@@ -487,7 +523,9 @@ def run(make_node: Callable[[], Node], program: str, args: Optional[list[str]] =
         if STOP():                 # rclpy shut the context down under the start-up
             return 0
         raise
-    return spin_until_shutdown(node, node.executor_kind)
+    code = spin_until_shutdown(node, node.executor_kind)
+    release(node.context)
+    return code
 
 
 def main(args: Optional[list[str]] = None) -> int:
@@ -496,4 +534,4 @@ def main(args: Optional[list[str]] = None) -> int:
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    leave(main())
