@@ -16,19 +16,27 @@
 In-process cost of one choose_parameters call, by part (not a test; prints, never asserts).
 
 The same requests as ``make bench`` (100 candidates cycling the bench's demonstrations, as
-Instance[] and in the compact form, after those demonstrations): the handler on_choose, and
+Instance[] and in the compact form, after those demonstrations): the handler on_choose, split
+into the core's choice (``session.choose``) and the response fill (``fill_choice``), and
 rclpy's serialisation of the request and the response each way, against a std_srvs Trigger.
-Medians of interleaved repeats. Run: ``.venv/bin/python -m benchmarks.bench_choose``.
+Medians of interleaved repeats; ``--profile`` adds cProfile's top functions of on_choose on
+the compact request. Run: ``.venv/bin/python -m benchmarks.bench_choose``. Another tree is
+timed with the same script from a folder holding links to its ``lfd_ambiguity`` and to this
+``benchmarks`` (run from that folder: the current one comes first on the path).
 """
 
 import argparse
+import cProfile
 import os
 from pathlib import Path
+import pstats
 import statistics
+import sys
 import time
 from typing import Any, Callable
 
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.node.conversion import fill_choice, pairs
 from lfd_ambiguity.node.message_handlers import on_choose
 from lfd_ambiguity_msgs.srv import ChooseParameters
 from rclpy.serialization import deserialize_message, serialize_message
@@ -46,8 +54,11 @@ def parts(session: TeachingSession, request: Any) -> dict[str, Callable[[], Any]
     on_choose(session, request, response)
     assert response.success, response.message
     request_bytes, response_bytes = serialize_message(request), serialize_message(response)
+    choice = core_choice(session, request)
     return {
         'on_choose': lambda: on_choose(session, request, ChooseParameters.Response()),
+        '(choose': lambda: core_choice(session, request),
+        'fill)': lambda: fill_choice(ChooseParameters.Response(), choice),
         'request serialise': lambda: serialize_message(request),
         'request deserialise': lambda: deserialize_message(request_bytes,
                                                            ChooseParameters.Request),
@@ -55,6 +66,13 @@ def parts(session: TeachingSession, request: Any) -> dict[str, Callable[[], Any]
         'response deserialise': lambda: deserialize_message(response_bytes,
                                                             ChooseParameters.Response),
     }
+
+
+def core_choice(session: TeachingSession, request: Any) -> Any:
+    """Return the core's choice for ``request``, as on_choose asks for it (compact form)."""
+    return session.choose(request.primitive, [pairs(c.parameters) for c in request.candidates],
+                          request.strategy, request.candidate_parameters,
+                          request.candidate_values)
 
 
 def trigger_parts() -> dict[str, Callable[[], Any]]:
@@ -75,6 +93,8 @@ def main() -> None:
     parser.add_argument('--repeats', type=int, default=400, help='samples per part')
     parser.add_argument('--candidates', type=int, default=100)
     parser.add_argument('--strategy', default='', help='empty: the session default (support)')
+    parser.add_argument('--profile', action='store_true',
+                        help="cProfile's top 25 functions (internal time) of on_choose, compact")
     args = parser.parse_args()
     primitive, config = next(iter(primitives_config(load_params_file(str(CONFIG))).items()))
     session = TeachingSession({primitive: config})
@@ -99,7 +119,16 @@ def main() -> None:
     for case, timed in cases.items():
         medians = {p: statistics.median(samples[(case, p)]) / 1000 for p in timed}
         cells = '  '.join(f'{p} {v:7.1f}' for p, v in medians.items())
-        print(f'  {case:8s} total {sum(medians.values()):7.1f}   {cells}')
+        total = sum(v for p, v in medians.items() if not p.startswith(('(', 'fill)')))
+        print(f'  {case:8s} total {total:7.1f}   {cells}')
+    if args.profile:
+        call = cases['compact']['on_choose']
+        profiler = cProfile.Profile()
+        profiler.enable()
+        for _ in range(args.repeats * 5):
+            call()
+        profiler.disable()
+        pstats.Stats(profiler, stream=sys.stdout).sort_stats('tottime').print_stats(25)
 
 
 if __name__ == '__main__':
