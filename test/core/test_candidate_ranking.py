@@ -14,10 +14,12 @@
 
 """Ranking each distinct candidate once equals scoring and sorting every candidate alone."""
 
+from fractions import Fraction
 from pathlib import Path
 
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import LfdError, load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core.acting.candidates import Candidates, rank
 from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior
 from lfd_ambiguity.core.acting.strategies import choose_with, STRATEGIES
 from lfd_ambiguity.core.limits import check_pairs
@@ -158,3 +160,33 @@ def test_column_names_are_checked_once_and_still_worded_as_for_one_candidate():
     with pytest.raises(LfdError) as refused:
         session.choose_rows('grip', ['type', 'colour'], ['ball', 'red', 'ball', 'x' * 300])
     assert str(refused.value).startswith("candidate 1: grip: value of parameter 'colour' is 300")
+
+
+def test_confidences_equal_as_floats_are_ranked_by_their_exact_values():
+    third = Fraction(1, 3)
+    above = third + Fraction(1, 10 ** 30)   # the same float, a larger fraction
+    assert float(third) == float(above)
+    ranking = rank(Candidates.of([('x',), ('y',), ('z',), ('x',)]), [third, above, third],
+                   [True, True, True])
+    assert ranking.order == (1, 0, 2, 3)
+    assert ranking.confidence == (float(third),) * 4
+    assert ranking.acceptable == (True,) * 4
+
+
+@settings(max_examples=300, deadline=None)
+@given(which=st.lists(st.integers(0, 3), min_size=1, max_size=30),
+       scores=st.lists(st.tuples(st.booleans(), st.integers(0, 2), st.booleans()),
+                       min_size=4, max_size=4))
+def test_rank_equals_sorting_every_candidate_by_its_exact_key(which, scores):
+    # Near-ties: every confidence rounds to the same float unless it is a float already.
+    third = Fraction(1, 3)
+    confidences = [float(third + k) if as_float else third + Fraction(k, 10 ** 30)
+                   for _, k, as_float in scores]
+    acceptable = [a for a, _, _ in scores]
+    candidates = Candidates(tuple((f'i{j}',) for j in range(4)), tuple(which))
+    ranking = rank(candidates, confidences, acceptable)
+    expected = sorted(range(len(which)), key=lambda k: (
+        not acceptable[which[k]], -confidences[which[k]], k))
+    assert list(ranking.order) == expected
+    assert ranking.confidence == tuple(float(confidences[j]) for j in which)
+    assert ranking.acceptable == tuple(acceptable[j] for j in which)

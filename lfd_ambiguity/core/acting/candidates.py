@@ -21,6 +21,8 @@ distinct instances. Each distinct one is validated and scored once; only the fin
 """
 
 from dataclasses import dataclass
+from functools import cached_property
+from itertools import groupby
 from numbers import Real
 from operator import itemgetter
 from typing import Any, Callable, Hashable, NamedTuple, Sequence, Union
@@ -60,6 +62,17 @@ class Candidates:
         """Return every candidate's instance, in request order."""
         return [self.distinct[j] for j in self.which]
 
+    def spread(self, per_distinct: Sequence) -> tuple:
+        """Return per candidate, in request order, the entry of its distinct instance."""
+        if len(self.distinct) == 1:
+            return (per_distinct[0],) * len(self.which)
+        return self._spreader(per_distinct)
+
+    @cached_property
+    def _spreader(self) -> Callable[[Sequence], tuple]:
+        """One itemgetter over ``which``, built once for every column of a ranking."""
+        return lambda values: column(values, self.which)
+
 
 class Ranking(NamedTuple):
     """Every candidate best first (``order``), and per candidate its score (request order)."""
@@ -85,22 +98,36 @@ def rank(candidates: Candidates, confidences: Sequence[Real],
     The distinct instances are ordered once by (acceptable, exact confidence); equal ones form
     one class. Candidates are then sorted stably by their class's place, so ties keep request
     order: the same ranking as sorting every candidate by (acceptable, confidence, index).
+    Rounding to float keeps order (a < b gives float(a) <= float(b)), so the floats order the
+    classes and exact values are compared only where floats are equal.
     """
     acceptable = list(acceptable)
-    by_score = sorted(range(len(acceptable)), reverse=True,   # stable: equal keep their order
-                      key=lambda j: (acceptable[j], confidences[j]))
-    place, class_of = 0, [0] * len(acceptable)
-    for before, j in zip(by_score, by_score[1:]):
-        if (acceptable[j], confidences[j]) != (acceptable[before], confidences[before]):
-            place += 1
-        class_of[j] = place
-    which = candidates.which
-    if place == 0:   # one class: request order
-        order = tuple(range(len(which)))
-    else:
-        order = tuple(sorted(range(len(which)), key=column(class_of, which).__getitem__))
-    return Ranking(order, column([float(c) for c in confidences], which),
-                   column(acceptable, which))
+    floats = [float(c) for c in confidences]
+    keys = list(zip(acceptable, floats))
+    # Stable, also reversed: equal keys keep their order.
+    by_score = sorted(range(len(keys)), key=keys.__getitem__, reverse=True)
+    place, class_of = -1, [0] * len(keys)
+    for _, tied in groupby(by_score, keys.__getitem__):
+        tied = list(tied)
+        exact = [confidences[j] for j in tied]
+        if exact.count(exact[0]) < len(exact):   # equal floats of unequal exact values
+            tied.sort(key=confidences.__getitem__, reverse=True)
+            exact = [confidences[j] for j in tied]
+            for j, value, before in zip(tied, exact, [None] + exact):
+                place += before is None or value != before
+                class_of[j] = place
+            continue
+        place += 1
+        for j in tied:
+            class_of[j] = place
+    count = len(candidates)
+    if place <= 0:   # one class (or none): request order, every candidate scored alike
+        if not keys:
+            return Ranking()
+        return Ranking(tuple(range(count)), (floats[0],) * count, (acceptable[0],) * count)
+    spread = candidates.spread
+    order = tuple(sorted(range(count), key=spread(class_of).__getitem__))
+    return Ranking(order, spread(floats), spread(acceptable))
 
 
 def column(values: Any, keys: Sequence) -> tuple:
