@@ -30,7 +30,7 @@ import time
 from typing import Any, Callable, Iterable, Iterator, NamedTuple, Optional, Sequence
 import uuid
 
-from .acting.candidates import Candidates, validated
+from .acting.candidates import Candidates, KnownRows, validated
 from .acting.choosers import Choice
 from .acting.explanations import explain, Explanations
 from .acting.intents import Intent
@@ -115,6 +115,7 @@ class TeachingSession:
         self._snapshot_at = 0        # events held at the last snapshot
         self._consistent = True      # false while an event is between journal and state
         self._uncounted: Counter[str] = Counter()   # what replay would tally: nothing kept
+        self._known_rows = KnownRows()   # compact choose rows validated before
         #: Per event kind: validate (return the normalised event), then apply (return the
         #: demonstrations it forgot).
         self._kinds: dict[str, tuple[Callable[[Event], Event], Callable[[Event], int]]] = {
@@ -591,7 +592,8 @@ class TeachingSession:
         rows = list(zip(*([flat] * width)))   # consecutive groups of ``width`` values
         names = tuple(names)
         return self._chosen(primitive, strategy, lambda learner: validated(
-            learner.primitive, rows, lambda row: tuple(zip(names, row)), names))
+            learner.primitive, rows, lambda row: tuple(zip(names, row)), names,
+            self._known_rows.of(learner.primitive, names)))
 
     def explain(self, primitive: str, top_n: int, containing: Pairs = ()) -> Explanations:
         """Return the ``top_n`` most probable hypotheses of a primitive with phrases."""

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import LfdError, load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core.acting import candidates
 from lfd_ambiguity.core.acting.candidates import Candidates, rank
 from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior
 from lfd_ambiguity.core.acting.strategies import choose_with, STRATEGIES
@@ -128,9 +129,11 @@ def test_session_validates_distinct_rows_like_each_candidate_in_order(
             expected_error = (f'candidate {k}: {error}', error.reason)
             break
     answers = []
+    flat = [v for p in pairs for _, v in p]
+    # The rows twice: the second time each valid row is known (validated before).
     for ask in (lambda: session.choose('grip', pairs, strategy),
-                lambda: session.choose_rows('grip', names, [v for p in pairs for _, v in p],
-                                            strategy)):
+                lambda: session.choose_rows('grip', names, flat, strategy),
+                lambda: session.choose_rows('grip', names, flat, strategy)):
         refused = session.refused.total()
         try:
             answers.append(ask())
@@ -140,8 +143,8 @@ def test_session_validates_distinct_rows_like_each_candidate_in_order(
             continue
         assert expected_error is None
     if expected_error is None:
-        by_pairs, by_rows = answers
-        assert by_pairs == by_rows
+        by_pairs, by_rows, by_known_rows = answers
+        assert by_pairs == by_rows == by_known_rows
         learner = session.learners['grip']
         instances = [learner.primitive.instance(p) for p in pairs]
         assert by_rows == _alone(learner, strategy, instances)
@@ -190,3 +193,37 @@ def test_rank_equals_sorting_every_candidate_by_its_exact_key(which, scores):
     assert list(ranking.order) == expected
     assert ranking.confidence == tuple(float(confidences[j]) for j in which)
     assert ranking.acceptable == tuple(acceptable[j] for j in which)
+
+
+def test_rows_validated_before_answer_alike_and_bad_rows_are_refused_every_time(monkeypatch):
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+    first = session.choose_rows('grip', ['type', 'colour'], ['cube', 'red', 'ball', 'green'])
+    assert first.chosen_candidate == 1
+    assert session.choose_rows('grip', ['type', 'colour'], ['cube', 'red', 'ball', 'green']) \
+        == first
+    # The same values under other names are other rows: validated as such.
+    assert session.choose_rows('grip', ['colour', 'type'], ['red', 'cube', 'green', 'ball']) \
+        == first
+    with pytest.raises(LfdError) as refused:
+        session.choose_rows('grip', ['colour', 'type'], ['cube', 'red'])
+    assert refused.value.reason == 'unknown_value'
+    for _ in range(2):   # a refused row is never kept as known
+        with pytest.raises(LfdError) as refused:
+            session.choose_rows('grip', ['type', 'colour'], ['ball', 'green', 'ball', 'purple'])
+        assert str(refused.value).startswith('candidate 1: grip: ')
+    # Bounded: past the limit the known rows start again, answers unchanged.
+    monkeypatch.setattr(candidates, 'VALIDATED_MEMO_SIZE', 1)
+    monkeypatch.setattr(candidates, 'KNOWN_NAME_LISTS', 1)
+    for names, row in ((['type', 'colour'], ['cube', 'red', 'ball', 'green']),
+                       (['colour', 'type'], ['red', 'cube', 'green', 'ball'])):
+        for _ in range(2):
+            assert session.choose_rows('grip', names, row) == first
+    known = candidates.KnownRows()
+    primitive = session.learners['grip'].primitive
+    assert known.of(primitive, [['unhashable']]) is None
+    rows = known.of(primitive, ('type', 'colour'))
+    rows[('ball', 'green')] = ('ball', 'green')
+    assert known.of(primitive, ('type', 'colour')) is rows
+    assert known.of(primitive, ('colour', 'type')) == {}
+    assert known.of(primitive, ('type', 'colour')) == {}   # one list kept: the other's gone

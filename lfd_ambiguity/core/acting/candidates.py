@@ -25,13 +25,15 @@ from functools import cached_property
 from itertools import groupby
 from numbers import Real
 from operator import itemgetter
-from typing import Any, Callable, Hashable, NamedTuple, Sequence, Union
+from typing import Any, Callable, Hashable, NamedTuple, Optional, Sequence, Union
 
 from ..errors import LfdError
 from ..limits import check_count, check_pairs, check_text, MAX_CANDIDATES, MAX_PAIRS
-from ..spaces.value_sets import Instance, Primitive
+from ..spaces.value_sets import Instance, Primitive, VALIDATED_MEMO_SIZE
 
 Pairs = Sequence[tuple[str, str]]
+#: Most name lists (``candidate_parameters``) whose validated rows are kept.
+KNOWN_NAME_LISTS = 64
 
 
 @dataclass(frozen=True)
@@ -137,33 +139,69 @@ def column(values: Any, keys: Sequence) -> tuple:
     return (values[keys[0]],) if keys else ()
 
 
+class KnownRows:
+    """
+    Rows of the compact form already validated, with their instances, per primitive and names.
+
+    Whether a row is valid, and its instance, depend only on the primitive's configuration,
+    the names and the row: a robot perceiving the same objects again is not checked again.
+    Only valid rows are kept; bounded (cleared when full).
+    """
+
+    def __init__(self) -> None:
+        self._by_names: dict[tuple, tuple[Primitive, dict[tuple, Instance]]] = {}
+
+    def of(self, primitive: Primitive, names: Sequence[str]) -> Optional[dict[tuple, Instance]]:
+        """Return the known rows of ``primitive`` under ``names`` (None if names don't hash)."""
+        try:
+            key = (primitive.name, tuple(names))
+            entry = self._by_names.get(key)
+        except TypeError:
+            return None
+        if entry is None or entry[0] is not primitive:
+            if len(self._by_names) >= KNOWN_NAME_LISTS:
+                self._by_names.clear()
+            entry = self._by_names[key] = (primitive, {})
+        return entry[1]
+
+
 def validated(primitive: Primitive, rows: Sequence[Hashable],
-              pairs_of: Callable[[Hashable], Pairs],
-              names: Sequence[str] = ()) -> Candidates:
+              pairs_of: Callable[[Hashable], Pairs], names: Sequence[str] = (),
+              known: Optional[dict[Hashable, Instance]] = None) -> Candidates:
     """
     Validate candidates given as rows, each distinct row once; refusals name the candidate.
 
     ``pairs_of(row)`` gives a row's (name, value) pairs. With ``names`` (every row has these
     parameter names, in this order: the compact form) the names are checked once. A refusal
     names the index of the first bad candidate, as a check of every candidate in order would.
+    ``known`` (see :class:`KnownRows`) holds rows validated before, and takes the new ones.
     """
     check_count(rows, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
     try:
         first = dict.fromkeys(rows)   # the distinct rows, in order of first appearance
     except TypeError:   # unhashable pieces (lists): every row on its own
         return validated(primitive, range(len(rows)), lambda k: pairs_of(rows[k]))
-    check = _values_checker(names, primitive.name) if names else None
+    known = {} if known is None else known
+    check: Optional[Callable[[Sequence[str]], None]] = None   # at the first row not known
     slots: dict[Instance, int] = {}
     for row in first:
-        items = pairs_of(row)
-        try:
-            if check is None:
-                check_pairs(items, primitive.name)
-            else:
-                check(row)
-            first[row] = slots.setdefault(primitive.instance(items), len(slots))
-        except LfdError as error:
-            raise type(error)(f'candidate {rows.index(row)}: {error}', error.reason) from None
+        instance = known.get(row)
+        if instance is None:
+            items = pairs_of(row)
+            try:
+                if not names:
+                    check_pairs(items, primitive.name)
+                else:
+                    check = check or _values_checker(names, primitive.name)
+                    check(row)
+                instance = primitive.instance(items)
+            except LfdError as error:
+                raise type(error)(f'candidate {rows.index(row)}: {error}',
+                                  error.reason) from None
+            if len(known) >= VALIDATED_MEMO_SIZE:
+                known.clear()
+            known[row] = instance
+        first[row] = slots.setdefault(instance, len(slots))
     return Candidates(tuple(slots), column(first, rows))
 
 
