@@ -19,7 +19,7 @@ from pathlib import Path
 
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import LfdError, load_params_file, primitives_config, TeachingSession
-from lfd_ambiguity.core.acting import candidates
+from lfd_ambiguity.core.acting import candidates, choosers
 from lfd_ambiguity.core.acting.candidates import Candidates, rank
 from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior
 from lfd_ambiguity.core.acting.strategies import choose_with, STRATEGIES
@@ -227,3 +227,26 @@ def test_rows_validated_before_answer_alike_and_bad_rows_are_refused_every_time(
     assert known.of(primitive, ('type', 'colour')) is rows
     assert known.of(primitive, ('colour', 'type')) == {}
     assert known.of(primitive, ('type', 'colour')) == {}   # one list kept: the other's gone
+
+
+def test_a_state_keeps_its_assignments_and_the_next_state_finds_its_own(monkeypatch):
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+
+    def accepted(choice):
+        return [(p.name, p.acceptable_values) for p in choice.assignment]
+    row = (['type', 'colour'], ['ball', 'green'])
+    before = [('type', ('ball',)), ('colour', ('green',))]
+    assert accepted(session.choose_rows('grip', *row)) == before
+    assert accepted(session.choose_rows('grip', *row)) == before
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'red')])   # a new state
+    after = [('type', ('ball',)), ('colour', ('red', 'green'))]
+    assert accepted(session.choose_rows('grip', *row)) == after
+    fresh = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    for colour in ('green', 'red'):
+        fresh.demonstrate('grip', [('type', 'ball'), ('colour', colour)])
+    assert fresh.choose_rows('grip', *row) == session.choose_rows('grip', *row)
+    assert fresh.choose('grip') == session.choose('grip')   # without candidates too
+    monkeypatch.setattr(choosers, 'MAX_KEPT_ASSIGNMENTS', 0)   # nothing kept: the same
+    assert accepted(TeachingSession(fresh.configs).choose_rows('grip', *row)) == before
+    assert accepted(session.choose_rows('grip', *row)) == after

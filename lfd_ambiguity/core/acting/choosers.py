@@ -103,9 +103,29 @@ def with_hypothesis(choice: Choice, primitive: Primitive,
                   choice.ranking, choice.strategy, tuple(listed))
 
 
+#: Most assignments kept per state (per hypothesis space, see ``_assignment``).
+MAX_KEPT_ASSIGNMENTS = 256
+
+
 def _assignment(space: HypothesisSpace, instance: Instance
                 ) -> tuple[tuple[ParameterChoice, ...], tuple[Instance, ...]]:
-    """Return the assignment in the most specific hypothesis holding ``instance`` (and Ĥ's)."""
+    """
+    Return the assignment in the most specific hypothesis holding ``instance`` (and Ĥ's).
+
+    A space is one state and never changes (a new state is a new space), so what it gives an
+    instance is kept on it: a robot asks about the same objects until the state changes.
+    """
+    kept = getattr(space, '__dict__', {}).setdefault('_kept_assignments', {})
+    found = kept.get(instance)
+    if found is None:
+        found = _assignment_of(space, instance)
+        if len(kept) < MAX_KEPT_ASSIGNMENTS:
+            kept[instance] = found
+    return found
+
+
+def _assignment_of(space: HypothesisSpace, instance: Instance
+                   ) -> tuple[tuple[ParameterChoice, ...], tuple[Instance, ...]]:
     if space.kind == 'unrestricted':   # D plus the choice (negatives never hold D)
         return instances_assignment(space.primitive, _demonstrated(space), instance)
     hypothesis = space.most_specific(instance)
