@@ -19,7 +19,8 @@ The same requests as ``make bench`` (100 candidates cycling the bench's demonstr
 Instance[] and in the compact form, after those demonstrations): the handler on_choose, split
 into the core's choice (``session.choose``) and the response fill (``fill_choice``), and
 rclpy's serialisation of the request and the response each way, against a std_srvs Trigger.
-Medians of interleaved repeats; ``--profile`` adds cProfile's top functions of on_choose on
+Medians of interleaved repeats, ``[new state]`` being on_choose's first ask after the state
+changed (see :func:`parts`); ``--profile`` adds cProfile's top functions of on_choose on
 the compact request. Run: ``.venv/bin/python -m benchmarks.bench_choose``. Another tree is
 timed with the same script from a folder holding links to its ``lfd_ambiguity`` and to this
 ``benchmarks`` (run from that folder: the current one comes first on the path).
@@ -27,13 +28,14 @@ timed with the same script from a folder holding links to its ``lfd_ambiguity`` 
 
 import argparse
 import cProfile
+import dataclasses
 import os
 from pathlib import Path
 import pstats
 import statistics
 import sys
 import time
-from typing import Any, Callable
+from typing import Any, Callable, Union
 
 from lfd_ambiguity.core import load_params_file, primitives_config, TeachingSession
 from lfd_ambiguity.node.conversion import fill_choice, pairs
@@ -48,17 +50,37 @@ from .ros_client import candidates_request
 CONFIG = Path(__file__).resolve().parent.parent / 'config' / 'grip.yaml'
 
 
-def parts(session: TeachingSession, request: Any) -> dict[str, Callable[[], Any]]:
-    """Return the timed parts of one choose_parameters call on ``request``."""
+#: A timed part: the call, or (an untimed set-up run just before it, the call).
+Part = Union[Callable[[], Any], tuple[Callable[[], Any], Callable[[], Any]]]
+
+
+def parts(session: TeachingSession, request: Any) -> dict[str, Part]:
+    """
+    Return the timed parts of one choose_parameters call on ``request``.
+
+    The handler gets a freshly deserialised request each time, as over DDS (new strings, whose
+    hashes are not known yet); ``[new state]`` is on_choose when the state has just changed:
+    what the state keeps per request (its space's kept shares, assignments, choices) forgotten.
+    """
     response = ChooseParameters.Response()
     on_choose(session, request, response)
     assert response.success, response.message
     request_bytes, response_bytes = serialize_message(request), serialize_message(response)
     choice = core_choice(session, request)
+    fresh = [request]
+
+    def renew() -> None:
+        fresh[0] = deserialize_message(request_bytes, type(request))
+
+    def new_state() -> None:
+        renew()
+        forget_state(session)
     return {
-        'on_choose': lambda: on_choose(session, request, ChooseParameters.Response()),
-        '(choose': lambda: core_choice(session, request),
+        'on_choose': (renew, lambda: on_choose(session, fresh[0], ChooseParameters.Response())),
+        '(choose': (renew, lambda: core_choice(session, fresh[0])),
         'fill)': lambda: fill_choice(ChooseParameters.Response(), choice),
+        '[new state]': (new_state,
+                        lambda: on_choose(session, fresh[0], ChooseParameters.Response())),
         'request serialise': lambda: serialize_message(request),
         'request deserialise': lambda: deserialize_message(request_bytes,
                                                            ChooseParameters.Request),
@@ -68,6 +90,15 @@ def parts(session: TeachingSession, request: Any) -> dict[str, Callable[[], Any]
     }
 
 
+def forget_state(session: TeachingSession) -> None:
+    """Drop what each current hypothesis space keeps beside its fields (a new state's start)."""
+    for learner in session.learners.values():
+        space = learner.hypotheses
+        own = {f.name for f in dataclasses.fields(space)}
+        for key in [k for k in vars(space) if k not in own]:
+            del vars(space)[key]
+
+
 def core_choice(session: TeachingSession, request: Any) -> Any:
     """Return the core's choice for ``request``, as on_choose asks for it (compact form)."""
     return session.choose(request.primitive, [pairs(c.parameters) for c in request.candidates],
@@ -75,7 +106,7 @@ def core_choice(session: TeachingSession, request: Any) -> Any:
                           request.candidate_values)
 
 
-def trigger_parts() -> dict[str, Callable[[], Any]]:
+def trigger_parts() -> dict[str, Part]:
     """Return the same wire parts for a std_srvs Trigger (the bare relay's service)."""
     request, response = Trigger.Request(), Trigger.Response(success=True)
     request_bytes, response_bytes = serialize_message(request), serialize_message(response)
@@ -97,19 +128,22 @@ def main() -> None:
                         help="cProfile's top 25 functions (internal time) of on_choose, compact")
     args = parser.parse_args()
     primitive, config = next(iter(primitives_config(load_params_file(str(CONFIG))).items()))
-    session = TeachingSession({primitive: config})
     cycle = steady_cycle(config.primitive.value_sets)
-    for instance in cycle:
-        session.demonstrate(primitive, instance)
-    cases: dict[str, dict[str, Callable[[], Any]]] = {'trigger': trigger_parts()}
+    cases: dict[str, dict[str, Part]] = {'trigger': trigger_parts()}
     for label, compact in (('nested', False), ('compact', True)):
+        session = TeachingSession({primitive: config})   # one per case: [new state] forgets
+        for instance in cycle:
+            session.demonstrate(primitive, instance)
         request = candidates_request(primitive, cycle, args.candidates, compact)
         request.strategy = args.strategy
         cases[label] = parts(session, request)
     samples = {(c, p): [] for c, timed in cases.items() for p in timed}
     for _ in range(args.repeats):   # interleaved: a load spike hits every part alike
         for key in samples:
-            call = cases[key[0]][key[1]]
+            part = cases[key[0]][key[1]]
+            setup, call = part if isinstance(part, tuple) else (None, part)
+            if setup is not None:
+                setup()
             start = time.perf_counter_ns()
             call()
             samples[key].append(time.perf_counter_ns() - start)
@@ -119,15 +153,16 @@ def main() -> None:
     for case, timed in cases.items():
         medians = {p: statistics.median(samples[(case, p)]) / 1000 for p in timed}
         cells = '  '.join(f'{p} {v:7.1f}' for p, v in medians.items())
-        total = sum(v for p, v in medians.items() if not p.startswith(('(', 'fill)')))
+        total = sum(v for p, v in medians.items() if not p.startswith(('(', 'fill)', '[')))
         print(f'  {case:8s} total {total:7.1f}   {cells}')
     if args.profile:
-        call = cases['compact']['on_choose']
+        setup, call = cases['compact']['on_choose']
         profiler = cProfile.Profile()
-        profiler.enable()
         for _ in range(args.repeats * 5):
+            setup()
+            profiler.enable()
             call()
-        profiler.disable()
+            profiler.disable()
         pstats.Stats(profiler, stream=sys.stdout).sort_stats('tottime').print_stats(25)
 
 
