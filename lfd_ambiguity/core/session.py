@@ -31,7 +31,7 @@ from typing import Any, Callable, Iterable, Iterator, NamedTuple, Optional, Sequ
 import uuid
 
 from .acting.candidates import Candidates, KnownRows, validated
-from .acting.choosers import Choice
+from .acting.choosers import Choice, kept_support_choices, MAX_KEPT_CHOICES, MAX_KEPT_VALUES
 from .acting.explanations import explain, Explanations
 from .acting.intents import Intent
 from .acting.strategies import choose_with, DEFAULT_STRATEGY, STRATEGIES
@@ -588,12 +588,42 @@ class TeachingSession:
             raise self._refused_choice(DemonstrationError(
                 f'compact candidates: {len(values)} values do not fill rows of the '
                 f'{width} names in candidate_parameters', 'ragged_candidates'))
+        kept, key, found = self._kept_choice(primitive, strategy, names, values)
+        if found is not None:   # this state answered this very request before
+            self.tally['choose.received'] += 1
+            return found
         flat = iter(values)
         rows = list(zip(*([flat] * width)))   # consecutive groups of ``width`` values
         names = tuple(names)
-        return self._chosen(primitive, strategy, lambda learner: validated(
+        choice = self._chosen(primitive, strategy, lambda learner: validated(
             learner.primitive, rows, lambda row: tuple(zip(names, row)), names,
             self._known_rows.of(learner.primitive, names)))
+        if kept is not None:
+            if len(kept) >= MAX_KEPT_CHOICES:
+                kept.clear()
+            kept[key] = choice
+        return choice
+
+    def _kept_choice(self, primitive: str, strategy: str, names: Sequence[str],
+                     values: Sequence[str]) -> tuple[Optional[dict], tuple, Optional[Choice]]:
+        """
+        Return the support choices the current state keeps, this request's key and its choice.
+
+        (None, (), None) for another strategy, an unknown primitive, a request too large to
+        keep or one that does not hash: those are answered without.
+        """
+        if (strategy or self.choose_strategy) != 'support' or not isinstance(primitive, str) \
+                or len(values) > MAX_KEPT_VALUES:
+            return None, (), None
+        learner = self.learners.get(primitive)
+        if learner is None:
+            return None, (), None
+        kept = kept_support_choices(learner.hypotheses)
+        key = (tuple(names), tuple(values))
+        try:
+            return kept, key, kept.get(key)
+        except TypeError:
+            return None, (), None
 
     def explain(self, primitive: str, top_n: int, containing: Pairs = ()) -> Explanations:
         """Return the ``top_n`` most probable hypotheses of a primitive with phrases."""

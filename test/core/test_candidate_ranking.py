@@ -24,6 +24,7 @@ from lfd_ambiguity.core.acting.candidates import Candidates, rank
 from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior
 from lfd_ambiguity.core.acting.strategies import choose_with, STRATEGIES
 from lfd_ambiguity.core.limits import check_pairs
+import oracles
 import pytest
 from test_strategies import learners
 
@@ -250,3 +251,85 @@ def test_a_state_keeps_its_assignments_and_the_next_state_finds_its_own(monkeypa
     monkeypatch.setattr(choosers, 'MAX_KEPT_ASSIGNMENTS', 0)   # nothing kept: the same
     assert accepted(TeachingSession(fresh.configs).choose_rows('grip', *row)) == before
     assert accepted(session.choose_rows('grip', *row)) == after
+
+
+ROWS = st.lists(st.tuples(st.sampled_from(TYPES[:2]), st.sampled_from(COLOURS[:3])),
+                min_size=1, max_size=6)
+
+
+@settings(max_examples=120, deadline=None)
+@given(space=st.sampled_from(['power_set', 'unrestricted']),
+       steps=st.lists(st.one_of(st.tuples(st.sampled_from(['right', 'wrong']),
+                                          st.sampled_from(TYPES[:2]),
+                                          st.sampled_from(COLOURS[:3])),
+                                st.tuples(st.just('choose'), ROWS, st.booleans())),
+                      max_size=14))
+def test_kept_support_choices_equal_the_oracle_and_a_choice_made_afresh(space, steps):
+    session = TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': space, 'parameters': ['type', 'colour'], 'type': {'values': TYPES[:2]},
+        'colour': {'values': COLOURS[:3]}}}))
+    positives, negatives = [], []
+    for step in steps:
+        if step[0] != 'choose':
+            kind, t, c = step
+            try:
+                session.feedback('grip', [('type', t), ('colour', c)], kind == 'right')
+            except LfdError:
+                continue
+            (positives if kind == 'right' else negatives).append((t, c))
+            continue
+        _, rows, twice = step
+        learner = session.learners['grip']
+        received = session.tally['choose.received']
+        answers = [session.choose_rows('grip', ['type', 'colour'], [v for r in rows for v in r])
+                   for _ in range(1 + twice)]
+        assert session.tally['choose.received'] == received + 1 + twice
+        afresh = choosers.choose(learner.hypotheses, [tuple(r) for r in rows])
+        assert answers == [afresh] * (1 + twice)
+        truth = oracles.hypotheses(learner.initial_space, positives, negatives)
+        if not truth:
+            assert not afresh.success
+            continue
+        exact = [Fraction(sum(oracles.contains(learner.initial_space, h, r) for h in truth),
+                          len(truth)) for r in rows]
+        assert list(afresh.ranking.confidence) == [float(x) for x in exact]
+        assert list(afresh.ranking.order) == sorted(
+            range(len(rows)), key=lambda k: (exact[k] == 0, -exact[k], k))
+    for kept in (choosers.kept_support_choices(session.learners['grip'].hypotheses),):
+        assert len(kept) <= choosers.MAX_KEPT_CHOICES
+
+
+def test_support_choices_are_kept_per_state_bounded_and_never_for_refusals(monkeypatch):
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+    space = session.learners['grip'].hypotheses
+    request = (['type', 'colour'], ['cube', 'red', 'ball', 'green'])
+    first = session.choose_rows('grip', *request)
+    assert session.choose_rows('grip', *request) is first   # kept, not counted again
+    assert session.choose_rows('grip', *request, 'support') is first
+    assert session.choose_rows('grip', *request, 'most_specific') is not \
+        session.choose_rows('grip', *request, 'most_specific')   # support only
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])   # nothing new
+    assert session.learners['grip'].hypotheses is space
+    assert session.choose_rows('grip', *request) is first   # the same state: the same answer
+    session.demonstrate('grip', [('type', 'cube'), ('colour', 'green')])
+    after = session.choose_rows('grip', *request)
+    assert after != first and after.ranking.confidence == (0.5, 1.0)   # red not shown yet
+    refused = session.refused.total()
+    for _ in range(2):
+        with pytest.raises(LfdError):
+            session.choose_rows('grip', ['type', 'colour'], ['cube', 'purple'])
+        with pytest.raises(LfdError):
+            session.choose_rows('grip', *request, 'greedy')
+    assert session.refused.total() == refused + 4
+    kept = choosers.kept_support_choices(session.learners['grip'].hypotheses)
+    for k in range(3 * choosers.MAX_KEPT_CHOICES):
+        session.choose_rows('grip', ['type', 'colour'], ['cube', 'red'] * (k + 1))
+        assert len(kept) <= choosers.MAX_KEPT_CHOICES
+    kept.clear()
+    session.choose_rows('grip', ['type', 'colour'], ['cube', 'red'] * 513)   # 1026 values
+    assert not kept   # too large to keep
+    with pytest.raises(LfdError) as unhashable:   # names that do not hash: refused as before
+        session.choose_rows('grip', (['type'], 'colour'), ['cube', 'red'])
+    assert unhashable.value.reason == 'bad_type'
+    assert not kept

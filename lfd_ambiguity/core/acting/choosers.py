@@ -105,6 +105,21 @@ def with_hypothesis(choice: Choice, primitive: Primitive,
 
 #: Most assignments kept per state (per hypothesis space, see ``_assignment``).
 MAX_KEPT_ASSIGNMENTS = 256
+#: Most support choices kept per state (see ``kept_support_choices``), and the largest
+#: request kept, in values: what is held stays small whatever a peer sends.
+MAX_KEPT_CHOICES = 8
+MAX_KEPT_VALUES = 1024
+
+
+def kept_support_choices(space: HypothesisSpace) -> dict[tuple, Choice]:
+    """
+    Return the support choices kept on a space, by request (see MAX_KEPT_CHOICES).
+
+    A support choice depends only on the space and the candidates, and a space never changes
+    (a new state is a new space): asked again about the same scene in the same state, the
+    answer is the one given before, exactly, without validating and counting again.
+    """
+    return getattr(space, '__dict__', {}).setdefault('_kept_support_choices', {})
 
 
 def _assignment(space: HypothesisSpace, instance: Instance
