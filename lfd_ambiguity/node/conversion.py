@@ -17,7 +17,7 @@
 from array import array
 from fractions import Fraction
 import json
-from typing import Any, Optional, Sequence
+from typing import Any, NamedTuple, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from lfd_ambiguity_msgs.msg import (Ambiguity as AmbiguityMsg, CartSetState, Demonstration,
@@ -128,6 +128,35 @@ class AmbiguityMessages:
         return msg
 
 
+class _ChoiceFields(NamedTuple):
+    """A choice's response fields that take a pass over its candidates, built once."""
+
+    message: str
+    ranking: array
+    confidence: array
+    acceptable: list
+
+
+#: The latest choices' response fields, by identity (the core keeps a state's choices).
+_FILLED: dict[int, tuple[Choice, _ChoiceFields]] = {}
+#: How many choices' fields are held.
+FILLED_CHOICES = 16
+
+
+def _choice_fields(choice: Choice) -> _ChoiceFields:
+    held = _FILLED.get(id(choice))
+    if held is None or held[0] is not choice:
+        ranking = choice.ranking
+        fields = _ChoiceFields(
+            choice.message + ''.join(f'; {p.name} {p.value} is {p.numeric_range}'
+                                     for p in choice.assignment if p.numeric_range),
+            array('i', ranking.order), array('d', ranking.confidence), list(ranking.acceptable))
+        if len(_FILLED) >= FILLED_CHOICES:
+            _FILLED.clear()
+        held = _FILLED[id(choice)] = (choice, fields)
+    return held[1]
+
+
 def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
     """
     Copy the core's choice into a ChooseParameters response.
@@ -135,12 +164,12 @@ def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
     A binned parameter's numeric range is also said in the message ('; size m is [0.03, 0.06)').
 
     The ranking goes into primitive arrays (array.array: taken as is by rclpy, copied as one
-    block on the wire), never one message per candidate.
+    block on the wire), never one message per candidate; built once per choice (the core gives
+    a state's choice again for the same request), each response gets its own copies.
     """
+    fields = _choice_fields(choice)
     response.success = choice.success
-    response.message = choice.message + ''.join(
-        f'; {p.name} {p.value} is {p.numeric_range}' for p in choice.assignment
-        if p.numeric_range)
+    response.message = fields.message
     response.assignment = [
         ParameterChoiceMsg(name=p.name, acceptable_values=list(p.acceptable_values),
                            value=p.value, numeric_range=p.numeric_range)
@@ -148,10 +177,9 @@ def fill_choice(response: ChooseParameters.Response, choice: Choice) -> None:
     response.chosen_candidate = choice.chosen_candidate
     response.confidence = choice.confidence
     response.strategy = choice.strategy
-    ranking = choice.ranking
-    response.ranking = array('i', ranking.order)
-    response.candidate_confidence = array('d', ranking.confidence)
-    response.candidate_acceptable = list(ranking.acceptable)
+    response.ranking = fields.ranking[:]
+    response.candidate_confidence = fields.confidence[:]
+    response.candidate_acceptable = fields.acceptable[:]
 
 
 def _fraction(value: Optional[Fraction]) -> str:

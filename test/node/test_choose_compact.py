@@ -17,6 +17,7 @@
 from pathlib import Path
 
 from lfd_ambiguity.core import primitives_config, TeachingSession
+from lfd_ambiguity.node.message_handlers import on_choose
 from lfd_ambiguity_msgs.msg import Instance
 from lfd_ambiguity_msgs.srv import ChooseParameters
 import pytest
@@ -115,3 +116,27 @@ def test_malformed_compact_candidates_are_refused(taught, fields, fragment):
     assert not answer.success and fragment in answer.message, answer.message
     assert answer.chosen_candidate == -1
     assert taught.choose().success   # the node keeps answering
+
+
+def test_a_kept_choice_fills_equal_responses_each_with_its_own_arrays(grip_config):
+    def taught() -> TeachingSession:
+        session = TeachingSession(primitives_config(grip_config))
+        session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+        return session
+    session = taught()
+    request = ChooseParameters.Request(
+        primitive='grip', candidate_parameters=['type', 'colour'],
+        candidate_values=['cube', 'red', 'ball', 'blue', 'ball', 'green'] * 5)
+    first, again = ChooseParameters.Response(), ChooseParameters.Response()
+    on_choose(session, request, first)
+    assert (first.chosen_candidate, list(first.ranking[:3])) == (2, [2, 5, 8])
+    first.ranking[0], first.candidate_confidence[0] = 99, -1.0   # a caller's own copies
+    first.candidate_acceptable[0] = None
+    first.assignment[0].acceptable_values.append('pyramid')
+    on_choose(session, request, again)
+    afresh = ChooseParameters.Response()
+    on_choose(taught(), request, afresh)
+    assert again == afresh
+    assert (again.ranking[0], again.candidate_confidence[0]) == (2, 0.25)
+    assert again.candidate_acceptable[0] is True and again.assignment[0].acceptable_values == \
+        ['ball']
