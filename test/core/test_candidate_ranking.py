@@ -14,13 +14,17 @@
 
 """Ranking each distinct candidate once equals scoring and sorting every candidate alone."""
 
+from fractions import Fraction
 from pathlib import Path
 
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import LfdError, load_params_file, primitives_config, TeachingSession
+from lfd_ambiguity.core.acting import candidates, choosers
+from lfd_ambiguity.core.acting.candidates import Candidates, rank
 from lfd_ambiguity.core.acting.exact_posterior import ExactPosterior
 from lfd_ambiguity.core.acting.strategies import choose_with, STRATEGIES
 from lfd_ambiguity.core.limits import check_pairs
+import oracles
 import pytest
 from test_strategies import learners
 
@@ -126,9 +130,11 @@ def test_session_validates_distinct_rows_like_each_candidate_in_order(
             expected_error = (f'candidate {k}: {error}', error.reason)
             break
     answers = []
+    flat = [v for p in pairs for _, v in p]
+    # The rows twice: the second time each valid row is known (validated before).
     for ask in (lambda: session.choose('grip', pairs, strategy),
-                lambda: session.choose_rows('grip', names, [v for p in pairs for _, v in p],
-                                            strategy)):
+                lambda: session.choose_rows('grip', names, flat, strategy),
+                lambda: session.choose_rows('grip', names, flat, strategy)):
         refused = session.refused.total()
         try:
             answers.append(ask())
@@ -138,8 +144,8 @@ def test_session_validates_distinct_rows_like_each_candidate_in_order(
             continue
         assert expected_error is None
     if expected_error is None:
-        by_pairs, by_rows = answers
-        assert by_pairs == by_rows
+        by_pairs, by_rows, by_known_rows = answers
+        assert by_pairs == by_rows == by_known_rows
         learner = session.learners['grip']
         instances = [learner.primitive.instance(p) for p in pairs]
         assert by_rows == _alone(learner, strategy, instances)
@@ -158,3 +164,172 @@ def test_column_names_are_checked_once_and_still_worded_as_for_one_candidate():
     with pytest.raises(LfdError) as refused:
         session.choose_rows('grip', ['type', 'colour'], ['ball', 'red', 'ball', 'x' * 300])
     assert str(refused.value).startswith("candidate 1: grip: value of parameter 'colour' is 300")
+
+
+def test_confidences_equal_as_floats_are_ranked_by_their_exact_values():
+    third = Fraction(1, 3)
+    above = third + Fraction(1, 10 ** 30)   # the same float, a larger fraction
+    assert float(third) == float(above)
+    ranking = rank(Candidates.of([('x',), ('y',), ('z',), ('x',)]), [third, above, third],
+                   [True, True, True])
+    assert ranking.order == (1, 0, 2, 3)
+    assert ranking.confidence == (float(third),) * 4
+    assert ranking.acceptable == (True,) * 4
+
+
+@settings(max_examples=300, deadline=None)
+@given(which=st.lists(st.integers(0, 3), min_size=1, max_size=30),
+       scores=st.lists(st.tuples(st.booleans(), st.integers(0, 2), st.booleans()),
+                       min_size=4, max_size=4))
+def test_rank_equals_sorting_every_candidate_by_its_exact_key(which, scores):
+    # Near-ties: every confidence rounds to the same float unless it is a float already.
+    third = Fraction(1, 3)
+    confidences = [float(third + k) if as_float else third + Fraction(k, 10 ** 30)
+                   for _, k, as_float in scores]
+    acceptable = [a for a, _, _ in scores]
+    candidates = Candidates(tuple((f'i{j}',) for j in range(4)), tuple(which))
+    ranking = rank(candidates, confidences, acceptable)
+    expected = sorted(range(len(which)), key=lambda k: (
+        not acceptable[which[k]], -confidences[which[k]], k))
+    assert list(ranking.order) == expected
+    assert ranking.confidence == tuple(float(confidences[j]) for j in which)
+    assert ranking.acceptable == tuple(acceptable[j] for j in which)
+
+
+def test_rows_validated_before_answer_alike_and_bad_rows_are_refused_every_time(monkeypatch):
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+    first = session.choose_rows('grip', ['type', 'colour'], ['cube', 'red', 'ball', 'green'])
+    assert first.chosen_candidate == 1
+    assert session.choose_rows('grip', ['type', 'colour'], ['cube', 'red', 'ball', 'green']) \
+        == first
+    # The same values under other names are other rows: validated as such.
+    assert session.choose_rows('grip', ['colour', 'type'], ['red', 'cube', 'green', 'ball']) \
+        == first
+    with pytest.raises(LfdError) as refused:
+        session.choose_rows('grip', ['colour', 'type'], ['cube', 'red'])
+    assert refused.value.reason == 'unknown_value'
+    for _ in range(2):   # a refused row is never kept as known
+        with pytest.raises(LfdError) as refused:
+            session.choose_rows('grip', ['type', 'colour'], ['ball', 'green', 'ball', 'purple'])
+        assert str(refused.value).startswith('candidate 1: grip: ')
+    # Bounded: past the limit the known rows start again, answers unchanged.
+    monkeypatch.setattr(candidates, 'VALIDATED_MEMO_SIZE', 1)
+    monkeypatch.setattr(candidates, 'KNOWN_NAME_LISTS', 1)
+    for names, row in ((['type', 'colour'], ['cube', 'red', 'ball', 'green']),
+                       (['colour', 'type'], ['red', 'cube', 'green', 'ball'])):
+        for _ in range(2):
+            assert session.choose_rows('grip', names, row) == first
+    known = candidates.KnownRows()
+    primitive = session.learners['grip'].primitive
+    assert known.of(primitive, [['unhashable']]) is None
+    rows = known.of(primitive, ('type', 'colour'))
+    rows[('ball', 'green')] = ('ball', 'green')
+    assert known.of(primitive, ('type', 'colour')) is rows
+    assert known.of(primitive, ('colour', 'type')) == {}
+    assert known.of(primitive, ('type', 'colour')) == {}   # one list kept: the other's gone
+
+
+def test_a_state_keeps_its_assignments_and_the_next_state_finds_its_own(monkeypatch):
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+
+    def accepted(choice):
+        return [(p.name, p.acceptable_values) for p in choice.assignment]
+    row = (['type', 'colour'], ['ball', 'green'])
+    before = [('type', ('ball',)), ('colour', ('green',))]
+    assert accepted(session.choose_rows('grip', *row)) == before
+    assert accepted(session.choose_rows('grip', *row)) == before
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'red')])   # a new state
+    after = [('type', ('ball',)), ('colour', ('red', 'green'))]
+    assert accepted(session.choose_rows('grip', *row)) == after
+    fresh = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    for colour in ('green', 'red'):
+        fresh.demonstrate('grip', [('type', 'ball'), ('colour', colour)])
+    assert fresh.choose_rows('grip', *row) == session.choose_rows('grip', *row)
+    assert fresh.choose('grip') == session.choose('grip')   # without candidates too
+    monkeypatch.setattr(choosers, 'MAX_KEPT_ASSIGNMENTS', 0)   # nothing kept: the same
+    assert accepted(TeachingSession(fresh.configs).choose_rows('grip', *row)) == before
+    assert accepted(session.choose_rows('grip', *row)) == after
+
+
+ROWS = st.lists(st.tuples(st.sampled_from(TYPES[:2]), st.sampled_from(COLOURS[:3])),
+                min_size=1, max_size=6)
+
+
+@settings(max_examples=120, deadline=None)
+@given(space=st.sampled_from(['power_set', 'unrestricted']),
+       steps=st.lists(st.one_of(st.tuples(st.sampled_from(['right', 'wrong']),
+                                          st.sampled_from(TYPES[:2]),
+                                          st.sampled_from(COLOURS[:3])),
+                                st.tuples(st.just('choose'), ROWS, st.booleans())),
+                      max_size=14))
+def test_kept_support_choices_equal_the_oracle_and_a_choice_made_afresh(space, steps):
+    session = TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': space, 'parameters': ['type', 'colour'], 'type': {'values': TYPES[:2]},
+        'colour': {'values': COLOURS[:3]}}}))
+    positives, negatives = [], []
+    for step in steps:
+        if step[0] != 'choose':
+            kind, t, c = step
+            try:
+                session.feedback('grip', [('type', t), ('colour', c)], kind == 'right')
+            except LfdError:
+                continue
+            (positives if kind == 'right' else negatives).append((t, c))
+            continue
+        _, rows, twice = step
+        learner = session.learners['grip']
+        received = session.tally['choose.received']
+        answers = [session.choose_rows('grip', ['type', 'colour'], [v for r in rows for v in r])
+                   for _ in range(1 + twice)]
+        assert session.tally['choose.received'] == received + 1 + twice
+        afresh = choosers.choose(learner.hypotheses, [tuple(r) for r in rows])
+        assert answers == [afresh] * (1 + twice)
+        truth = oracles.hypotheses(learner.initial_space, positives, negatives)
+        if not truth:
+            assert not afresh.success
+            continue
+        exact = [Fraction(sum(oracles.contains(learner.initial_space, h, r) for h in truth),
+                          len(truth)) for r in rows]
+        assert list(afresh.ranking.confidence) == [float(x) for x in exact]
+        assert list(afresh.ranking.order) == sorted(
+            range(len(rows)), key=lambda k: (exact[k] == 0, -exact[k], k))
+    for kept in (choosers.kept_support_choices(session.learners['grip'].hypotheses),):
+        assert len(kept) <= choosers.MAX_KEPT_CHOICES
+
+
+def test_support_choices_are_kept_per_state_bounded_and_never_for_refusals(monkeypatch):
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+    space = session.learners['grip'].hypotheses
+    request = (['type', 'colour'], ['cube', 'red', 'ball', 'green'])
+    first = session.choose_rows('grip', *request)
+    assert session.choose_rows('grip', *request) is first   # kept, not counted again
+    assert session.choose_rows('grip', *request, 'support') is first
+    assert session.choose_rows('grip', *request, 'most_specific') is not \
+        session.choose_rows('grip', *request, 'most_specific')   # support only
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])   # nothing new
+    assert session.learners['grip'].hypotheses is space
+    assert session.choose_rows('grip', *request) is first   # the same state: the same answer
+    session.demonstrate('grip', [('type', 'cube'), ('colour', 'green')])
+    after = session.choose_rows('grip', *request)
+    assert after != first and after.ranking.confidence == (0.5, 1.0)   # red not shown yet
+    refused = session.refused.total()
+    for _ in range(2):
+        with pytest.raises(LfdError):
+            session.choose_rows('grip', ['type', 'colour'], ['cube', 'purple'])
+        with pytest.raises(LfdError):
+            session.choose_rows('grip', *request, 'greedy')
+    assert session.refused.total() == refused + 4
+    kept = choosers.kept_support_choices(session.learners['grip'].hypotheses)
+    for k in range(3 * choosers.MAX_KEPT_CHOICES):
+        session.choose_rows('grip', ['type', 'colour'], ['cube', 'red'] * (k + 1))
+        assert len(kept) <= choosers.MAX_KEPT_CHOICES
+    kept.clear()
+    session.choose_rows('grip', ['type', 'colour'], ['cube', 'red'] * 513)   # 1026 values
+    assert not kept   # too large to keep
+    with pytest.raises(LfdError) as unhashable:   # names that do not hash: refused as before
+        session.choose_rows('grip', (['type'], 'colour'), ['cube', 'red'])
+    assert unhashable.value.reason == 'bad_type'
+    assert not kept

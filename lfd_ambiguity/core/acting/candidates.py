@@ -21,15 +21,19 @@ distinct instances. Each distinct one is validated and scored once; only the fin
 """
 
 from dataclasses import dataclass
+from functools import cached_property
+from itertools import groupby
 from numbers import Real
 from operator import itemgetter
-from typing import Any, Callable, Hashable, NamedTuple, Sequence, Union
+from typing import Any, Callable, Hashable, NamedTuple, Optional, Sequence, Union
 
 from ..errors import LfdError
 from ..limits import check_count, check_pairs, check_text, MAX_CANDIDATES, MAX_PAIRS
-from ..spaces.value_sets import Instance, Primitive
+from ..spaces.value_sets import Instance, Primitive, VALIDATED_MEMO_SIZE
 
 Pairs = Sequence[tuple[str, str]]
+#: Most name lists (``candidate_parameters``) whose validated rows are kept.
+KNOWN_NAME_LISTS = 64
 
 
 @dataclass(frozen=True)
@@ -60,6 +64,17 @@ class Candidates:
         """Return every candidate's instance, in request order."""
         return [self.distinct[j] for j in self.which]
 
+    def spread(self, per_distinct: Sequence) -> tuple:
+        """Return per candidate, in request order, the entry of its distinct instance."""
+        if len(self.distinct) == 1:
+            return (per_distinct[0],) * len(self.which)
+        return self._spreader(per_distinct)
+
+    @cached_property
+    def _spreader(self) -> Callable[[Sequence], tuple]:
+        """One itemgetter over ``which``, built once for every column of a ranking."""
+        return lambda values: column(values, self.which)
+
 
 class Ranking(NamedTuple):
     """Every candidate best first (``order``), and per candidate its score (request order)."""
@@ -85,22 +100,36 @@ def rank(candidates: Candidates, confidences: Sequence[Real],
     The distinct instances are ordered once by (acceptable, exact confidence); equal ones form
     one class. Candidates are then sorted stably by their class's place, so ties keep request
     order: the same ranking as sorting every candidate by (acceptable, confidence, index).
+    Rounding to float keeps order (a < b gives float(a) <= float(b)), so the floats order the
+    classes and exact values are compared only where floats are equal.
     """
     acceptable = list(acceptable)
-    by_score = sorted(range(len(acceptable)), reverse=True,   # stable: equal keep their order
-                      key=lambda j: (acceptable[j], confidences[j]))
-    place, class_of = 0, [0] * len(acceptable)
-    for before, j in zip(by_score, by_score[1:]):
-        if (acceptable[j], confidences[j]) != (acceptable[before], confidences[before]):
-            place += 1
-        class_of[j] = place
-    which = candidates.which
-    if place == 0:   # one class: request order
-        order = tuple(range(len(which)))
-    else:
-        order = tuple(sorted(range(len(which)), key=column(class_of, which).__getitem__))
-    return Ranking(order, column([float(c) for c in confidences], which),
-                   column(acceptable, which))
+    floats = [float(c) for c in confidences]
+    keys = list(zip(acceptable, floats))
+    # Stable, also reversed: equal keys keep their order.
+    by_score = sorted(range(len(keys)), key=keys.__getitem__, reverse=True)
+    place, class_of = -1, [0] * len(keys)
+    for _, tied in groupby(by_score, keys.__getitem__):
+        tied = list(tied)
+        exact = [confidences[j] for j in tied]
+        if exact.count(exact[0]) < len(exact):   # equal floats of unequal exact values
+            tied.sort(key=confidences.__getitem__, reverse=True)
+            exact = [confidences[j] for j in tied]
+            for j, value, before in zip(tied, exact, [None] + exact):
+                place += before is None or value != before
+                class_of[j] = place
+            continue
+        place += 1
+        for j in tied:
+            class_of[j] = place
+    count = len(candidates)
+    if place <= 0:   # one class (or none): request order, every candidate scored alike
+        if not keys:
+            return Ranking()
+        return Ranking(tuple(range(count)), (floats[0],) * count, (acceptable[0],) * count)
+    spread = candidates.spread
+    order = tuple(sorted(range(count), key=spread(class_of).__getitem__))
+    return Ranking(order, spread(floats), spread(acceptable))
 
 
 def column(values: Any, keys: Sequence) -> tuple:
@@ -110,33 +139,69 @@ def column(values: Any, keys: Sequence) -> tuple:
     return (values[keys[0]],) if keys else ()
 
 
+class KnownRows:
+    """
+    Rows of the compact form already validated, with their instances, per primitive and names.
+
+    Whether a row is valid, and its instance, depend only on the primitive's configuration,
+    the names and the row: a robot perceiving the same objects again is not checked again.
+    Only valid rows are kept; bounded (cleared when full).
+    """
+
+    def __init__(self) -> None:
+        self._by_names: dict[tuple, tuple[Primitive, dict[tuple, Instance]]] = {}
+
+    def of(self, primitive: Primitive, names: Sequence[str]) -> Optional[dict[tuple, Instance]]:
+        """Return the known rows of ``primitive`` under ``names`` (None if names don't hash)."""
+        try:
+            key = (primitive.name, tuple(names))
+            entry = self._by_names.get(key)
+        except TypeError:
+            return None
+        if entry is None or entry[0] is not primitive:
+            if len(self._by_names) >= KNOWN_NAME_LISTS:
+                self._by_names.clear()
+            entry = self._by_names[key] = (primitive, {})
+        return entry[1]
+
+
 def validated(primitive: Primitive, rows: Sequence[Hashable],
-              pairs_of: Callable[[Hashable], Pairs],
-              names: Sequence[str] = ()) -> Candidates:
+              pairs_of: Callable[[Hashable], Pairs], names: Sequence[str] = (),
+              known: Optional[dict[Hashable, Instance]] = None) -> Candidates:
     """
     Validate candidates given as rows, each distinct row once; refusals name the candidate.
 
     ``pairs_of(row)`` gives a row's (name, value) pairs. With ``names`` (every row has these
     parameter names, in this order: the compact form) the names are checked once. A refusal
     names the index of the first bad candidate, as a check of every candidate in order would.
+    ``known`` (see :class:`KnownRows`) holds rows validated before, and takes the new ones.
     """
     check_count(rows, MAX_CANDIDATES, 'candidates', 'too_many_candidates')
     try:
         first = dict.fromkeys(rows)   # the distinct rows, in order of first appearance
     except TypeError:   # unhashable pieces (lists): every row on its own
         return validated(primitive, range(len(rows)), lambda k: pairs_of(rows[k]))
-    check = _values_checker(names, primitive.name) if names else None
+    known = {} if known is None else known
+    check: Optional[Callable[[Sequence[str]], None]] = None   # at the first row not known
     slots: dict[Instance, int] = {}
     for row in first:
-        items = pairs_of(row)
-        try:
-            if check is None:
-                check_pairs(items, primitive.name)
-            else:
-                check(row)
-            first[row] = slots.setdefault(primitive.instance(items), len(slots))
-        except LfdError as error:
-            raise type(error)(f'candidate {rows.index(row)}: {error}', error.reason) from None
+        instance = known.get(row)
+        if instance is None:
+            items = pairs_of(row)
+            try:
+                if not names:
+                    check_pairs(items, primitive.name)
+                else:
+                    check = check or _values_checker(names, primitive.name)
+                    check(row)
+                instance = primitive.instance(items)
+            except LfdError as error:
+                raise type(error)(f'candidate {rows.index(row)}: {error}',
+                                  error.reason) from None
+            if len(known) >= VALIDATED_MEMO_SIZE:
+                known.clear()
+            known[row] = instance
+        first[row] = slots.setdefault(instance, len(slots))
     return Candidates(tuple(slots), column(first, rows))
 
 
