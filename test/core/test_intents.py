@@ -144,3 +144,41 @@ def test_the_factorised_best_instance_is_the_posteriors_and_the_enumerated_best(
     exact = {x: oracles.predictive(space, truth, x) for x in instances}
     assert exact[best] == pytest.approx(max(exact.values()), abs=1e-9)
     assert math.isclose(learner.posterior().predictive(best), exact[best], abs_tol=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(learners(negatives_ok=False))
+def test_the_factorised_best_instance_is_the_first_exact_maximum_of_the_predictive(case):
+    learner, truth, space, instances = case
+    if not truth or not isinstance(space, CartesianSpace):
+        return
+    parameters = learner.primitive.parameters
+    demonstrations = [x for x, times in learner.demonstrated.items() for _ in range(times)]
+    exact = oracles.weights(space, [learner.preference.relevance(p) for p in parameters],
+                            learner.preference.noise, demonstrations, learner.confirmed,
+                            exact=True)
+    total = sum(exact.values())
+    mass = {x: sum(w for h, w in exact.items() if oracles.contains(space, h, x)) / total
+            for x in instances}
+    top = max(mass.values())
+    factors = learner.posterior().factors
+    # Ties: certain values (demonstrated without noise, or confirmed) first, then value order.
+    first = min((x for x in instances if mass[x] == top), key=lambda x: tuple(
+        (v not in f.hard, f.family.value_set.position(v)) for f, v in zip(factors.factors, x)))
+    assert factorised_best_instance(factors) == first
+
+
+def test_a_noisy_intent_over_ten_thousand_values_takes_the_first_most_shown_value():
+    values = [f'v{k}' for k in range(10_000)]
+    config = {'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['type', 'colour'], 'noise': 0.05,
+        'type': {'values': values},
+        'colour': {'values': ['red', 'green'], 'cart_set': 'value_or_wildcard'}}}
+    learner = primitives_config(config)['grip'].learner()
+    assert learner.intent().chosen == {'type': 'v0', 'colour': 'red'}   # nothing shown yet
+    for shown, colour in (('v5', 'green'), ('v3', 'red'), ('v5', 'green'), ('v3', 'red'),
+                          ('v7', 'green')):
+        learner.demonstrate({'type': shown, 'colour': colour})
+    intent = learner.intent()
+    assert intent.chosen == {'type': 'v3', 'colour': 'green'}   # v3, v5 twice; green 3 times
+    assert intent.note == ''

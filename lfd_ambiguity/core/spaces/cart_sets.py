@@ -38,6 +38,7 @@ override with closed forms. For example, the power set over three colours:
 """
 
 from abc import ABC, abstractmethod
+from bisect import bisect_left
 from collections.abc import Iterator, Set
 from dataclasses import dataclass, field
 from itertools import chain, combinations
@@ -101,18 +102,16 @@ class CartSetFamily(ABC):
         values = self.value_set.values
         if not self.symmetric:
             return sorted(values, key=lambda v: v not in hard)
-        hard_first, picked, hard_seen, anonymous_seen = [], [], False, False
-        for v in values:
-            if v in hard:
-                if not hard_seen:
-                    hard_first.append(v)
-                hard_seen = True
-            elif v in marked:
-                picked.append(v)
-            elif not anonymous_seen:
-                picked.append(v)
-                anonymous_seen = True
-        return hard_first + picked
+        # In O(|hard| + |marked|), never a scan of V: the first unmarked value is among the
+        # first |hard| + |marked| + 1 values.
+        position, inside = self.value_set.position, self.value_set.__contains__
+        known = [v for v in hard if inside(v)]
+        picked = sorted((v for v in marked if v not in hard and inside(v)), key=position)
+        anonymous = next((v for v in values if v not in hard and v not in marked), None)
+        if anonymous is not None:
+            picked.insert(bisect_left([position(v) for v in picked], position(anonymous)),
+                          anonymous)
+        return ([min(known, key=position)] if known else []) + picked
 
     def description(self) -> dict[str, Any]:
         """Return what a journal fingerprint records of this family (plain JSON)."""
