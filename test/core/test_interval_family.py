@@ -424,3 +424,28 @@ def test_the_journal_fingerprint_records_the_family_and_the_order():
     config['grip']['size']['values'] = ['s', 'm', 'l', 'xl']
     assert [d.split(':')[0] for d in differences('grip', ordered, describe(
         primitives_config(config)['grip']))] == ['grip.size.cart_set']
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.integers(3, 14), st.sampled_from([0.05, 0.2, 0.6]), st.sampled_from([0.1, 0.5, 0.9]),
+       st.lists(st.integers(0, 13), max_size=8))
+def test_every_value_near_the_most_probable_one_is_kept_for_the_intent(n, noise, relevant,
+                                                                         shown):
+    from lfd_ambiguity.core.bayes.interval_sums import IntervalWeights
+    from lfd_ambiguity.core.bayes.member_weights import Evidence
+    values = _order(n)
+    counts: dict = {}
+    for k in shown:
+        counts[values.values[k % n]] = counts.get(values.values[k % n], 0) + 1
+    weights = IntervalWeights(IntervalFamily(values), relevant, Evidence(n, counts, noise))
+    logs = [weights.measure(frozenset((v,)), frozenset()).log_total for v in values.values]
+    top = max(logs)
+    tolerance = 1e-9
+    near = [v for v, m in zip(values.values, logs) if top - m <= tolerance * max(1.0, abs(top))]
+    kept = weights.likely_values(list(values.values), tolerance)
+    assert set(near) <= set(kept) and list(kept) == [v for v in values.values if v in kept]
+    exact = oracles.weights(CartesianSpace(Primitive('p', (values,)), (CartSet(IntervalFamily(
+        values)),)), [relevant], noise, [(v,) for v, c in counts.items() for _ in range(c)],
+        exact=True)
+    share = {v: sum(w for h, w in exact.items() if v in h[0]) for v in values.values}
+    assert max(share, key=lambda v: share[v]) in kept       # the first exact maximum

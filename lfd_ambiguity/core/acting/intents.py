@@ -94,7 +94,8 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
             best.append(most_shown(factor))
             continue
         weights = factor.weights()
-        values = factor.family.representative_values(_EMPTY, set(factor.counts))
+        values = weights.likely_values(factor.family.representative_values(
+            _EMPTY, set(factor.counts)), TIE_TOLERANCE)
         masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
         best.append(values[_first_best(weights, factor.relevant, values, masses)])
     return tuple(best)

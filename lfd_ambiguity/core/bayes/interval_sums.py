@@ -25,7 +25,7 @@ span (always so without noise).
 """
 
 import math
-from typing import Iterator
+from typing import Hashable, Iterator, Sequence
 
 import numpy as np
 
@@ -133,3 +133,40 @@ class IntervalWeights(MemberWeights):
             log_w, size = float(weights[k]), int(sizes[k])
             for start in range(int(begins[k]), int(ends[k]) + 1):
                 yield log_w, self.family.member(start, size)
+
+    def likely_values(self, values: Sequence[Hashable], tolerance: float
+                      ) -> Sequence[Hashable]:
+        """
+        Keep the positions whose share may be the largest, from every position's at once.
+
+        A run of ranges of size k starting at b..e covers position i as often as there are
+        starts in [max(b, i - k + 1), min(e, i)]: a trapezoid in i, whose second difference
+        is +1 at b and e + k + 1, -1 at e + 1 and b + k. Two cumulative sums of those give
+        every position's share in O(runs + n); their rounding is bounded (recursive summation,
+        every term >= 0 before the differences) and the bound widens the kept window, so the
+        most probable position is always kept. Only the hypotheses holding nothing required
+        are weighed here (as an intent's: no value certain).
+        """
+        n = len(self.family.value_set)
+        if len(values) != n or n < 3:
+            return values
+        weights, sizes, begins, ends = self._runs(frozenset(), frozenset())
+        if not len(weights):
+            return values
+        top = float(weights.max())
+        w = np.exp(weights - top)
+        ones = np.concatenate((w, -w, -w, w))
+        where = np.concatenate((begins, ends + 1, begins + sizes, ends + sizes + 1))
+        second = np.bincount(where, weights=ones, minlength=n + 2)
+        first = np.cumsum(second)
+        share = np.cumsum(first)[:n]
+        # Recursive summation: each sum is off by at most (terms) x eps x (sum of |terms|).
+        eps = np.finfo(float).eps
+        steps = len(ones) + 2 * (n + 2)
+        error = 1.01 * steps * eps * (n * 4 * float(w.sum()) + float(np.abs(first).sum()))
+        best = float(share.max())
+        # The largest share is at least Z / n (each range holds a value) and at most Z.
+        log_best = top + math.log(max(best, 1e-300))
+        window = tolerance * max(1.0, abs(log_best) + math.log(n)) * 2 + 1e-12
+        keep = np.flatnonzero(share >= best * (1 - window) - 2 * error)
+        return [values[k] for k in keep.tolist()]

@@ -138,6 +138,17 @@ class MemberWeights(ABC):
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
         """Those members, heaviest first, each with its log weight."""
 
+    def likely_values(self, values: Sequence[Hashable], tolerance: float
+                      ) -> Sequence[Hashable]:
+        """
+        Return, in order, the ``values`` whose share may be the largest (all, by default).
+
+        A family that can bound every value's share at once keeps those whose log share may
+        lie within ``tolerance`` x max(1, |log share|) of the largest, so an intent measures
+        only them.
+        """
+        return values
+
     def with_evidence(self, evidence: Evidence) -> 'MemberWeights':
         """Weigh the same members by new evidence (same universe and noise), sharing the prior."""
         assert evidence.noise == self.evidence.noise and evidence.universe == (
