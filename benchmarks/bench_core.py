@@ -31,6 +31,9 @@ factors) for the configured primitives, grip and Section 3 first.
    with 3 candidates on the same states; the exact decimal of an ambiguity of 10^6 digits after
    one demonstration. These print the lines a checker reads (goals: ratio <= 3, 50 x 10^4 <=
    2000 us, decimal <= 50 ms).
+7. The cases issue 12 left (round 4): the same full path and the intent after it, at |V| = 10
+   and 10^4, for a noisy power set with more than 8 distinct demonstrated values, the interval
+   family with noise, and every report after a wrong verdict (lines "<case> ratio ...").
 
 Timings are medians of many repeats, the compared cases interleaved so load on a shared
 machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
@@ -390,6 +393,73 @@ def full_path() -> None:
     print(f'choose bayesian 50 x 10^4: {median["50 x 10^4"]["choose"] * 1e6:.0f} us')
 
 
+#: The cases of section 7: (family, noise, a wrong verdict first, demonstrations per cycle).
+FLAT_CASES = {'noisy power set': (PowerSetFamily, 0.05, False, 12),
+              'interval family': (IntervalFamily, 0.05, False, 12),
+              'after a wrong verdict': (PowerSetFamily, 0.0, True, 12)}
+
+
+def flat_path_times(case: str, size: int, parameters: int = 4) -> dict[str, list[float]]:
+    """Time one cycle of section 7: each demonstration's full path, then its intent."""
+    from builtin_interfaces.msg import Time
+    from lfd_ambiguity.core import DEMONSTRATION, Event, PrimitiveConfig, TeachingSession
+    from lfd_ambiguity.node.conversion import AmbiguityMessages
+    family, noise, wrong, demonstrations = FLAT_CASES[case]
+    space = power_set_space(size, parameters, family)
+    session = TeachingSession({'grip': PrimitiveConfig(space.primitive, space,
+                                                       Preference(noise))})
+    names = space.primitive.parameters
+    if wrong:   # (v9, ..., v9) is wrong: every later report weighs the hypotheses without it
+        session.feedback('grip', [(name, 'v9') for name in names], False)
+    messages, stamp = AmbiguityMessages(), Time()
+    times: dict[str, list[float]] = {'path': [], 'intent': []}
+    clock = time.thread_time
+    for j in range(demonstrations):
+        event = Event(DEMONSTRATION, 'grip', f'd{j}',
+                      {'parameters': [[name, f'v{j % 9}'] for name in names]})
+        start = clock()
+        messages.message(session.apply(event).report, stamp)
+        middle = clock()
+        session.intent('grip')
+        times['path'].append(middle - start)
+        times['intent'].append(clock() - middle)
+    return times
+
+
+def flat_everywhere() -> None:
+    """Print 7: the cases issue 12 round 4 makes flat in |V|, |V| = 10^4 against 10."""
+    repeats = int(os.environ.get('BENCH_FLAT_REPEATS', str(max(3, REPEATS // 8))))
+    samples = {(case, size): {'path': [], 'intent': []}
+               for case in FLAT_CASES for size in (10, 10_000)}
+    gc.disable()
+    try:
+        for _ in range(repeats):
+            for case, size in samples:      # interleaved
+                for kind, times in flat_path_times(case, size).items():
+                    samples[case, size][kind] += times
+    finally:
+        gc.enable()
+    median = {key: {kind: statistics.median(t) for kind, t in kinds.items()}
+              for key, kinds in samples.items()}
+    print('7. Flat in |V| (4 parameters, 12 demonstrations of v0..v8 per cycle): the full path '
+          'as in 5 (report with the posterior, message fill), then the intent after it; CPU '
+          f'time of the thread, median of {len(samples["noisy power set", 10]["path"])}')
+    for case in FLAT_CASES:
+        small, large = median[case, 10], median[case, 10_000]
+        print(f'   {case}: path {small["path"] * 1e6:.1f} / {large["path"] * 1e6:.1f} us, '
+              f'intent {small["intent"] * 1e6:.1f} / {large["intent"] * 1e6:.1f} us '
+              '(|V| = 10 / 10^4)')
+    for case, line in (('noisy power set', 'noisy power set'),
+                       ('interval family', 'interval family'),
+                       ('after a wrong verdict', 'after a wrong verdict')):
+        print(f'{line} ratio |V|=10^4 / |V|=10: '
+              f'{median[case, 10_000]["path"] / median[case, 10]["path"]:.2f}')
+    intent = {size: statistics.median(t for case in FLAT_CASES
+                                      for t in samples[case, size]['intent'])
+              for size in (10, 10_000)}
+    print(f'intent ratio |V|=10^4 / |V|=10: {intent[10_000] / intent[10]:.2f}')
+
+
 #: Conversions the decimal benchmark times (0: its defaults; a quadratic int-to-str needs 1).
 DECIMAL_REPEATS = int(os.environ.get('BENCH_DECIMAL_REPEATS', '0'))
 #: Bits of the power of two that, times 3, has 10^6 decimal digits.
@@ -439,6 +509,7 @@ def main() -> int:
     posterior_report()
     full_path()
     decimal_of_a_million_digits()
+    flat_everywhere()
     print(f'load average after: {os.getloadavg()[0]:.2f}')
     return 0
 

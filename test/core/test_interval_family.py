@@ -429,8 +429,8 @@ def test_the_journal_fingerprint_records_the_family_and_the_order():
 @settings(max_examples=150, deadline=None)
 @given(st.integers(3, 14), st.sampled_from([0.05, 0.2, 0.6]), st.sampled_from([0.1, 0.5, 0.9]),
        st.lists(st.integers(0, 13), max_size=8))
-def test_every_value_near_the_most_probable_one_is_kept_for_the_intent(n, noise, relevant,
-                                                                         shown):
+def test_every_value_near_the_most_probable_one_is_kept_for_the_intent(
+        n, noise, relevant, shown):
     from lfd_ambiguity.core.bayes.interval_sums import IntervalWeights
     from lfd_ambiguity.core.bayes.member_weights import Evidence
     values = _order(n)

@@ -34,6 +34,7 @@ from typing import Hashable, Iterable, Mapping, Optional, Sequence
 from .family_weights import family_weights
 from .member_weights import (every_value, Evidence, Member, MemberWeights, no_weight,
                              POSTERIOR_MAX_UNIVERSE, Scored, value_set_too_large)
+from .noisy_sums import most_shown_first, noisy_heaviest, noisy_size_sum
 from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
 from ..feedback.semirings import WeightSum
@@ -141,12 +142,34 @@ class PowerSetFactor(ParameterFactor):
         free = self.family.value_set.ordered(v for v in self.counts if v not in self.hard)
         found = noisy_power_set(self.universe, self.relevant, self.noise, self.counts,
                                 self.hard, free, self._anonymous_values)
+        if found is None:
+            found = self._noisy_by_size(free)
         if found is not None:
             total, self._best = found
             self._summed = 'noisy'
             return total
         self._summed = 'weights'
         return super().measure()
+
+    def _noisy_by_size(self, free: Sequence[Hashable]) -> Optional[tuple[WeightSum, Scored]]:
+        """Sum the noisy members by size (:mod:`noisy_sums`), or None: then the grid."""
+        hard_count = sum(self.counts.get(v, 0) for v in self.hard)
+        shown = [self.counts[v] for v in free]
+        total = noisy_size_sum(self.universe, self.relevant, self.noise, len(self.hard),
+                               hard_count, shown)
+        if total is None:
+            return None
+        heaviest = noisy_heaviest(self.universe, self.relevant, self.noise, len(self.hard),
+                                  hard_count, shown)
+        if heaviest is None:
+            return total, None
+        log_w, size, held = heaviest
+        if size == self.universe:
+            return total, (log_w, every_value(self.values))
+        picked = most_shown_first(free, self.counts, held)
+        extra = size - len(self.hard) - held
+        return total, (log_w, self.hard | frozenset(picked) | frozenset(
+            self._anonymous_values(extra)))
 
     def heaviest(self) -> Optional[Scored]:
         if self._summed == 'weights':

@@ -1,0 +1,256 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The noisy power-set sum over sizes without the (count inside, size) grid, with a bounded error.
+
+With noise eps a member holding the r hard values and all but a set Q of the W free
+demonstrated values (|Q| = q, o demonstrations in Q) and j anonymous values has size
+s = r + W - q + j and weighs prior(s) a(s)^(n - o) b^o, a(s) = (1 - eps)/s + eps/N, b = eps/N.
+With x(s) = b / a(s) < 1 the members of size s sum to
+
+    prior(s) a(s)^n  sum_q C(m, s - r - W + q)  sum_o N[q][o] x(s)^o,
+
+where m is the number of anonymous values and N[q][o] counts the q-subsets of W whose counts
+sum to o: a table independent of s (built per count class, not per value). The inner sums of
+every size are one matrix product of the table with the powers of x; the rows past Q and the
+columns past o_min(q) + K are left out, each bounded (a q+1-subset is a q-subset and one more
+value, so the rows fall at least as fast as (W - q)/(q + 1) x^c_min (m - j)/(j + 1), which
+decreases in q; a row's columns fall like x^k under C(W, q)). Every term is positive (no
+cancellation); the log counts come from lgamma, the sums are NumPy's. The bound of the
+left-out mass and of this method's rounding is measured on every call; past
+:data:`~size_sums.SIZE_SUM_ERROR` the caller sums the grid instead (nothing is rounded
+silently). Sizes below r + W (members leaving out some free value) keep every row. The cost is
+a few passes over the sizes, independent of the number of demonstrations and of W: O(|V|)
+vectorised, not a closed form in |V|.
+"""
+
+from functools import lru_cache
+import math
+from typing import Optional, Sequence
+
+import numpy as np
+
+from .member_weights import size_arrays
+from .size_sums import SIZE_SUM_ERROR
+from ..feedback.semirings import WeightSum
+
+_EPS = float(np.finfo(float).eps)
+#: Most table entries times sizes one sum may multiply (else the grid).
+MAX_PRODUCT_CELLS = 4_000_000
+#: Largest relative mass left out of a truncated row or column.
+_LEFT_OUT = 1e-17
+#: Terms this far (log) below the largest are dropped, each at most e^_FLUSH of it.
+_FLUSH = -700.0
+_FLUSHED = math.exp(_FLUSH)
+
+
+@lru_cache(maxsize=16)
+def log_factorial_table(universe: int) -> np.ndarray:
+    """Return log k! for k = 0..N, each to a few ulps (math.lgamma, not a cumulative sum)."""
+    table = np.array([math.lgamma(k + 1) for k in range(universe + 1)])
+    table.flags.writeable = False
+    return table
+
+
+@lru_cache(maxsize=256)
+def subset_table(counts: tuple[int, ...]) -> np.ndarray:
+    """
+    Return T[q, o]: how many q-subsets of values with these counts hold o demonstrations.
+
+    Built per class of equal counts ((1 + v y^c)^k expanded by binomials), in floats: every
+    entry is a sum of positive integers, exact below 2^53 and within a few ulps above.
+    """
+    total = sum(counts)
+    table = np.zeros((len(counts) + 1, total + 1))
+    table[0, 0] = 1.0
+    filled = 0
+    for count in sorted(set(counts)):
+        times = counts.count(count)
+        grown = np.zeros_like(table)
+        for j in range(times + 1):
+            grown[j:filled + j + 1, j * count:] += math.comb(times, j) * table[
+                :filled + 1, :total + 1 - j * count]
+        table, filled = grown, filled + times
+    table.flags.writeable = False
+    return table
+
+
+def _exp_normal(logs: np.ndarray) -> np.ndarray:
+    """Return exp(logs) (logs <= 0), the terms below e^-700 as 0: subnormals are slow."""
+    return np.exp(np.where(logs < _FLUSH, -np.inf, logs))
+
+
+def noisy_size_sum(universe: int, relevant: float, noise: float, hard: int, hard_count: int,
+                   free: Sequence[int]) -> Optional[WeightSum]:
+    """
+    Return the total weight (and mean log weight) of the noisy members holding ``hard`` values.
+
+    ``hard_count`` demonstrations fall on the hard values, ``free`` lists the counts of the
+    other demonstrated values. As :meth:`PowerSetWeights.measure` sums it on its grid, with an
+    error within SIZE_SUM_ERROR; None when that bound cannot be met or the product is too big.
+    """
+    free = tuple(sorted(free))
+    width = len(free)
+    named = hard + width
+    others = universe - named
+    n = hard_count + sum(free)
+    first = max(hard, 1)
+    if not free or others < 0 or first > universe - 1 or noise <= 0:
+        return None
+    log_prior, log_a = size_arrays(universe, relevant, noise)
+    log_b = math.log(noise / universe)
+    table = subset_table(free)
+    rows = np.arange(width + 1)
+    # o_min(q): the q smallest counts; the columns are counted from it.
+    low = np.concatenate(([0], np.cumsum(free)))
+    high = np.concatenate(([0], np.cumsum(free[::-1])))
+    lf = log_factorial_table(universe)
+    parts = []
+    for begin, end, keep in ((first, min(named, universe), width + 1),
+                             (max(named, first), universe, None)):
+        if begin >= end:
+            continue
+        found = _part(begin, end, keep, table, (low, high), rows, free, others, named, n,
+                      log_prior, log_a, log_b, lf)
+        if found is None:
+            return None
+        parts.append(found)
+    wild = float(log_prior[universe]) + n * float(log_a[universe])
+    top = max([p[0] for p in parts] + [wild])
+    total = sum(p[1] * math.exp(p[0] - top) for p in parts) + math.exp(wild - top)
+    weighted = sum(p[2] * math.exp(p[0] - top) for p in parts) + wild * math.exp(wild - top)
+    mean = weighted / total
+    # Each part's relative error reaches Z through its share; every log weight is <= 0, so
+    # the mean (a ratio of two sums of one sign) is off by at most twice that, relatively.
+    error = sum(p[3] * p[1] * math.exp(p[0] - top) for p in parts) / total
+    if 2 * error > SIZE_SUM_ERROR:
+        return None
+    return WeightSum(top + math.log(total), mean)
+
+
+def _part(begin: int, end: int, keep: Optional[int], table, bounds, rows, free, others: int,
+          named: int, n: int, log_prior, log_a, log_b: float, lf
+          ) -> Optional[tuple[float, float, float, float]]:
+    """Sum the sizes begin..end-1: (scale, total, total x mean log, relative error)."""
+    low, high = bounds
+    width = len(free)
+    sizes = np.arange(begin, end)
+    la = log_a[begin:end]
+    base = log_prior[begin:end] + n * la
+    lx = log_b - la                             # log x(s) < 0
+    x_top = math.exp(float(lx.max()))
+    depth = keep if keep is not None else min(width + 1, 8)
+    while True:
+        q = rows[:depth]
+        j = sizes[None, :] - named + q[:, None]      # anonymous values held
+        live = (j >= 0) & (j <= others)
+        # Columns: enough that the left-out powers weigh below _LEFT_OUT of the first.
+        log_rows = lf[width] - lf[q] - lf[width - q]
+        spare = (float(log_rows.max()) - math.log(_LEFT_OUT) - math.log1p(-x_top)) / (
+            -math.log(x_top))
+        # No row holds more than o_max(q) - o_min(q) + 1 columns (the q most shown values).
+        widest = int((high[q] - low[q]).max())
+        span = int(min(n, widest, max(1, math.ceil(spare)))) + 1
+        if depth * span * len(sizes) > MAX_PRODUCT_CELLS:
+            return None
+        columns = np.arange(span)
+        index = np.minimum(low[q][:, None] + columns[None, :], table.shape[1] - 1)
+        coefficients = np.where(low[q][:, None] + columns[None, :] < table.shape[1],
+                                table[q[:, None], index], 0.0)
+        powers = np.empty((span, len(sizes)))
+        powers[0] = 1.0
+        if span > 1:
+            powers[1:] = np.exp(lx)[None, :]
+            np.cumprod(powers[1:], axis=0, out=powers[1:])
+        # einsum, not @: a BLAS call costs more than these small products on a busy machine.
+        sums = np.einsum('qk,ks->qs', coefficients, powers)        # >= 1 where live
+        outside = np.einsum('qk,ks->qs', coefficients * (low[q][:, None] + columns[None, :]),
+                            powers)
+        with np.errstate(divide='ignore', invalid='ignore'):
+            log_choose = np.where(live, lf[others] - lf[np.clip(j, 0, others)]
+                                  - lf[np.clip(others - j, 0, others)], -np.inf)
+            terms = log_choose + low[q][:, None] * lx[None, :] + np.log(sums)
+        weights = base[None, :] + terms
+        scale = float(weights.max())
+        if scale == -math.inf:
+            return scale, 0.0, 0.0, 0.0
+        mass = _exp_normal(weights - scale)
+        total = float(mass.sum())
+        left_out = 0.0
+        if keep is None and depth < width + 1:
+            # Rows past the last: at most its mass times r / (1 - r), r bounding their ratio.
+            last = depth - 1
+            jl = j[last]
+            ratio = np.maximum(0.0, ((width - last) / (last + 1)) * np.exp(free[0] * lx) * (
+                (others - jl) / (jl + 1.0)))
+            worst = float(ratio.max())
+            left_out = math.inf if worst >= 0.5 else float(
+                (mass[last] * ratio / (1 - ratio)).sum()) / total
+            if left_out > SIZE_SUM_ERROR / 100:
+                depth = min(width + 1, depth * 2)
+                continue
+        break
+    # Sum of w log w: log w = base + o log x, and the o-weighted sums are ``outside``.
+    with np.errstate(invalid='ignore', divide='ignore'):
+        share_out = np.where(live, outside / np.where(live, sums, 1.0), 0.0)
+    weighted = float((mass * base[None, :]).sum() + (mass * share_out * lx[None, :]).sum())
+    # Rounding of this method (powers, products, sums of positive terms); the log counts
+    # themselves are as the grid's (a few ulps of log N!, from lgamma: never a cumulative sum).
+    rounding = 16 * _EPS * (2 * span + depth + 8) + 2 * _EPS * len(sizes) + mass.size * _FLUSHED
+    return scale, total, weighted, left_out + width * _LEFT_OUT + rounding
+
+
+def noisy_heaviest(universe: int, relevant: float, noise: float, hard: int, hard_count: int,
+                   free: Sequence[int]) -> Optional[tuple[float, int, int]]:
+    """
+    Return (log weight, size, free values held) of the heaviest noisy member, as the grid's.
+
+    a(s) > b, so a member of size s is heaviest holding the most demonstrations: the hard
+    values and the min(s - r, W) most shown free ones. Below r + W that is one candidate per
+    size; from r + W on every demonstration is inside and log w is convex in the size (as
+    -log C(N, s) and log((1 - eps)/s + eps/N) are), so the ends of the range and the
+    wildcard are the candidates. Ties: the smaller size, as the grid's stream. None if no
+    size has weight.
+    """
+    shown = sorted(free, reverse=True)
+    top = [0]
+    for count in shown:
+        top.append(top[-1] + count)
+    n = hard_count + top[-1]
+    named = hard + len(free)
+    log_prior, log_a = size_arrays(universe, relevant, noise)
+    log_b = math.log(noise / universe)
+    best: Optional[tuple[float, int, int]] = None
+    ends = sorted({max(named, 1), universe - 1, universe})
+    for size in list(range(max(hard, 1), min(named, universe))) + [
+            s for s in ends if max(named, 1) <= s <= universe]:
+        held = min(size - hard, len(free))
+        inside = hard_count + top[held]
+        outside = n - inside
+        log_w = float(log_prior[size]) + inside * float(log_a[size]) + (
+            outside * log_b if outside else 0.0)
+        if log_w > -math.inf and (best is None or log_w > best[0]):
+            best = (log_w, size, held)
+    return best
+
+
+def most_shown_first(free: Sequence, counts, held: int) -> list:
+    """Return the ``held`` most shown of ``free`` (value-set order), the first of equals."""
+    if held >= len(free):
+        return list(free)
+    threshold = sorted((counts[v] for v in free), reverse=True)[held - 1] if held else math.inf
+    above = [v for v in free if counts[v] > threshold]
+    level = [v for v in free if counts[v] == threshold][:held - len(above)]
+    return above + level
