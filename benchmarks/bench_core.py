@@ -405,6 +405,7 @@ def flat_path_times(case: str, size: int, parameters: int = 4) -> dict[str, list
     from lfd_ambiguity.core import DEMONSTRATION, Event, PrimitiveConfig, TeachingSession
     from lfd_ambiguity.node.conversion import AmbiguityMessages
     family, noise, wrong, demonstrations = FLAT_CASES[case]
+    demonstrations = int(os.environ.get('BENCH_FLAT_DEMOS', demonstrations))
     space = power_set_space(size, parameters, family)
     session = TeachingSession({'grip': PrimitiveConfig(space.primitive, space,
                                                        Preference(noise))})
@@ -429,8 +430,10 @@ def flat_path_times(case: str, size: int, parameters: int = 4) -> dict[str, list
 def flat_everywhere() -> None:
     """Print 7: the cases issue 12 round 4 makes flat in |V|, |V| = 10^4 against 10."""
     repeats = int(os.environ.get('BENCH_FLAT_REPEATS', str(max(3, REPEATS // 8))))
+    cases = [c for c in os.environ.get('BENCH_FLAT_CASES', ','.join(FLAT_CASES)).split(',')
+             if c in FLAT_CASES]
     samples = {(case, size): {'path': [], 'intent': []}
-               for case in FLAT_CASES for size in (10, 10_000)}
+               for case in cases for size in (10, 10_000)}
     gc.disable()
     try:
         for _ in range(repeats):
@@ -443,21 +446,19 @@ def flat_everywhere() -> None:
               for key, kinds in samples.items()}
     print('7. Flat in |V| (4 parameters, 12 demonstrations of v0..v8 per cycle): the full path '
           'as in 5 (report with the posterior, message fill), then the intent after it; CPU '
-          f'time of the thread, median of {len(samples["noisy power set", 10]["path"])}')
-    for case in FLAT_CASES:
+          f'time of the thread, median of {len(next(iter(samples.values()))["path"])}')
+    for case in cases:
         small, large = median[case, 10], median[case, 10_000]
         print(f'   {case}: path {small["path"] * 1e6:.1f} / {large["path"] * 1e6:.1f} us, '
               f'intent {small["intent"] * 1e6:.1f} / {large["intent"] * 1e6:.1f} us '
               '(|V| = 10 / 10^4)')
-    for case, line in (('noisy power set', 'noisy power set'),
-                       ('interval family', 'interval family'),
-                       ('after a wrong verdict', 'after a wrong verdict')):
-        print(f'{line} ratio |V|=10^4 / |V|=10: '
+    for case in cases:
+        print(f'{case} ratio |V|=10^4 / |V|=10: '
               f'{median[case, 10_000]["path"] / median[case, 10]["path"]:.2f}')
-    intent = {size: statistics.median(t for case in FLAT_CASES
-                                      for t in samples[case, size]['intent'])
-              for size in (10, 10_000)}
-    print(f'intent ratio |V|=10^4 / |V|=10: {intent[10_000] / intent[10]:.2f}')
+    worst = max(cases, key=lambda c: median[c, 10_000]['intent'] / median[c, 10]['intent'])
+    print(f'intent ratio |V|=10^4 / |V|=10: '
+          f'{median[worst, 10_000]["intent"] / median[worst, 10]["intent"]:.2f} ({worst}, '
+          'the worst case)')
 
 
 #: Conversions the decimal benchmark times (0: its defaults; a quadratic int-to-str needs 1).

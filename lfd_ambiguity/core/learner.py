@@ -277,7 +277,8 @@ class IntentionLearner:
     def _parameter_set(self, k: int, member: frozenset) -> ParameterSet:
         """Read one parameter's member as explanations do, reusing an unchanged member's."""
         kept = self._member_sets.get(k)
-        if kept is None or kept[0] is not member:
+        # An equal member (a stream builds it anew) is compared in C, not sorted again.
+        if kept is None or (kept[0] is not member and kept[0] != member):
             value_set = self.primitive.value_sets[k]
             whole = len(member) == len(value_set)      # V: already in order, never sorted
             kept = self._member_sets[k] = (member, ParameterSet(

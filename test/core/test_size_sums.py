@@ -219,3 +219,20 @@ def test_values_kept_per_sequence_are_bounded_and_rebuilt_alike():
     assert len(member_weights._PER_VALUES) <= member_weights.PER_VALUES_KEPT
     again = every_value(first)
     assert again == member and member_weights.value_positions(first)['w7'] == 7
+
+
+def test_lazy_combinations_are_itertools_combinations_read_only_as_far_as_needed():
+    from itertools import combinations
+    from lfd_ambiguity.core.bayes.member_weights import _Pulled, lazy_combinations
+    for n in range(8):
+        for r in range(1, 6):
+            assert list(lazy_combinations(_Pulled(iter(range(n))), r)) == list(
+                combinations(range(n), r))
+    read = []
+
+    def source():
+        for k in range(10 ** 9):
+            read.append(k)
+            yield k
+    assert list(islice(lazy_combinations(_Pulled(source()), 2), 3)) == [(0, 1), (0, 2), (0, 3)]
+    assert len(read) <= 5       # not a pass over the (huge) value set

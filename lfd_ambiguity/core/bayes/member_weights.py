@@ -322,7 +322,7 @@ class PowerSetWeights(MemberWeights):
     def _closed_stream(self, base: Member) -> Iterator[Scored]:
         """Yield the members holding ``base``, heaviest first; list other values only if needed."""
         values = self._values()
-        anonymous: Optional[list] = None
+        anonymous: Optional[_Pulled] = None
         for size, log_w in self._sizes_by_weight(base):
             if log_w == NEG_INF:
                 return
@@ -336,9 +336,9 @@ class PowerSetWeights(MemberWeights):
             elif size == self.universe:
                 yield log_w, every_value(values)
             else:
-                if anonymous is None:
-                    anonymous = [v for v in values if v not in base]
-                for picked in combinations(anonymous, extra):
+                if anonymous is None:   # pulled from V only as far as the stream is read
+                    anonymous = _Pulled(v for v in values if v not in base)
+                for picked in lazy_combinations(anonymous, extra):
                     yield log_w, base | frozenset(picked)
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
@@ -380,6 +380,45 @@ class PowerSetWeights(MemberWeights):
                 for picked in subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
                     for extra in combinations(anonymous or (), j):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
+
+
+class _Pulled:
+    """A sequence read from an iterator only as far as it is indexed."""
+
+    def __init__(self, source: Iterator[Hashable]) -> None:
+        self._source = source
+        self._items: list[Hashable] = []
+
+    def get(self, k: int) -> Optional[Hashable]:
+        """Return item k, or None past the end."""
+        while len(self._items) <= k:
+            item = next(self._source, _END)
+            if item is _END:
+                return None
+            self._items.append(item)
+        return self._items[k]
+
+
+_END = object()
+
+
+def lazy_combinations(items: _Pulled, r: int) -> Iterator[tuple]:
+    """Yield the r-combinations of ``items`` in itertools.combinations order, pulling lazily."""
+    if r < 1 or items.get(r - 1) is None:
+        return
+    index = list(range(r))
+    yield tuple(items.get(k) for k in index)
+    while True:
+        # The rightmost position that can move on with room for the ones after it.
+        for i in reversed(range(r)):
+            if items.get(index[i] + r - i) is not None:
+                break
+        else:
+            return
+        index[i] += 1
+        for k in range(i + 1, r):
+            index[k] = index[k - 1] + 1
+        yield tuple(items.get(k) for k in index)
 
 
 #: Per value sequence (by identity; the sequence is kept so its id stays unique): the sequence
