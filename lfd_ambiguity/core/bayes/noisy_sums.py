@@ -174,13 +174,22 @@ def _part(begin: int, end: int, keep: Optional[int], table, bounds, rows, free, 
         if span > 1:
             powers[1:] = np.exp(lx)[None, :]
             np.cumprod(powers[1:], axis=0, out=powers[1:])
-        # einsum, not @: a BLAS call costs more than these small products on a busy machine.
-        sums = np.einsum('qk,ks->qs', coefficients, powers)        # >= 1 where live
-        outside = np.einsum('qk,ks->qs', coefficients * (low[q][:, None] + columns[None, :]),
-                            powers)
+        # Column by column (few), not @ or einsum: both cost more for these shapes here.
+        held_o = coefficients * (low[q][:, None] + columns[None, :])
+        sums = np.zeros((depth, len(sizes)))        # >= 1 where live
+        outside = np.zeros((depth, len(sizes)))
+        for k in range(span):
+            sums += coefficients[:, k, None] * powers[k]
+            outside += held_o[:, k, None] * powers[k]
+        # log C(m, j) along j = s - r - W + q: one vector, each row a window of it.
+        first_j = begin - named
+        held = np.arange(first_j, first_j + len(sizes) + depth - 1)
+        inside_m = (held >= 0) & (held <= others)
+        line = np.full(len(held), -np.inf)
+        picked = held[inside_m]
+        line[inside_m] = lf[others] - lf[picked] - lf[others - picked]
+        log_choose = np.lib.stride_tricks.sliding_window_view(line, len(sizes))[:depth]
         with np.errstate(divide='ignore', invalid='ignore'):
-            log_choose = np.where(live, lf[others] - lf[np.clip(j, 0, others)]
-                                  - lf[np.clip(others - j, 0, others)], -np.inf)
             terms = log_choose + low[q][:, None] * lx[None, :] + np.log(sums)
         weights = base[None, :] + terms
         scale = float(weights.max())
