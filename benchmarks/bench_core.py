@@ -49,7 +49,7 @@ import platform
 import statistics
 import sys
 import time
-from typing import Callable, Optional
+from typing import Any, Callable, Optional
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
@@ -357,23 +357,29 @@ def full_path_times(size: int, parameters: int, cycles: int) -> dict[str, list[f
     return times
 
 
+def interleaved_samples(keys: list, run: Callable[[Any], dict[str, list[float]]], repeats: int
+                        ) -> tuple[dict, dict]:
+    """Run each key's cycle in turn (gc off), ``repeats`` rounds: the times and their medians."""
+    samples: dict = {key: {} for key in keys}
+    gc.disable()
+    try:
+        for _ in range(repeats):
+            for key in keys:        # interleaved
+                for kind, times in run(key).items():
+                    samples[key].setdefault(kind, []).extend(times)
+    finally:
+        gc.enable()
+    return samples, {key: {kind: statistics.median(t) for kind, t in kinds.items()}
+                     for key, kinds in samples.items()}
+
+
 def full_path() -> None:
     """Print 5: the full path's lines for the checker, and choose bayesian beside them."""
     cases = {'10': (10, 4), '10^4': (10_000, 4), '50 x 10^4': (10_000, 50)}
-    samples: dict[str, dict[str, list[float]]] = {
-        name: {'demonstrate': [], 'choose': [], 'demonstrate wall': []} for name in cases}
     for name, (size, parameters) in cases.items():
         full_path_times(size, parameters, 1)     # warm the per-universe caches
-    gc.disable()
-    try:
-        for _ in range(max(5, REPEATS // 2)):
-            for name, (size, parameters) in cases.items():       # interleaved
-                for kind, times in full_path_times(size, parameters, 1).items():
-                    samples[name][kind] += times
-    finally:
-        gc.enable()
-    median = {name: {kind: statistics.median(t) for kind, t in kinds.items()}
-              for name, kinds in samples.items()}
+    samples, median = interleaved_samples(
+        list(cases), lambda name: full_path_times(*cases[name], 1), max(5, REPEATS // 2))
     print('5. Full path of one demonstration of a new value (validation, Algorithm 1, report '
           'with posterior, message fill; journal off), median of '
           f'{len(samples["10"]["demonstrate"])}; then choose bayesian with 3 candidates. CPU '
@@ -432,18 +438,8 @@ def flat_everywhere() -> None:
     repeats = int(os.environ.get('BENCH_FLAT_REPEATS', str(max(3, REPEATS // 8))))
     cases = [c for c in os.environ.get('BENCH_FLAT_CASES', ','.join(FLAT_CASES)).split(',')
              if c in FLAT_CASES]
-    samples = {(case, size): {'path': [], 'intent': []}
-               for case in cases for size in (10, 10_000)}
-    gc.disable()
-    try:
-        for _ in range(repeats):
-            for case, size in samples:      # interleaved
-                for kind, times in flat_path_times(case, size).items():
-                    samples[case, size][kind] += times
-    finally:
-        gc.enable()
-    median = {key: {kind: statistics.median(t) for kind, t in kinds.items()}
-              for key, kinds in samples.items()}
+    keys = [(case, size) for case in cases for size in (10, 10_000)]
+    samples, median = interleaved_samples(keys, lambda key: flat_path_times(*key), repeats)
     print('7. Flat in |V| (4 parameters, 12 demonstrations of v0..v8 per cycle): the full path '
           'as in 5 (report with the posterior, message fill), then the intent after it; CPU '
           f'time of the thread, median of {len(next(iter(samples.values()))["path"])}')

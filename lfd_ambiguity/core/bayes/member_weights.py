@@ -43,6 +43,7 @@ import numpy as np
 
 from .size_sums import noise_free_size_sum
 from ..errors import LfdError
+from ..feedback.hypothesis_search import LazyList
 from ..feedback.semirings import WeightSum
 
 Member = frozenset[Hashable]
@@ -322,7 +323,7 @@ class PowerSetWeights(MemberWeights):
     def _closed_stream(self, base: Member) -> Iterator[Scored]:
         """Yield the members holding ``base``, heaviest first; list other values only if needed."""
         values = self._values()
-        anonymous: Optional[_Pulled] = None
+        anonymous: Optional[LazyList] = None
         for size, log_w in self._sizes_by_weight(base):
             if log_w == NEG_INF:
                 return
@@ -337,7 +338,7 @@ class PowerSetWeights(MemberWeights):
                 yield log_w, every_value(values)
             else:
                 if anonymous is None:   # pulled from V only as far as the stream is read
-                    anonymous = _Pulled(v for v in values if v not in base)
+                    anonymous = LazyList(v for v in values if v not in base)
                 for picked in lazy_combinations(anonymous, extra):
                     yield log_w, base | frozenset(picked)
 
@@ -382,27 +383,7 @@ class PowerSetWeights(MemberWeights):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
 
 
-class _Pulled:
-    """A sequence read from an iterator only as far as it is indexed."""
-
-    def __init__(self, source: Iterator[Hashable]) -> None:
-        self._source = source
-        self._items: list[Hashable] = []
-
-    def get(self, k: int) -> Optional[Hashable]:
-        """Return item k, or None past the end."""
-        while len(self._items) <= k:
-            item = next(self._source, _END)
-            if item is _END:
-                return None
-            self._items.append(item)
-        return self._items[k]
-
-
-_END = object()
-
-
-def lazy_combinations(items: _Pulled, r: int) -> Iterator[tuple]:
+def lazy_combinations(items: LazyList, r: int) -> Iterator[tuple]:
     """Yield the r-combinations of ``items`` in itertools.combinations order, pulling lazily."""
     if r < 1 or items.get(r - 1) is None:
         return
