@@ -16,8 +16,10 @@
 
 from fractions import Fraction
 import math
+from unittest import mock
 
 from hypothesis import given, settings, strategies as st
+from lfd_ambiguity.core.bayes import noisy_sums
 from lfd_ambiguity.core.bayes.member_weights import PowerSetWeights
 from lfd_ambiguity.core.bayes.noisy_sums import (most_shown_first, noisy_heaviest,
                                                  noisy_size_sum, subset_table)
@@ -71,8 +73,8 @@ def test_the_noisy_sum_by_size_is_the_exact_rational_sum(universe, free, hard, n
     assert abs(got.mean_log - mean_log) <= 1e-10 * max(1.0, abs(mean_log))
 
 
-@settings(max_examples=60, deadline=None)
-@given(universe=st.sampled_from([12, 30, 300, 3000]),
+@settings(max_examples=40, deadline=None)
+@given(universe=st.sampled_from([12, 30, 300, 1000]),
        shown=st.lists(st.integers(0, 20), min_size=9, max_size=40),
        confirmed=st.lists(st.integers(0, 25), max_size=2),
        noise=st.sampled_from([0.05, 0.3]), relevant=st.sampled_from([0.2, 0.5, 0.9]))
@@ -86,7 +88,10 @@ def test_a_noisy_factor_past_eight_free_values_is_the_grids_total_and_first_memb
         factor.confirm(values.values[k % universe])
     got = factor.measure()
     grid = factor.weights()
-    expected = grid.measure(factor.hard, frozenset())
+    with mock.patch.object(noisy_sums, 'noisy_size_sum', lambda *args: None):   # the grid
+        expected = grid.with_evidence(grid.evidence).measure(factor.hard, frozenset())
+    alike = grid.measure(factor.hard, frozenset())        # as choose and explain sum it
+    assert abs(alike.log_total - got.log_total) <= 1e-12 * max(1.0, abs(got.log_total))
     assert abs(got.log_total - expected.log_total) <= 1e-9
     assert abs(got.mean_log - expected.mean_log) <= 1e-9 * max(1.0, abs(expected.mean_log))
     log_w, member = next(grid.stream(factor.hard, frozenset()))

@@ -224,10 +224,9 @@ def test_values_kept_per_sequence_are_bounded_and_rebuilt_alike():
 def test_lazy_combinations_are_itertools_combinations_read_only_as_far_as_needed():
     from itertools import combinations
     from lfd_ambiguity.core.bayes.member_weights import lazy_combinations
-    from lfd_ambiguity.core.feedback.hypothesis_search import LazyList
     for n in range(8):
         for r in range(1, 6):
-            assert list(lazy_combinations(LazyList(iter(range(n))), r)) == list(
+            assert list(lazy_combinations(iter(range(n)), r)) == list(
                 combinations(range(n), r))
     read = []
 
@@ -235,5 +234,5 @@ def test_lazy_combinations_are_itertools_combinations_read_only_as_far_as_needed
         for k in range(10 ** 9):
             read.append(k)
             yield k
-    assert list(islice(lazy_combinations(LazyList(source()), 2), 3)) == [(0, 1), (0, 2), (0, 3)]
+    assert list(islice(lazy_combinations(source(), 2), 3)) == [(0, 1), (0, 2), (0, 3)]
     assert len(read) <= 5       # not a pass over the (huge) value set

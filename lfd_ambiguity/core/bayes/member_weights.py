@@ -35,7 +35,7 @@ from abc import ABC, abstractmethod
 from collections import OrderedDict
 import copy
 from functools import lru_cache
-from itertools import combinations
+from itertools import combinations, islice
 import math
 from typing import Any, Callable, Hashable, Iterator, Mapping, Optional, Sequence
 
@@ -43,7 +43,6 @@ import numpy as np
 
 from .size_sums import noise_free_size_sum
 from ..errors import LfdError
-from ..feedback.hypothesis_search import LazyList
 from ..feedback.semirings import WeightSum
 
 Member = frozenset[Hashable]
@@ -277,6 +276,10 @@ class PowerSetWeights(MemberWeights):
                                          self.evidence.n)
             if summed is not None:
                 return summed
+        if self.evidence.noise > 0 and not forbidden and not required & forbidden:
+            summed = self._noisy_by_size(required)
+            if summed is not None:
+                return summed
         grid = self._grid(required, forbidden)
         if grid is None:
             return WeightSum(NEG_INF, 0.0)
@@ -290,6 +293,16 @@ class PowerSetWeights(MemberWeights):
         total = scaled.sum()
         return WeightSum(float(top + math.log(total)),
                          float((scaled * log_weight[live]).sum() / total))
+
+    def _noisy_by_size(self, required: Member) -> Optional[WeightSum]:
+        """Sum the noisy members holding R by size, without the grid (None: sum the grid)."""
+        # Imported here: noisy_sums builds on this module's size tables.
+        from .noisy_sums import noisy_size_sum
+        counts = self.evidence.counts
+        inside = sum(counts.get(v, 0) for v in required)
+        check_grid(self.evidence.n, inside, self.universe)    # refused as the grid would be
+        return noisy_size_sum(self.universe, self._relevant, self.evidence.noise, len(required),
+                              inside, [c for v, c in counts.items() if v not in required])
 
     def _sizes_by_weight(self, base: Member) -> Iterator[tuple[int, float]]:
         """
@@ -323,7 +336,6 @@ class PowerSetWeights(MemberWeights):
     def _closed_stream(self, base: Member) -> Iterator[Scored]:
         """Yield the members holding ``base``, heaviest first; list other values only if needed."""
         values = self._values()
-        anonymous: Optional[LazyList] = None
         for size, log_w in self._sizes_by_weight(base):
             if log_w == NEG_INF:
                 return
@@ -337,8 +349,8 @@ class PowerSetWeights(MemberWeights):
             elif size == self.universe:
                 yield log_w, every_value(values)
             else:
-                if anonymous is None:   # pulled from V only as far as the stream is read
-                    anonymous = LazyList(v for v in values if v not in base)
+                # V is read only as far as the stream is (never listed whole up front).
+                anonymous = (v for v in values if v not in base)
                 for picked in lazy_combinations(anonymous, extra):
                     yield log_w, base | frozenset(picked)
 
@@ -383,23 +395,27 @@ class PowerSetWeights(MemberWeights):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
 
 
-def lazy_combinations(items: LazyList, r: int) -> Iterator[tuple]:
-    """Yield the r-combinations of ``items`` in itertools.combinations order, pulling lazily."""
-    if r < 1 or items.get(r - 1) is None:
+def lazy_combinations(source: Iterator[Hashable], r: int) -> Iterator[tuple]:
+    """Yield the r-combinations of ``source`` in itertools.combinations order, read lazily."""
+    items = list(islice(source, r))
+    if r < 1 or len(items) < r:
         return
     index = list(range(r))
-    yield tuple(items.get(k) for k in index)
+    yield tuple(items)
     while True:
         # The rightmost position that can move on with room for the ones after it.
         for i in reversed(range(r)):
-            if items.get(index[i] + r - i) is not None:
+            need = index[i] + r - i
+            if need >= len(items):
+                items.extend(islice(source, need + 1 - len(items)))
+            if need < len(items):
                 break
         else:
             return
         index[i] += 1
         for k in range(i + 1, r):
             index[k] = index[k - 1] + 1
-        yield tuple(items.get(k) for k in index)
+        yield tuple(map(items.__getitem__, index))
 
 
 #: Per value sequence (by identity; the sequence is kept so its id stays unique): the sequence

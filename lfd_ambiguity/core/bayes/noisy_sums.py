@@ -92,14 +92,15 @@ def _exp_normal(logs: np.ndarray) -> np.ndarray:
     return np.exp(np.where(logs < _FLUSH, -np.inf, logs))
 
 
-def noisy_size_sum(universe: int, relevant: float, noise: float, hard: int, hard_count: int,
-                   free: Sequence[int]) -> Optional[WeightSum]:
+def noisy_size_sum(universe: int, relevant: Optional[float], noise: float, hard: int,
+                   hard_count: int, free: Sequence[int]) -> Optional[WeightSum]:
     """
     Return the total weight (and mean log weight) of the noisy members holding ``hard`` values.
 
     ``hard_count`` demonstrations fall on the hard values, ``free`` lists the counts of the
-    other demonstrated values. As :meth:`PowerSetWeights.measure` sums it on its grid, with an
-    error within SIZE_SUM_ERROR; None when that bound cannot be met or the product is too big.
+    other demonstrated values; ``relevant`` None gives every size the same mass (Ĥ). As the
+    grid of :class:`~member_weights.PowerSetWeights` sums it, with an error within
+    SIZE_SUM_ERROR; None when that bound cannot be met or the product is too big.
     """
     free = tuple(sorted(free))
     width = len(free)
@@ -107,15 +108,15 @@ def noisy_size_sum(universe: int, relevant: float, noise: float, hard: int, hard
     others = universe - named
     n = hard_count + sum(free)
     first = max(hard, 1)
-    if not free or others < 0 or first > universe - 1 or noise <= 0:
+    if others < 0 or first > universe - 1 or noise <= 0:
         return None
     log_prior, log_a = size_arrays(universe, relevant, noise)
     log_b = math.log(noise / universe)
     table = subset_table(free)
     rows = np.arange(width + 1)
     # o_min(q): the q smallest counts; the columns are counted from it.
-    low = np.concatenate(([0], np.cumsum(free)))
-    high = np.concatenate(([0], np.cumsum(free[::-1])))
+    low = np.concatenate(([0], np.cumsum(free, dtype=np.int64)))
+    high = np.concatenate(([0], np.cumsum(free[::-1], dtype=np.int64)))
     lf = log_factorial_table(universe)
     parts = []
     for begin, end, keep in ((first, min(named, universe), width + 1),
