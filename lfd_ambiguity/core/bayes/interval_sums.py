@@ -128,8 +128,20 @@ class IntervalWeights(MemberWeights):
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
         weights, sizes, begins, ends = self._runs(required, forbidden)
+        if not len(weights):
+            return
         # Ties: smaller ranges, then earlier starts (the order an explicit list of them has).
-        for k in np.lexsort((begins, sizes, -weights)).tolist():
+        # The heaviest runs first, sorted alone: a report reads one member, not the order of
+        # every run; the full order (which starts with the same runs) only if read further.
+        heaviest = np.flatnonzero(weights == weights.max())
+        first = heaviest[np.lexsort((begins[heaviest], sizes[heaviest]))].tolist()
+        yield from self._run_members(first, weights, sizes, begins, ends)
+        order = np.lexsort((begins, sizes, -weights))[len(first):].tolist()
+        yield from self._run_members(order, weights, sizes, begins, ends)
+
+    def _run_members(self, order, weights, sizes, begins, ends) -> Iterator[Scored]:
+        """Yield every member of the runs in ``order``, each run's starts in turn."""
+        for k in order:
             log_w, size = float(weights[k]), int(sizes[k])
             for start in range(int(begins[k]), int(ends[k]) + 1):
                 yield log_w, self.family.member(start, size)
