@@ -349,9 +349,11 @@ class PowerSetWeights(MemberWeights):
             elif size == self.universe:
                 yield log_w, every_value(values)
             else:
-                # V is read only as far as the stream is (never listed whole up front).
+                # V is read only as far as the stream is, unless a member holds much of it.
                 anonymous = (v for v in values if v not in base)
-                for picked in lazy_combinations(anonymous, extra):
+                picks = combinations(list(anonymous), extra) if 3 * extra > len(values) else (
+                    lazy_combinations(anonymous, extra))
+                for picked in picks:
                     yield log_w, base | frozenset(picked)
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
