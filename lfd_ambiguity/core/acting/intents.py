@@ -27,7 +27,7 @@ import math
 from typing import Mapping, Sequence
 
 from .exact_posterior import ExactWeights, TIE_TOLERANCE
-from ..bayes.posterior_factors import ParameterFactor, PosteriorFactors
+from ..bayes.posterior_factors import PosteriorFactors
 from ..feedback.budget import ComplexityError, compute_budget
 from ..spaces.value_sets import Instance, Primitive
 
@@ -90,8 +90,8 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
         if factor.hard:   # in every member with weight: probability 1, and certain ones first
             best.append(min(factor.hard, key=factor.family.value_set.position))
             continue
-        if factor.family.symmetric:     # no sum at all: see most_shown
-            best.append(most_shown(factor))
+        if factor.family.symmetric:     # no sum at all: see ParameterFactor.most_shown
+            best.append(factor.most_shown())
             continue
         weights = factor.weights()
         values = weights.likely_values(factor.family.representative_values(
@@ -120,20 +120,3 @@ def _first_best(weights, relevant: float, values: Sequence, masses: Sequence[flo
         return masses.index(top)
     heaviest = max(sums.values())
     return next(k for k in near if sums[k] == heaviest)
-
-
-def most_shown(factor: ParameterFactor) -> str:
-    """
-    Return the value of a symmetric family most probably in the cart set, with no value certain.
-
-    Swapping two values maps the members holding one but not the other onto each other with
-    the same prior, and with noise (prior relevance and noise below 1) every such member has
-    weight, so the more often shown value is strictly more probable and equally shown ones
-    tie exactly: the first of the most shown, in value-set order (without demonstrations,
-    the first value). O(|demonstrated values|), never a sum over sizes or a scan of V.
-    """
-    shown = {v: c for v, c in factor.counts.items() if c > 0}
-    if not shown:
-        return factor.family.value_set.values[0]
-    most = max(shown.values())
-    return min((v for v, c in shown.items() if c == most), key=factor.family.value_set.position)

@@ -119,6 +119,23 @@ class ParameterFactor:
         """Return the first member of Posterior.top's stream (after ``measure``), or None."""
         return next(self.weights().stream(self.hard, _EMPTY), None)
 
+    def most_shown(self) -> Hashable:
+        """
+        Return the value of a symmetric family most probably in the cart set, none certain.
+
+        Swapping two values maps the members holding one but not the other onto each other
+        with the same prior, and with noise (prior relevance and noise below 1) every such
+        member has weight, so the more often shown value is strictly more probable and equally
+        shown ones tie exactly: the first of the most shown, in value-set order (without
+        demonstrations, the first value). O(|demonstrated values|), never a sum or a scan of V.
+        """
+        shown = {v: c for v, c in self.counts.items() if c > 0}
+        if not shown:
+            return self.values[0]
+        most = max(shown.values())
+        return min((v for v, c in shown.items() if c == most),
+                   key=self.family.value_set.position)
+
 
 class PowerSetFactor(ParameterFactor):
     """A power-set parameter: its total and heaviest member in closed form, without a grid."""
