@@ -31,6 +31,9 @@ factors) for the configured primitives, grip and Section 3 first.
    with 3 candidates on the same states; the exact decimal of an ambiguity of 10^6 digits after
    one demonstration. These print the lines a checker reads (goals: ratio <= 3, 50 x 10^4 <=
    2000 us, decimal <= 50 ms).
+7. The cases issue 12 left (round 4): the same full path and the intent after it, at |V| = 10
+   and 10^4, for a noisy power set with more than 8 distinct demonstrated values, the interval
+   family with noise, and every report after a wrong verdict (lines "<case> ratio ...").
 
 Timings are medians of many repeats, the compared cases interleaved so load on a shared
 machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
@@ -46,7 +49,7 @@ import platform
 import statistics
 import sys
 import time
-from typing import Callable, Optional
+from typing import Any, Callable, Optional
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
@@ -354,23 +357,29 @@ def full_path_times(size: int, parameters: int, cycles: int) -> dict[str, list[f
     return times
 
 
+def interleaved_samples(keys: list, run: Callable[[Any], dict[str, list[float]]], repeats: int
+                        ) -> tuple[dict, dict]:
+    """Run each key's cycle in turn (gc off), ``repeats`` rounds: the times and their medians."""
+    samples: dict = {key: {} for key in keys}
+    gc.disable()
+    try:
+        for _ in range(repeats):
+            for key in keys:        # interleaved
+                for kind, times in run(key).items():
+                    samples[key].setdefault(kind, []).extend(times)
+    finally:
+        gc.enable()
+    return samples, {key: {kind: statistics.median(t) for kind, t in kinds.items()}
+                     for key, kinds in samples.items()}
+
+
 def full_path() -> None:
     """Print 5: the full path's lines for the checker, and choose bayesian beside them."""
     cases = {'10': (10, 4), '10^4': (10_000, 4), '50 x 10^4': (10_000, 50)}
-    samples: dict[str, dict[str, list[float]]] = {
-        name: {'demonstrate': [], 'choose': [], 'demonstrate wall': []} for name in cases}
     for name, (size, parameters) in cases.items():
         full_path_times(size, parameters, 1)     # warm the per-universe caches
-    gc.disable()
-    try:
-        for _ in range(max(5, REPEATS // 2)):
-            for name, (size, parameters) in cases.items():       # interleaved
-                for kind, times in full_path_times(size, parameters, 1).items():
-                    samples[name][kind] += times
-    finally:
-        gc.enable()
-    median = {name: {kind: statistics.median(t) for kind, t in kinds.items()}
-              for name, kinds in samples.items()}
+    samples, median = interleaved_samples(
+        list(cases), lambda name: full_path_times(*cases[name], 1), max(5, REPEATS // 2))
     print('5. Full path of one demonstration of a new value (validation, Algorithm 1, report '
           'with posterior, message fill; journal off), median of '
           f'{len(samples["10"]["demonstrate"])}; then choose bayesian with 3 candidates. CPU '
@@ -388,6 +397,64 @@ def full_path() -> None:
     print('choose bayesian ratio |V|=10^4 / |V|=10: '
           f'{median["10^4"]["choose"] / median["10"]["choose"]:.2f}')
     print(f'choose bayesian 50 x 10^4: {median["50 x 10^4"]["choose"] * 1e6:.0f} us')
+
+
+#: The cases of section 7: (family, noise, a wrong verdict first, demonstrations per cycle).
+FLAT_CASES = {'noisy power set': (PowerSetFamily, 0.05, False, 12),
+              'interval family': (IntervalFamily, 0.05, False, 12),
+              'after a wrong verdict': (PowerSetFamily, 0.0, True, 12)}
+
+
+def flat_path_times(case: str, size: int, parameters: int = 4) -> dict[str, list[float]]:
+    """Time one cycle of section 7: each demonstration's full path, then its intent."""
+    from builtin_interfaces.msg import Time
+    from lfd_ambiguity.core import DEMONSTRATION, Event, PrimitiveConfig, TeachingSession
+    from lfd_ambiguity.node.conversion import AmbiguityMessages
+    family, noise, wrong, demonstrations = FLAT_CASES[case]
+    demonstrations = int(os.environ.get('BENCH_FLAT_DEMOS', demonstrations))
+    space = power_set_space(size, parameters, family)
+    session = TeachingSession({'grip': PrimitiveConfig(space.primitive, space,
+                                                       Preference(noise))})
+    names = space.primitive.parameters
+    if wrong:   # (v9, ..., v9) is wrong: every later report weighs the hypotheses without it
+        session.feedback('grip', [(name, 'v9') for name in names], False)
+    messages, stamp = AmbiguityMessages(), Time()
+    times: dict[str, list[float]] = {'path': [], 'intent': []}
+    clock = time.thread_time
+    for j in range(demonstrations):
+        event = Event(DEMONSTRATION, 'grip', f'd{j}',
+                      {'parameters': [[name, f'v{j % 9}'] for name in names]})
+        start = clock()
+        messages.message(session.apply(event).report, stamp)
+        middle = clock()
+        session.intent('grip')
+        times['path'].append(middle - start)
+        times['intent'].append(clock() - middle)
+    return times
+
+
+def flat_everywhere() -> None:
+    """Print 7: the cases issue 12 round 4 makes flat in |V|, |V| = 10^4 against 10."""
+    repeats = int(os.environ.get('BENCH_FLAT_REPEATS', str(max(3, REPEATS // 8))))
+    cases = [c for c in os.environ.get('BENCH_FLAT_CASES', ','.join(FLAT_CASES)).split(',')
+             if c in FLAT_CASES]
+    keys = [(case, size) for case in cases for size in (10, 10_000)]
+    samples, median = interleaved_samples(keys, lambda key: flat_path_times(*key), repeats)
+    print('7. Flat in |V| (4 parameters, 12 demonstrations of v0..v8 per cycle): the full path '
+          'as in 5 (report with the posterior, message fill), then the intent after it; CPU '
+          f'time of the thread, median of {len(next(iter(samples.values()))["path"])}')
+    for case in cases:
+        small, large = median[case, 10], median[case, 10_000]
+        print(f'   {case}: path {small["path"] * 1e6:.1f} / {large["path"] * 1e6:.1f} us, '
+              f'intent {small["intent"] * 1e6:.1f} / {large["intent"] * 1e6:.1f} us '
+              '(|V| = 10 / 10^4)')
+    for case in cases:
+        print(f'{case} ratio |V|=10^4 / |V|=10: '
+              f'{median[case, 10_000]["path"] / median[case, 10]["path"]:.2f}')
+    worst = max(cases, key=lambda c: median[c, 10_000]['intent'] / median[c, 10]['intent'])
+    print(f'intent ratio |V|=10^4 / |V|=10: '
+          f'{median[worst, 10_000]["intent"] / median[worst, 10]["intent"]:.2f} ({worst}, '
+          'the worst case)')
 
 
 #: Conversions the decimal benchmark times (0: its defaults; a quadratic int-to-str needs 1).
@@ -439,6 +506,7 @@ def main() -> int:
     posterior_report()
     full_path()
     decimal_of_a_million_digits()
+    flat_everywhere()
     print(f'load average after: {os.getloadavg()[0]:.2f}')
     return 0
 

@@ -91,8 +91,12 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
         if factor.hard:   # in every member with weight: probability 1, and certain ones first
             best.append(min(factor.hard, key=factor.family.value_set.position))
             continue
+        if factor.family.symmetric:     # no sum at all: see ParameterFactor.most_shown
+            best.append(factor.most_shown())
+            continue
         weights = factor.weights()
-        values = factor.family.representative_values(_EMPTY, set(factor.counts))
+        values = weights.likely_values(factor.family.representative_values(
+            _EMPTY, set(factor.counts)), TIE_TOLERANCE)
         masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
         best.append(values[_first_best(factor, weights, values, masses)])
     return tuple(best)

@@ -34,6 +34,7 @@ from typing import Hashable, Iterable, Mapping, Optional, Sequence
 from .family_weights import family_weights
 from .member_weights import (every_value, Evidence, Member, MemberWeights, no_weight,
                              POSTERIOR_MAX_UNIVERSE, Scored, value_set_too_large)
+from .noisy_sums import most_shown_first, noisy_heaviest, noisy_size_sum
 from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
 from ..feedback.semirings import WeightSum
@@ -118,6 +119,23 @@ class ParameterFactor:
         """Return the first member of Posterior.top's stream (after ``measure``), or None."""
         return next(self.weights().stream(self.hard, _EMPTY), None)
 
+    def most_shown(self) -> Hashable:
+        """
+        Return the value of a symmetric family most probably in the cart set, none certain.
+
+        Swapping two values maps the members holding one but not the other onto each other
+        with the same prior, and with noise (prior relevance and noise below 1) every such
+        member has weight, so the more often shown value is strictly more probable and equally
+        shown ones tie exactly: the first of the most shown, in value-set order (without
+        demonstrations, the first value). O(|demonstrated values|), never a sum or a scan of V.
+        """
+        shown = {v: c for v, c in self.counts.items() if c > 0}
+        if not shown:
+            return self.values[0]
+        most = max(shown.values())
+        return min((v for v, c in shown.items() if c == most),
+                   key=self.family.value_set.position)
+
 
 class PowerSetFactor(ParameterFactor):
     """A power-set parameter: its total and heaviest member in closed form, without a grid."""
@@ -141,12 +159,34 @@ class PowerSetFactor(ParameterFactor):
         free = self.family.value_set.ordered(v for v in self.counts if v not in self.hard)
         found = noisy_power_set(self.universe, self.relevant, self.noise, self.counts,
                                 self.hard, free, self._anonymous_values)
+        if found is None:
+            found = self._noisy_by_size(free)
         if found is not None:
             total, self._best = found
             self._summed = 'noisy'
             return total
         self._summed = 'weights'
         return super().measure()
+
+    def _noisy_by_size(self, free: Sequence[Hashable]) -> Optional[tuple[WeightSum, Scored]]:
+        """Sum the noisy members by size (:mod:`noisy_sums`), or None: then the grid."""
+        hard_count = sum(self.counts.get(v, 0) for v in self.hard)
+        shown = [self.counts[v] for v in free]
+        total = noisy_size_sum(self.universe, self.relevant, self.noise, len(self.hard),
+                               hard_count, shown)
+        if total is None:
+            return None
+        heaviest = noisy_heaviest(self.universe, self.relevant, self.noise, len(self.hard),
+                                  hard_count, shown)
+        if heaviest is None:
+            return total, None
+        log_w, size, held = heaviest
+        if size == self.universe:
+            return total, (log_w, every_value(self.values))
+        picked = most_shown_first(free, self.counts, held)
+        extra = size - len(self.hard) - held
+        return total, (log_w, self.hard | frozenset(picked) | frozenset(
+            self._anonymous_values(extra)))
 
     def heaviest(self) -> Optional[Scored]:
         if self._summed == 'weights':
