@@ -17,13 +17,14 @@ Run a module under cProfile timed in CPU time of its thread: ``bench_ros --profi
 
 Wall-clock profiles on a shared machine charge a function for the time its process waited
 for a core; ``time.thread_time`` charges only what it ran. Usage:
-``python -m benchmarks.profiled STATS_FILE MODULE [ARGS...]``; the stats are written when
-the module exits (also on SystemExit, whose status it keeps); read them with
+``python -m benchmarks.profiled STATS_FILE MODULE [ARGS...]`` calls the module's ``main()``
+(not its ``__main__``, which may leave at once without Python's finalisation); the stats are
+written when it returns (also on SystemExit, whose status it keeps); read them with
 ``python -m pstats STATS_FILE``.
 """
 
 import cProfile
-import runpy
+from importlib import import_module
 import sys
 import time
 
@@ -36,7 +37,7 @@ def main() -> None:
     code = None
     profiler.enable()
     try:
-        runpy.run_module(module, run_name='__main__', alter_sys=True)
+        code = import_module(module).main()
     except SystemExit as exited:
         code = exited.code
     finally:

@@ -27,13 +27,14 @@ from dataclasses import dataclass
 from itertools import groupby
 import sys
 import time
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Iterable, Optional
 
 from builtin_interfaces.msg import Time
 from lfd_ambiguity_msgs.msg import Demonstration, Feedback
 import rclpy
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock_type import ClockType
+from rclpy.event_handler import EventHandler
 from rclpy.exceptions import InvalidTopicNameException
 from rclpy.logging import LoggingSeverity
 from rclpy.node import Node
@@ -61,6 +62,8 @@ MAX_BURST = 256
 #: Most taken at once after a burst that was mostly refused: refusals share no commit, and a
 #: short burst lets the services answer in between (a flood of bad input must not stall them).
 REFUSED_BURST = 16
+#: Seconds between two walks of the QoS event handlers (EventGate), and how long each lasts.
+EVENT_PERIOD, EVENT_WINDOW = 1.0, 0.05
 #: Most short bursts taken in one callback during a refusal flood, the waiting requests
 #: answered after each: an executor wake-up (a new wait set) costs more than a short burst,
 #: and the executor answers a service only after the subscriptions of its wake-up.
@@ -79,11 +82,12 @@ class Entity:
     interface: Optional[Interface] = None
     callback: Optional[Callable[..., Any]] = None
     period: float = 0.0
+    name: str = ''
 
     @property
     def key(self) -> str:
-        """Name the entity by its interface (a timer by its role)."""
-        return self.interface.name if self.interface is not None else self.role
+        """Name the entity by its interface (a timer by its name)."""
+        return self.interface.name if self.interface is not None else self.name
 
 
 class IntakeGate(MutuallyExclusiveCallbackGroup):
@@ -101,6 +105,41 @@ class IntakeGate(MutuallyExclusiveCallbackGroup):
     def can_execute(self, entity: Any) -> bool:
         """Let the executor take from a subscription only while the gate is open."""
         return self.open and super().can_execute(entity)
+
+
+class EventGate(MutuallyExclusiveCallbackGroup):
+    """
+    The callback group of the node's QoS event handlers, open for a moment each period.
+
+    rclpy gives every publisher and subscription handlers (incompatible QoS, incompatible
+    type) that the executor walks on each wake-up; their events wait in rcl until taken, so
+    walking them once a period (EVENT_PERIOD) still logs every warning, at most that late.
+    """
+
+    def __init__(self, window: float = EVENT_WINDOW,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        super().__init__()
+        self.window = window
+        self._clock = clock
+        self._until = 0.0
+
+    def take(self, waitables: Iterable[Any]) -> int:
+        """Move every QoS event handler among ``waitables`` into this group; return how many."""
+        moved = 0
+        for waitable in waitables:
+            if isinstance(waitable, EventHandler) and waitable.callback_group is not self:
+                waitable.callback_group = self
+                self.add_entity(waitable)
+                moved += 1
+        return moved
+
+    def unlock(self) -> None:
+        """Let the executor walk the handlers for the next ``window`` seconds."""
+        self._until = self._clock() + self.window
+
+    def can_execute(self, entity: Any) -> bool:
+        """Let the executor wait on and take the handlers only while open."""
+        return self._clock() < self._until and super().can_execute(entity)
 
 
 def checked_topics(topics: Optional[list[str]]) -> tuple[str, ...]:
@@ -138,6 +177,7 @@ class AmbiguityParts:
         self.executor_kind: str = self.parameters.declare(NODE_PARAMETERS[0])
         self._active = False
         self._gate = IntakeGate()
+        self._events = EventGate()
         self._created: dict[str, tuple[str, Any]] = {}
         self._held: list[tuple[Optional[str], Any]] = []
         self._refusals = RefusalLog()
@@ -175,6 +215,7 @@ class AmbiguityParts:
         try:
             for entity in self.entities(settings['diagnostics_period']):
                 self._created[entity.key] = (entity.role, self._create(entity))
+            self._events.take(self.waitables)   # walked only when its timer opens it
         except BaseException:
             self.cleanup()
             raise
@@ -235,7 +276,8 @@ class AmbiguityParts:
     def entities(self, diagnostics_period: float) -> tuple[Entity, ...]:
         """Return the table of every entity the node has, in creation order."""
         handlers = message_handlers
-        timer = Entity(TIMER, callback=self.publish_diagnostics, period=diagnostics_period)
+        timer = Entity(TIMER, callback=self.publish_diagnostics, period=diagnostics_period,
+                       name='diagnostics')
         return (
             *(Entity(PUBLISHER, ambiguity_topic(name)) for name in self.session.primitives),
             *(Entity(PUBLISHER, intent_topic(name, self._intent_type))
@@ -252,6 +294,7 @@ class AmbiguityParts:
             Entity(SERVICE, EXPLAIN_HYPOTHESES, self._served(handlers.on_explain)),
             Entity(SERVICE, SUGGEST_DEMONSTRATION, self._served(handlers.on_suggest)),
             *((timer,) if diagnostics_period > 0 else ()),   # 0 disables /diagnostics
+            Entity(TIMER, callback=self._events.unlock, period=EVENT_PERIOD, name='qos_events'),
         )
 
     def _create(self, entity: Entity) -> Any:

@@ -20,6 +20,7 @@ import time
 from lfd_ambiguity.node.interfaces import demonstration_topic, DEMONSTRATIONS
 from lfd_ambiguity_msgs.msg import Demonstration, Intent
 import pytest
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from ros_peer import NodeProcess, values, write_params
 
 GRIP_VALUES = {'type': ['cube', 'ball'], 'colour': ['red', 'blue', 'green']}
@@ -115,3 +116,39 @@ def test_a_bad_topic_list_or_intent_type_exits_2_naming_it(
     lines = [line for line in process.log().splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith(
         f'ambiguity_node: configuration error: {fragment}'), lines
+
+
+def test_a_recogniser_with_incompatible_qos_is_still_named_in_the_nodes_log(node, peer):
+    # The node walks its QoS event handlers once a second, not on every wake-up (EventGate):
+    # the warning must still come, for a best-effort recogniser the RELIABLE topic refuses.
+    assert peer.wait_ready(), node.log()
+    best_effort = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
+    publisher = peer.create_publisher(Demonstration, DEMONSTRATIONS.name, best_effort)
+    try:
+        deadline = time.monotonic() + 20.0
+        while 'offering incompatible QoS' not in node.log() and time.monotonic() < deadline:
+            peer.spin_until(lambda: False, 0.2)
+        log = node.log()
+        assert f"{DEMONSTRATIONS.name}', offering incompatible QoS" in log, log
+        assert 'RELIABILITY' in log, log
+    finally:
+        peer.destroy_publisher(publisher)
+
+
+def test_the_qos_event_gate_is_open_only_for_its_window_after_each_tick():
+    from lfd_ambiguity.node.ambiguity_node import EventGate
+    now = [100.0]
+    gate = EventGate(window=0.05, clock=lambda: now[0])
+
+    class Entity:
+        """Stands for an executable entity of the group (the group holds a weak reference)."""
+
+    entity = Entity()
+    gate.add_entity(entity)
+    assert not gate.can_execute(entity)   # closed until its timer first opens it
+    gate.unlock()
+    now[0] += 0.04
+    assert gate.can_execute(entity)
+    now[0] += 0.02
+    assert not gate.can_execute(entity)
+    assert gate.take([entity, 'not a handler']) == 0   # only rclpy's QoS event handlers move
