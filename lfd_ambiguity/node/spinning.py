@@ -68,17 +68,36 @@ def spin(node: Node, kind: str) -> None:
     executor = make_executor(kind, node.context)
     executor.add_node(node)
     try:
-        if kind == 'events':
+        if kind == 'events':   # its 1 s slices see STOP (it takes no guard conditions)
             while node.context.ok() and not STOP():
                 executor.spin_once(timeout_sec=EVENTS_SLICE)
         else:
-            while node.context.ok() and not STOP():
-                executor.spin_once()
+            _spin_until_stopped(node, executor)
     except ExternalShutdownException:
         pass
     finally:
         executor.remove_node(node)
         executor.shutdown(timeout_sec=1.0)
+
+
+def _spin_until_stopped(node: Node, executor: Executor) -> None:
+    """
+    Spin without a timeout until STOP or shutdown, woken by a guard that STOP triggers.
+
+    rclpy's signal handler wakes the wait before it shuts the context down: a wait begun in
+    between would otherwise sleep for good, the node never leaving.
+    """
+    stop_guard = node.create_guard_condition(lambda: None)
+    wake = stop_guard.trigger
+    STOP.wakers.append(wake)
+    try:
+        if STOP():   # a signal before the guard was there
+            wake()
+        while node.context.ok() and not STOP():
+            executor.spin_once()
+    finally:
+        STOP.wakers.remove(wake)
+        node.destroy_guard_condition(stop_guard)
 
 
 def release(context: rclpy.Context) -> None:

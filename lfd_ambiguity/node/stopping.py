@@ -38,6 +38,8 @@ class StopRequest:
         self.signal = 0
         #: While nothing has started yet (imports): a signal ends the process at once, exit 0.
         self.leave_at_once = False
+        #: Called on the first signal: wakes a spin whose own wake-up from rclpy came too early.
+        self.wakers: list[Callable[[], None]] = []
 
     def __call__(self) -> bool:
         """Tell whether a stop was asked for (a replay polls this before each event)."""
@@ -59,9 +61,13 @@ class StopRequest:
             signal.signal(number, signal.SIG_IGN)
 
     def _received(self, number: int, frame: Optional[FrameType]) -> None:
+        first = not self.signal
         self.signal = self.signal or number
         if self.leave_at_once:   # nothing opened, nothing to close: an exception raised
             os._exit(0)          # here could land in the middle of the import machinery
+        if first:
+            for wake in list(self.wakers):
+                wake()
 
 
 #: The stop request of this process (installed by the executables' ``run``).

@@ -38,6 +38,30 @@ except Exception as error:
     print('refused:', type(error).__name__)
 """
 
+#: A stop request whose wake-up from rclpy came and went (rclpy's handlers are off here): the
+#: spin must still end, woken by the request itself.
+MISSED_WAKE_UP = """
+import signal, threading
+import rclpy
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from lfd_ambiguity.node.spinning import spin
+from lfd_ambiguity.node.stopping import STOP
+rclpy.init(signal_handler_options=SignalHandlerOptions.NO)
+node = Node('spun_until_stopped')
+threading.Timer(0.5, STOP._received, (signal.SIGINT, None)).start()
+spin(node, '%s')
+print('the spin ended:', STOP.signal == signal.SIGINT, STOP.wakers == [])
+"""
+
+
+@pytest.mark.parametrize('kind', ['single_threaded', 'events'])
+def test_a_stop_request_ends_the_spin_even_when_rclpy_woke_it_too_early(kind):
+    result = subprocess.run([sys.executable, '-c', MISSED_WAKE_UP % kind], cwd=PACKAGE_ROOT,
+                            capture_output=True, text=True, timeout=30)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == 'the spin ended: True True', result.stderr
+
 
 def test_node_on_the_events_executor(ros, tmp_path: Path, grip_config: dict):
     # Spun without a timeout this executor runs no callback at all (see spinning.py).
