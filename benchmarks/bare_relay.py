@@ -100,6 +100,7 @@ class BareRelay(Node):
                 self.create_service(service.type_, service.name,
                                     lambda request, response: response)
         self.create_timer(1.0, lambda: None)   # our /diagnostics timer's default period
+        self.create_timer(1.0, lambda: None)   # our QoS events timer (EventGate)
 
     def _on_demonstration(self, msg: Demonstration) -> None:
         for pair in msg.parameters:   # grow as our cart sets' demonstrated values do

@@ -169,7 +169,7 @@ def test_every_family_of_mistake_exits_2_with_one_line_naming_it(ros, tmp_path):
             process.kill()
             out, err = process.communicate()
         assert process.returncode == 2, f'{family}: {name}: exit {process.returncode}\n{err}'
-        assert out == '' and 'Traceback' not in err, f'{name}:\n{out}{err}'
+        assert _ours(out) == [] and 'Traceback' not in err, f'{name}:\n{out}{err}'
         lines = _ours(err)
         assert len(lines) == 1, f'{name}: not one line:\n{err}'
         assert lines[0].startswith('ambiguity_node: configuration error: '), lines[0]

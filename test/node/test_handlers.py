@@ -140,8 +140,10 @@ def test_every_entity_of_the_node_comes_from_its_table(ros, tmp_path):
         assert _names(node.subscriptions, 'topic_name') == topics[SUBSCRIPTION]
         assert _names(node.services, 'srv_name') - rclpy_own == wanted[SERVICE]
         assert topics[PUBLISHER] == {'/ambiguity/grip', '/intent/grip', '/diagnostics'}
-        assert len(wanted[SERVICE]) == 5 and len(list(node.timers)) == 1
+        assert len(wanted[SERVICE]) == 5 and len(list(node.timers)) == 2
         assert all(e.period == 1.0 for e in table if e.interface is None)
-        assert not [e for e in node.entities(0.0) if e.interface is None]   # 0: no timer
+        assert [e.key for e in table if e.interface is None] == ['diagnostics', 'qos_events']
+        # 0: no /diagnostics timer; the QoS events are still looked at once a second.
+        assert [e.key for e in node.entities(0.0) if e.interface is None] == ['qos_events']
     finally:
         node.destroy_node()
