@@ -153,6 +153,12 @@ class Peer(Node):
         self._count += 1
         self.client.demonstrate(primitive, named, ident or f'test-{self._count}')
 
+    def demonstrate_cycle(self, prefix: str, count: int, start: int = 0) -> None:
+        """Publish grip demonstrations ``<prefix><n>`` for n from ``start``, cycling the values."""
+        for index in range(start, start + count):
+            self.demonstrate(ident=f'{prefix}{index}', type=('cube', 'ball')[index % 2],
+                             colour=('red', 'blue', 'green')[index % 3])
+
     def wait_demonstrations(self, count: int, primitive: str = 'grip',
                             timeout: float = 15.0) -> Ambiguity:
         """Wait until the latched state counts ``count`` demonstrations."""

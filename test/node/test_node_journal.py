@@ -154,13 +154,6 @@ def _journal_status(peer: Peer, condition) -> dict:
                                  timeout=30.0)['ambiguity_node: journal']
 
 
-def _send(peer: Peer, prefix: str, count: int, start: int = 0) -> None:
-    colours = ('red', 'blue', 'green')
-    for index in range(start, start + count):
-        peer.demonstrate(ident=f'{prefix}{index}', type=('cube', 'ball')[index % 2],
-                         colour=colours[index % 3])
-
-
 @contextmanager
 def running(params: Path, log: Path, journal: Path, *ros_args: str) -> Iterator[tuple]:
     """Run a node on ``journal`` with a peer; stop both, the node cleanly (exit 0)."""
@@ -181,10 +174,10 @@ def test_a_journal_removed_while_running_is_restored_and_nothing_is_lost(
     with running(params, tmp_path / 'first.log', journal,
                  '-p', 'diagnostics_period:=0.3') as (node, peer):
         assert peer.spin_until(lambda: f'created a new journal at {journal}' in node.log())
-        _send(peer, 'a', 100)
+        peer.demonstrate_cycle('a', 100)
         peer.wait_demonstrations(100, timeout=60.0)
         subprocess.run(['rm', '-rf', str(tmp_path / 'ros_home')], check=True)   # a clean-up
-        _send(peer, 'b', 100)
+        peer.demonstrate_cycle('b', 100)
         peer.wait_demonstrations(200, timeout=60.0)
         health = _journal_status(peer, lambda j: j.get('events') == '200')
         assert health['_level'] == '2' and health['status'] == 'restored', health
@@ -211,14 +204,14 @@ def test_diagnostics_return_to_ok_once_commits_succeed_again(ros, tmp_path, grip
                  '-p', 'diagnostics_period:=0.3') as (node, peer):
         pid = node.process.pid
         soft, hard = resource.prlimit(pid, resource.RLIMIT_FSIZE)
-        _send(peer, 'a', 3)
+        peer.demonstrate_cycle('a', 3)
         peer.wait_demonstrations(3)
         resource.prlimit(pid, resource.RLIMIT_FSIZE, (1, hard))   # no file may grow now
-        _send(peer, 'full', 3)
+        peer.demonstrate_cycle('full', 3)
         health = _journal_status(peer, lambda j: j.get('status') == 'failing')
         assert health['_level'] == '2' and int(health['errors']) >= 1, health
         resource.prlimit(pid, resource.RLIMIT_FSIZE, (soft, hard))   # the disk recovered
-        _send(peer, 'b', 2)
+        peer.demonstrate_cycle('b', 2)
         peer.wait_demonstrations(5, timeout=30.0)
         health = _journal_status(peer, lambda j: j.get('events') == '5')
         assert health['_level'] == '0' and health['status'] == 'ok', health

@@ -167,9 +167,7 @@ def test_backup_of_a_running_nodes_journal_over_dds(ros, tmp_path):
     peer = Peer()
     try:
         peer.wait_ready()
-        for index in range(20):
-            peer.demonstrate(ident=f'a{index}', type=('cube', 'ball')[index % 2],
-                             colour=('red', 'blue', 'green')[index % 3])
+        peer.demonstrate_cycle('a', 20)
         peer.wait_demonstrations(20)
         code, out, err = run('backup', str(journal), str(tmp_path / 'live.sqlite3'))
         assert code == 0 and 'backed up 20 events' in out, err + node.log()
