@@ -119,7 +119,7 @@ def kept_support_choices(space: HypothesisSpace) -> dict[tuple, Choice]:
     (a new state is a new space): asked again about the same scene in the same state, the
     answer is the one given before, exactly, without validating and counting again.
     """
-    return getattr(space, '__dict__', {}).setdefault('_kept_support_choices', {})
+    return space.memo('_kept_support_choices')
 
 
 def _assignment(space: HypothesisSpace, instance: Instance
@@ -130,7 +130,7 @@ def _assignment(space: HypothesisSpace, instance: Instance
     A space is one state and never changes (a new state is a new space), so what it gives an
     instance is kept on it: a robot asks about the same objects until the state changes.
     """
-    kept = getattr(space, '__dict__', {}).setdefault('_kept_assignments', {})
+    kept = space.memo('_kept_assignments')
     found = kept.get(instance)
     if found is None:
         found = _assignment_of(space, instance)

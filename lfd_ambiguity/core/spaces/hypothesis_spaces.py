@@ -60,6 +60,18 @@ class HypothesisSpace(ABC):
     def best_instance(self) -> Instance:
         """Return an instance with the highest support (ties broken by value-set order)."""
 
+    def memo(self, name: str) -> dict:
+        """
+        Return this space's memo ``name`` (empty at first): what is worked out for one state.
+
+        A space never changes (a new state is a new space), so nothing kept outlives its state.
+        """
+        kept = self.__dict__.get(name)
+        if kept is None:
+            kept = {}
+            object.__setattr__(self, name, kept)   # the spaces are frozen dataclasses
+        return kept
+
 
 @dataclass(frozen=True)
 class UnrestrictedSpace(HypothesisSpace):
@@ -137,10 +149,7 @@ class CartesianSpace(HypothesisSpace):
     def support(self, instance: Instance) -> Fraction:
         # Exact shares already computed for this (immutable) space, which is reused for as
         # long as demonstrations change nothing: robots ask about the same instances again.
-        supports = self.__dict__.get('_supports')
-        if supports is None:
-            supports = {}
-            object.__setattr__(self, '_supports', supports)
+        supports = self.memo('_supports')
         share = supports.get(instance)
         if share is not None:
             return share
