@@ -149,7 +149,8 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
             log2_expected = _log2(total) + math.log2(mix) if total.value != 0 else -math.inf
         extra = {}
         if posterior is not None:
-            p = posterior.predictive(x)
+            log_p = posterior.log_predictive(x)   # one posterior mass, not two
+            p = math.exp(log_p)   # = posterior.predictive(x)
             yes = _answered(learner, confirmed=x) if p > 0 else None
             # Even when p rounds to 1, the mass without x may be positive: weigh it directly.
             no = _answered(learner, negative=x)
@@ -159,7 +160,7 @@ def _suggest(learner, candidates: Sequence[Instance], criterion: str) -> Suggest
             # q = min(p, 1 - p) from logs: a rare answer's float may underflow, not its rank.
             log_no = -math.inf if no is None else (
                 no.normaliser.log_total - posterior.normaliser.log_total)
-            answered.append((no, probability_score(min(posterior.log_predictive(x), log_no))))
+            answered.append((no, probability_score(min(log_p, log_no))))
             extra = {'probability': p, 'expected_entropy_bits': expected_h,
                      'information_gain_bits': entropy - expected_h}
         suggestions.append(Suggestion(index, x, support, shown, wrong, expected,

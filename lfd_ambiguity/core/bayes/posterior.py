@@ -176,9 +176,7 @@ class Posterior:
 
     def predictive(self, instance: Instance) -> float:
         """Posterior probability that the intention contains ``instance``."""
-        with_it = self.total(instance).log_total
-        return 0.0 if with_it == -math.inf else min(1.0, math.exp(
-            with_it - self.normaliser.log_total))
+        return math.exp(self.log_predictive(instance))   # exp(-inf) is 0.0
 
     def log_predictive(self, instance: Instance) -> float:
         """Return the natural log of :meth:`predictive` (-inf for 0): it never underflows."""
