@@ -109,15 +109,13 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
     The log masses are floats; values within TIE_TOLERANCE of the top are weighed again
     (:func:`exact_order_keys`: bounded floats, fractions where those overlap), so an exact tie
     goes to the first, as documented. Past TIE_BUDGET_SECONDS: too_complex, never the floats.
-    A symmetric family needs no sum (:func:`_by_count`); an ordered one weighs one value per
-    mirror pair when the evidence allows (:func:`mirror_class`).
+    Only an ordered family gets here (a symmetric one needs no sum: ParameterFactor.most_shown);
+    it weighs one value per mirror pair when the evidence allows (:func:`mirror_class`).
     """
     top = max(masses)
     near = [k for k, m in enumerate(masses) if top - m <= TIE_TOLERANCE * max(1.0, abs(top))]
     if len(near) == 1 or top == -math.inf:
         return near[0]
-    if factor.family.symmetric:
-        return _by_count(weights, values, near, factor.counts)
     mirrored = mirror_class(factor.family, factor.counts)
     if mirrored is not None:   # the first of each mirror pair stands for both
         near = list(first_of_each([mirrored(values[k]) for k in near], near).values())
@@ -140,19 +138,3 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
             'apart') from None
     heaviest = max(keys)
     return near[keys.index(heaviest)]
-
-
-def _by_count(weights, values: Sequence, near: Sequence[int], counts: Mapping) -> int:
-    """
-    Return the first heaviest of ``near`` in a symmetric family, from demonstration counts.
-
-    Swapping two values a and b maps the members holding a but not b onto those holding b but
-    not a with the same prior, and each demonstration of b inside one multiplies its
-    likelihood by more than 1: so b is strictly heavier than a when shown more often, unless
-    no member with weight holds a without b, and then they weigh the same.
-    """
-    shown = [counts.get(values[k], 0) for k in near]
-    most = max(shown)
-    heaviest = values[near[shown.index(most)]]
-    return next(k for k, c in zip(near, shown) if c == most or weights.measure(
-        frozenset((heaviest,)), frozenset((values[k],))).log_total == -math.inf)
