@@ -43,7 +43,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from .member_weights import size_arrays
-from .size_sums import SIZE_SUM_ERROR
+from .size_sums import log_factorial_table, SIZE_SUM_ERROR
 from ..feedback.semirings import WeightSum
 
 _EPS = float(np.finfo(float).eps)
@@ -54,14 +54,6 @@ _LEFT_OUT = 1e-17
 #: Terms this far (log) below the largest are dropped, each at most e^_FLUSH of it.
 _FLUSH = -700.0
 _FLUSHED = math.exp(_FLUSH)
-
-
-@lru_cache(maxsize=16)
-def log_factorial_table(universe: int) -> np.ndarray:
-    """Return log k! for k = 0..N, each to a few ulps (math.lgamma, not a cumulative sum)."""
-    table = np.array([math.lgamma(k + 1) for k in range(universe + 1)])
-    table.flags.writeable = False
-    return table
 
 
 @lru_cache(maxsize=256)

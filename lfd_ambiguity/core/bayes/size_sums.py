@@ -52,11 +52,18 @@ _TERM_ERROR, _SUM_ERROR = 4 * _EPS, 512 * _EPS
 
 
 @lru_cache(maxsize=16)
+def log_factorial_table(universe: int) -> np.ndarray:
+    """Return log k! for k = 0..N, each to a few ulps (math.lgamma, not a cumulative sum)."""
+    table = np.array([math.lgamma(k + 1) for k in range(universe + 1)])
+    table.flags.writeable = False
+    return table
+
+
+@lru_cache(maxsize=16)
 def log_choose_table(universe: int) -> np.ndarray:
-    """Return log C(N, s) for s = 0..N, each to a few ulps (math.lgamma, not a cumulative sum)."""
-    top = math.lgamma(universe + 1)
-    table = np.array([top - math.lgamma(s + 1) - math.lgamma(universe - s + 1)
-                      for s in range(universe + 1)])
+    """Return log C(N, s) for s = 0..N, each to a few ulps: log N! - log s! - log (N - s)!."""
+    factorial = log_factorial_table(universe)
+    table = factorial[universe] - factorial - factorial[::-1]
     table.flags.writeable = False
     return table
 
