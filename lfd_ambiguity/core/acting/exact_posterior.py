@@ -47,10 +47,10 @@ from ..feedback.negatives import constrained_total
 from ..feedback.semirings import CountSemiring
 from ..spaces.value_sets import Instance
 
-__all__ = ['as_fraction', 'decimal_fraction', 'exact_hypothesis_order', 'exact_order_keys',
-           'exact_scores', 'ExactPosterior', 'ExactWeights', 'first_of_each', 'mirror_class',
-           'near_ties', 'parameter_weights', 'probability_score', 'symmetry_classes',
-           'TIE_TOLERANCE']
+__all__ = ['as_fraction', 'class_scores', 'decimal_fraction', 'exact_hypothesis_order',
+           'exact_order_keys', 'exact_scores', 'ExactPosterior', 'ExactWeights', 'first_of_each',
+           'mirror_class', 'near_ties', 'parameter_weights', 'probability_score',
+           'symmetry_classes', 'TIE_TOLERANCE']
 
 Values = frozenset[Hashable]
 Number = Callable[[Real], Real]
@@ -386,14 +386,29 @@ def exact_scores(posterior: Posterior, instances: Sequence[Instance],
     scores are fractions within RELATIVE_ERROR of the true predictive (their floats are what
     is published), or the given float itself when every instance is in one class.
     """
+    return class_scores(posterior, instances, probabilities,
+                        lambda bounded, k: bounded.mass(instances[k]),
+                        lambda exact, k: exact.mass(instances[k]))
+
+
+def class_scores(posterior: Posterior, instances: Sequence[Instance], floats: Sequence[Real],
+                 bounded_mass: Callable[['ExactPosterior', int], Real],
+                 exact_mass: Callable[['ExactPosterior', int], Real]) -> list[Real]:
+    """
+    Return per near-tied instance a mass over Z (at most 1), ordered exactly, equal ones equal.
+
+    ``bounded_mass(posterior, k)`` and ``exact_mass(posterior, k)`` give instance k's mass
+    from a bounded and an exact :class:`ExactPosterior`; one instance per symmetry class is
+    weighed, and when every instance is in one class the given floats stand.
+    """
     classes = symmetry_classes(posterior, instances)
     first = first_of_each(classes)
     if len(first) == 1:
-        return [probabilities[0]] * len(instances)
-    chosen = [instances[k] for k in first.values()]
+        return [floats[0]] * len(instances)
+    chosen = list(first.values())
     bounded, exact = ExactPosterior(posterior, bounded=True), ExactPosterior(posterior)
-    keys = exact_order_keys(len(chosen), lambda i: bounded.mass(chosen[i]),
-                            lambda i: exact.mass(chosen[i]))
+    keys = exact_order_keys(len(chosen), lambda i: bounded_mass(bounded, chosen[i]),
+                            lambda i: exact_mass(exact, chosen[i]))
     z = as_fraction(bounded.normaliser())
     score = {name: min(Fraction(1), key / z) for name, key in zip(first, keys)}
     return [score[name] for name in classes]

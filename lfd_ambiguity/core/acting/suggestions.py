@@ -41,8 +41,7 @@ import math
 from numbers import Real
 from typing import Optional, Sequence
 
-from .exact_posterior import (as_fraction, exact_order_keys, ExactPosterior, first_of_each,
-                              near_ties, probability_score, symmetry_classes)
+from .exact_posterior import class_scores, ExactPosterior, near_ties, probability_score
 from ..bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from ..errors import LfdError
 from ..feedback.budget import check_deadline, ComplexityError, compute_budget
@@ -229,29 +228,18 @@ def _exact_rarer_answers(posterior: Posterior, instances: Sequence[Instance],
                          if_wrong: Sequence[Optional[Posterior]], floats: Sequence[Real]
                          ) -> list[Real]:
     """Return q = min(p, 1 - p) of near-tied instances, ordered exactly (equal ones equal)."""
-    classes = symmetry_classes(posterior, instances)
-    first = first_of_each(classes)
-    if len(first) == 1:
-        return [floats[0]] * len(instances)
-    chosen = list(first.values())
-    bounded, exact = ExactPosterior(posterior, bounded=True), ExactPosterior(posterior)
-
-    def bounded_q(i: int) -> Real:
-        k = chosen[i]
+    def bounded_q(bounded: ExactPosterior, k: int) -> Real:
         no = if_wrong[k]
         without = ExactPosterior(no, bounded=True).normaliser() if no is not None else 0
         return min(bounded.mass(instances[k]), without)
 
-    def exact_q(i: int) -> Fraction:
-        with_it = exact.mass(instances[chosen[i]])
+    def exact_q(exact: ExactPosterior, k: int) -> Fraction:
+        with_it = exact.mass(instances[k])
         return min(with_it, exact.normaliser() - with_it)
     try:
-        keys = exact_order_keys(len(chosen), bounded_q, exact_q)
+        return class_scores(posterior, instances, floats, bounded_q, exact_q)
     except ComplexityError:
         raise ComplexityError(
             f'{posterior.primitive.name}: {len(instances)} candidates teach equally much to '
             'within rounding, and weighing them exactly would take more than the compute '
             'budget; give only one of them, or use the ambiguity criterion') from None
-    z = as_fraction(bounded.normaliser())
-    q = {name: key / z for name, key in zip(first, keys)}
-    return [q[name] for name in classes]
