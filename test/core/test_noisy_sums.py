@@ -19,7 +19,7 @@ import math
 from unittest import mock
 
 from hypothesis import given, settings, strategies as st
-from lfd_ambiguity.core.bayes import noisy_sums
+from lfd_ambiguity.core.bayes import noisy_sums, tail_sums
 from lfd_ambiguity.core.bayes.member_weights import PowerSetWeights
 from lfd_ambiguity.core.bayes.noisy_sums import (most_shown_first, noisy_heaviest,
                                                  noisy_size_sum, subset_table)
@@ -30,6 +30,7 @@ from lfd_ambiguity.core.spaces.cart_sets import CartSet, PowerSetFamily
 from lfd_ambiguity.core.spaces.hypothesis_spaces import CartesianSpace
 from lfd_ambiguity.core.spaces.value_sets import Primitive, ValueSet
 import oracles
+import pytest
 
 
 def _log(x: Fraction) -> float:
@@ -124,3 +125,74 @@ def test_a_noisy_report_over_ten_thousand_values_builds_no_grid(monkeypatch):
         report = learner.report()
         assert report.posterior.available and report.posterior.entropy_bits > 0
         assert learner.intent().chosen['type'] == 'v0'    # the first of the most shown
+
+
+def _sized(monkeypatch) -> list[tuple[int, int]]:
+    """Record the size ranges summed one by one (the closed-form tail is not one of them)."""
+    ranges: list[tuple[int, int]] = []
+    part = noisy_sums._part
+
+    def recorded(begin, end, *args):
+        ranges.append((begin, end))
+        return part(begin, end, *args)
+    monkeypatch.setattr(noisy_sums, '_part', recorded)
+    return ranges
+
+
+@settings(max_examples=40, deadline=None)
+@given(universe=st.sampled_from([40, 70, 100]),
+       free=st.lists(st.integers(1, 4), max_size=7), hard=st.lists(st.integers(0, 3), max_size=1),
+       noise=st.sampled_from([0.01, 0.05, 0.2, 0.6]), relevant=st.sampled_from([0.1, 0.5, 0.9]))
+def test_the_sizes_past_k_squared_are_summed_in_closed_form_and_exactly(
+        universe, free, hard, noise, relevant):
+    start = noisy_sums.tail_start(universe, len(hard) + len(free))
+    if start is None:       # k^2 reaches |V|: nothing to sum in closed form
+        assert 2 * (len(hard) + len(free)) ** 2 > universe - 1
+        return
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        ranges = _sized(monkeypatch)
+        got = noisy_size_sum(universe, relevant, noise, len(hard), sum(hard), free)
+    assert got is not None and ranges and max(end for _, end in ranges) <= start
+    log_total, mean_log = exact_sums(universe, relevant, noise,
+                                     {f'v{k}': c for k, c in enumerate(hard)}, sorted(free))
+    assert abs(got.log_total - log_total) <= 1e-10
+    assert abs(got.mean_log - mean_log) <= 1e-10 * max(1.0, abs(mean_log))
+
+
+def test_over_ten_thousand_values_no_size_past_m_is_summed_one_by_one(monkeypatch):
+    ranges = _sized(monkeypatch)
+    free = [2, 2, 2, 1, 1, 1, 1, 1, 1]     # 12 demonstrations of 9 values, as bench-core's 7
+    got = noisy_size_sum(10_000, 0.5, 0.05, 0, 0, free)
+    assert got is not None and max(end for _, end in ranges) <= 128     # M = 128 for k = 9
+    monkeypatch.setattr(noisy_sums, 'tail_start', lambda *args: None)
+    every = noisy_size_sum(10_000, 0.5, 0.05, 0, 0, free)
+    assert max(end for _, end in ranges) == 10_000
+    assert abs(got.log_total - every.log_total) <= 1e-10
+    assert abs(got.mean_log - every.mean_log) <= 1e-10 * abs(every.mean_log)
+
+
+def test_a_closed_form_past_its_error_bound_gives_way_to_the_sum_of_every_size(monkeypatch):
+    free = [3, 1, 1, 2]
+    monkeypatch.setattr(noisy_sums, 'tail_start', lambda *args: None)
+    every = noisy_size_sum(5_000, 0.9, 0.2, 1, 2, free)
+    monkeypatch.undo()
+    assert noisy_size_sum(5_000, 0.9, 0.2, 1, 2, free) != every      # the closed form's floats
+    ranges = _sized(monkeypatch)
+    monkeypatch.setattr(noisy_sums, 'TERM_ERROR', 1e-6)     # a model of its rounding too big
+    assert noisy_size_sum(5_000, 0.9, 0.2, 1, 2, free) == every
+    assert ranges[-1][1] == 5_000
+
+
+def test_the_tail_polynomials_are_the_exact_falling_factorial_products():
+    universe, named = 300, 5
+    start = noisy_sums.tail_start(universe, named)
+    signed, absolute = tail_sums.tail_polynomials(universe, named, start)
+    for q in range(named + 1):
+        for s in (start, 200, universe - 1):
+            exact = math.perm(s, named - q) * math.perm(universe - s, q)
+            scale = start ** (named - q) * universe ** q
+            value = sum(Fraction(c) * Fraction(s, start) ** j for j, c in enumerate(signed[q]))
+            assert abs(value * scale - exact) <= 1e-12 * sum(
+                abs(Fraction(c)) * Fraction(s, start) ** j for j, c in enumerate(signed[q])
+            ) * scale
+    assert (absolute == abs(signed)).all()

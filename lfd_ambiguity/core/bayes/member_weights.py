@@ -297,12 +297,10 @@ class PowerSetWeights(MemberWeights):
     def _noisy_by_size(self, required: Member) -> Optional[WeightSum]:
         """Sum the noisy members holding R by size, without the grid (None: sum the grid)."""
         # Imported here: noisy_sums builds on this module's size tables.
-        from .noisy_sums import noisy_size_sum
-        counts = self.evidence.counts
-        inside = sum(counts.get(v, 0) for v in required)
-        check_grid(self.evidence.n, inside, self.universe)    # refused as the grid would be
-        return noisy_size_sum(self.universe, self._relevant, self.evidence.noise, len(required),
-                              inside, [c for v, c in counts.items() if v not in required])
+        from .noisy_sums import noisy_by_size
+        found = noisy_by_size(self.universe, self._relevant, self.evidence.noise,
+                              self.evidence.counts, required)
+        return None if found is None else found[0]
 
     def _sizes_by_weight(self, base: Member) -> Iterator[tuple[int, float]]:
         """

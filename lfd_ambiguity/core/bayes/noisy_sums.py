@@ -31,19 +31,28 @@ decreases in q; a row's columns fall like x^k under C(W, q)). Every term is posi
 cancellation); the log counts come from lgamma, the sums are NumPy's. The bound of the
 left-out mass and of this method's rounding is measured on every call; past
 :data:`~size_sums.SIZE_SUM_ERROR` the caller sums the grid instead (nothing is rounded
-silently). Sizes below r + W (members leaving out some free value) keep every row. The cost is
-a few passes over the sizes, independent of the number of demonstrations and of W: O(|V|)
-vectorised, not a closed form in |V|.
+silently). Sizes below r + W (members leaving out some free value) keep every row.
+
+The sizes from M on, M the power of two >= max(k^2, 16) for the k = r + W named values, are
+summed in closed form (:func:`_tail`): the count ratio C(N - k, s - k + q) / C(N, s) is the
+polynomial P_{k-q}(s) P_q(N - s) / P_k(N) (falling factorials) and a(s)^(n-o) b^o a positive
+combination of powers s^-e, so the tail is a combination of power sums over s >= M cached per
+universe, noise and power; its rounding (the polynomials may cancel) is bounded on every call
+from the same combination with absolute coefficients, and past the bound every size is summed.
+Per call that costs O(W n (k + sum of counts)) and the sizes below M, nothing over |V|; a total
+n of demonstrations not seen before in that universe adds one pass over the sizes, cached.
 """
 
 from functools import lru_cache
 import math
-from typing import Optional, Sequence
+from typing import Hashable, Mapping, Optional, Sequence
 
 import numpy as np
 
-from .member_weights import size_arrays
+from .member_weights import check_grid, Member, size_arrays
 from .size_sums import log_factorial_table, SIZE_SUM_ERROR
+from .tail_sums import (log_factorials_upto, power_sums_between, SUM_ERROR, tail_polynomials,
+                        tail_start, TERM_ERROR)
 from ..feedback.semirings import WeightSum
 
 _EPS = float(np.finfo(float).eps)
@@ -54,6 +63,7 @@ _LEFT_OUT = 1e-17
 #: Terms this far (log) below the largest are dropped, each at most e^_FLUSH of it.
 _FLUSH = -700.0
 _FLUSHED = math.exp(_FLUSH)
+_TINY = 1e-300
 
 
 @lru_cache(maxsize=256)
@@ -92,9 +102,22 @@ def noisy_size_sum(universe: int, relevant: Optional[float], noise: float, hard:
     ``hard_count`` demonstrations fall on the hard values, ``free`` lists the counts of the
     other demonstrated values; ``relevant`` None gives every size the same mass (Ĥ). As the
     grid of :class:`~member_weights.PowerSetWeights` sums it, with an error within
-    SIZE_SUM_ERROR; None when that bound cannot be met or the product is too big.
+    SIZE_SUM_ERROR; None when that bound cannot be met or the product is too big. The sizes
+    from M on are summed in closed form (:func:`_tail`) when its measured bound allows, else
+    one by one.
     """
     free = tuple(sorted(free))
+    start = tail_start(universe, hard + len(free))
+    summed = None if start is None else _size_sum(universe, relevant, noise, hard, hard_count,
+                                                  free, start)
+    return summed if summed is not None else _size_sum(universe, relevant, noise, hard,
+                                                       hard_count, free, None)
+
+
+def _size_sum(universe: int, relevant: Optional[float], noise: float, hard: int,
+              hard_count: int, free: tuple[int, ...], start: Optional[int]
+              ) -> Optional[WeightSum]:
+    """Sum as :func:`noisy_size_sum`, the sizes from ``start`` on in closed form (None: none)."""
     width = len(free)
     named = hard + width
     others = universe - named
@@ -111,26 +134,107 @@ def noisy_size_sum(universe: int, relevant: Optional[float], noise: float, hard:
     high = np.concatenate(([0], np.cumsum(free[::-1], dtype=np.int64)))
     lf = log_factorial_table(universe)
     parts = []
-    for begin, end, keep in ((first, min(named, universe), width + 1),
-                             (max(named, first), universe, None)):
-        if begin >= end:
+    tail = None if start is None else _tail(universe, relevant, noise, named, n, table, start)
+    if start is not None and tail is None:
+        return None
+    # With a closed-form tail the sizes below M are few: one part keeps every row.
+    ranges = ((first, min(named, universe), width + 1), (max(named, first), universe, None)) if (
+        tail is None) else ((first, start, width + 1),)
+    for begin, stop, keep in ranges:
+        if begin >= stop:
             continue
-        found = _part(begin, end, keep, table, (low, high), rows, free, others, named, n,
+        found = _part(begin, stop, keep, table, (low, high), rows, free, others, named, n,
                       log_prior, log_a, log_b, lf)
         if found is None:
             return None
-        parts.append(found)
+        parts.append(found + (found[3],))
+    if tail is not None:
+        parts.append(tail)
     wild = float(log_prior[universe]) + n * float(log_a[universe])
     top = max([p[0] for p in parts] + [wild])
-    total = sum(p[1] * math.exp(p[0] - top) for p in parts) + math.exp(wild - top)
-    weighted = sum(p[2] * math.exp(p[0] - top) for p in parts) + wild * math.exp(wild - top)
+    shares = [math.exp(p[0] - top) for p in parts]
+    total = sum(p[1] * f for p, f in zip(parts, shares)) + math.exp(wild - top)
+    weighted = sum(p[2] * f for p, f in zip(parts, shares)) + wild * math.exp(wild - top)
     mean = weighted / total
-    # Each part's relative error reaches Z through its share; every log weight is <= 0, so
-    # the mean (a ratio of two sums of one sign) is off by at most twice that, relatively.
-    error = sum(p[3] * p[1] * math.exp(p[0] - top) for p in parts) / total
-    if 2 * error > SIZE_SUM_ERROR:
+    # Each part's relative errors reach Z and the sum of w log w through its shares of them;
+    # every log weight is <= 0, so both are sums of one sign and the mean (their ratio) is off
+    # by at most the two relative errors together.
+    error = sum(p[3] * p[1] * f for p, f in zip(parts, shares)) / total
+    error_weighted = sum(p[4] * abs(p[2]) * f for p, f in zip(parts, shares)) / max(
+        abs(weighted), _TINY)
+    if error > SIZE_SUM_ERROR or error + error_weighted + 4 * _EPS > SIZE_SUM_ERROR:
         return None
     return WeightSum(top + math.log(total), mean)
+
+
+def _tail(universe: int, relevant: Optional[float], noise: float, named: int, n: int,
+          table: np.ndarray, start: int) -> Optional[tuple[float, float, float, float, float]]:
+    """
+    Sum the sizes M..N-1 in closed form: (scale, total, total x mean log, both relative errors).
+
+    The members of size s holding the k = r + W named values but a set Q of q free ones number
+    C(N - k, s - k + q), and C(N - k, s - k + q) / C(N, s) = P_{k-q}(s) P_q(N - s) / P_k(N);
+    a(s)^(n-o) b^o = sum_e C(n - o, e) (1 - eps)^e s^-e b^(n-e), every term positive. So the
+    tail is a combination of power sums U(p) = sum_{s>=M} (s/M)^-p (and the same times log C(N,
+    s) and log a(s)), cached per universe, noise and p: O(W n (k + |table|)) per call, none over
+    the sizes. The polynomial rows may cancel; each combination is also summed with absolute
+    coefficients, which bounds its rounding, and the bound is returned (None: not positive).
+    """
+    signed, absolute = tail_polynomials(universe, named, start)
+    width = table.shape[0] - 1
+    signed, absolute = signed[:width + 1], absolute[:width + 1]
+    log_m = math.log(start)
+    # U(e - j) for e = 0..n, j = 0..k: p runs from -k to n.
+    sums = power_sums_between(universe, start, noise, -named, n)
+    index = np.arange(n + 1)[None, :] - np.arange(named + 1)[:, None] + named
+    u0, u_choose, u_a = (sums[:, k][index] for k in range(3))
+    r0, r_choose, r_a = signed @ u0, signed @ u_choose, signed @ u_a
+    a0, a_choose, a_a = absolute @ u0, absolute @ u_choose, absolute @ -u_a
+    # sum_o T[q][o] C(n - o, e) (times n - o, times o), over C(n, e).
+    lf = log_factorials_upto(n)
+    outside = np.arange(table.shape[1])
+    e = np.arange(n + 1)
+    inner = (n - outside)[:, None]
+    with np.errstate(invalid='ignore'):
+        log_k = np.where(e[None, :] <= inner, lf[np.maximum(inner, 0)]
+                         - lf[np.maximum(inner - e[None, :], 0)] - lf[n] + lf[n - e][None, :],
+                         -math.inf)
+    kept = _exp_normal(log_k)
+    nb = table @ kept
+    nb_in = table @ (kept * inner)
+    nb_out = table @ (kept * outside[:, None])
+    if relevant is None or universe == 1:
+        log_rho = -math.log(universe)
+    else:
+        log_rho = math.log(relevant) - math.log(universe - 1)
+    log_falling = math.fsum(math.log(universe - i) for i in range(named))    # log P_k(N)
+    log_alpha, log_b = math.log(1 - noise), math.log(noise / universe)
+    q = np.arange(width + 1)
+    log_base = ((named - q) * log_m + q * math.log(universe))[:, None] + (
+        lf[n] - lf[e] - lf[n - e] + e * (log_alpha - log_m) + (n - e) * log_b)[None, :]
+    top = float(log_base.max())
+    base = _exp_normal(log_base - top)
+    total = float((base * nb * r0).sum())
+    first = log_rho * r0 - r_choose                 # sum of w (log rho - log C(N, s)) <= 0
+    weighted = float((base * (nb * first + nb_in * r_a + nb_out * (log_b * r0))).sum())
+    if not total > 0 or not weighted < 0:
+        return None
+    # Rounding: the power sums (as size_sums models them), each combination (its absolute
+    # coefficients), the exponentials of the log scales and the sums over o, e and q.
+    spread = max(named, n) * math.log(universe / start)
+    combine = TERM_ERROR * spread + SUM_ERROR + (named + 4) * _EPS
+    scales = 4 * _EPS * (float(np.abs(log_base).max()) + abs(top) + 2 * lf[n] + 2) + (
+        table.shape[1] + 4) * _EPS
+    cells = base.size
+    error = float((base * nb * (a0 * combine + np.abs(r0) * scales)).sum()) + (
+        cells + 2) * _EPS * total + cells * _FLUSHED
+    error_weighted = float((base * (
+        nb * ((abs(log_rho) * a0 + a_choose) * (combine + 8 * _EPS) + np.abs(first) * scales)
+        + nb_in * (a_a * (combine + 8 * _EPS) + np.abs(r_a) * scales)
+        + nb_out * abs(log_b) * (a0 * combine + np.abs(r0) * scales))).sum()) + (
+        3 * cells + 4) * _EPS * abs(weighted) + cells * _FLUSHED
+    return (top + log_rho - log_falling, total, weighted, error / total,
+            error_weighted / -weighted)
 
 
 def _part(begin: int, end: int, keep: Optional[int], table, bounds, rows, free, others: int,
@@ -256,3 +360,23 @@ def most_shown_first(free: Sequence, counts, held: int) -> list:
     above = [v for v in free if counts[v] > threshold]
     level = [v for v in free if counts[v] == threshold][:held - len(above)]
     return above + level
+
+
+def noisy_by_size(universe: int, relevant: Optional[float], noise: float,
+                  counts: Mapping[Hashable, int], required: Member, heaviest: bool = False
+                  ) -> Optional[tuple[WeightSum, Optional[tuple[float, int, int]]]]:
+    """
+    Sum the noisy power-set members holding ``required`` by size, with the heaviest if asked.
+
+    The one place that splits the counts into those on the required values and the others'
+    (for :class:`~member_weights.PowerSetWeights` and the report's factor alike); refused past
+    the grid limit as the grid would be. None: the bound is not met (then sum the grid).
+    """
+    hard_count = sum(counts.get(v, 0) for v in required)
+    check_grid(sum(counts.values()), hard_count, universe)
+    shown = [c for v, c in counts.items() if v not in required]
+    total = noisy_size_sum(universe, relevant, noise, len(required), hard_count, shown)
+    if total is None:
+        return None
+    return total, (noisy_heaviest(universe, relevant, noise, len(required), hard_count, shown)
+                   if heaviest else None)

@@ -34,7 +34,7 @@ from typing import Hashable, Iterable, Mapping, Optional, Sequence
 from .family_weights import family_weights
 from .member_weights import (every_value, Evidence, Member, MemberWeights, no_weight,
                              POSTERIOR_MAX_UNIVERSE, Scored, value_set_too_large)
-from .noisy_sums import most_shown_first, noisy_heaviest, noisy_size_sum
+from .noisy_sums import most_shown_first, noisy_by_size
 from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
 from ..feedback.semirings import WeightSum
@@ -170,14 +170,11 @@ class PowerSetFactor(ParameterFactor):
 
     def _noisy_by_size(self, free: Sequence[Hashable]) -> Optional[tuple[WeightSum, Scored]]:
         """Sum the noisy members by size (:mod:`noisy_sums`), or None: then the grid."""
-        hard_count = sum(self.counts.get(v, 0) for v in self.hard)
-        shown = [self.counts[v] for v in free]
-        total = noisy_size_sum(self.universe, self.relevant, self.noise, len(self.hard),
-                               hard_count, shown)
-        if total is None:
+        found = noisy_by_size(self.universe, self.relevant, self.noise, self.counts, self.hard,
+                              heaviest=True)
+        if found is None:
             return None
-        heaviest = noisy_heaviest(self.universe, self.relevant, self.noise, len(self.hard),
-                                  hard_count, shown)
+        total, heaviest = found
         if heaviest is None:
             return total, None
         log_w, size, held = heaviest

@@ -1,0 +1,123 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Sums over the sizes M..N-1 of a falling-factorial polynomial times powers, in closed form.
+
+A count ratio such as C(N - k, s - k + q) / C(N, s) is P_{k-q}(s) P_q(N - s) / P_k(N), P_j
+the falling factorial: a polynomial of degree k in s. Times s^-p and summed over the sizes
+from M on it is a combination of the power sums U(p) = sum_{s=M}^{N-1} (s/M)^-p (and the same
+times log C(N, s) and log a(s), for mean log weights), which depend on (N, M, noise, p) only:
+computed once and shared by every parameter of that universe and every later state. From
+M >= k^2 on the falling factorial P_{k-q}(s) cancels by at most 2 e^(1/2) (as in
+:mod:`size_sums`); P_q(N - s) may cancel more near s = N, so every user also sums the
+combination with absolute coefficients and bounds its rounding from that, per call.
+:mod:`noisy_sums` sums the noisy power set's sizes this way.
+"""
+
+from functools import lru_cache
+import math
+from typing import Optional
+
+import numpy as np
+
+from .size_sums import log_choose_table, stirling_coefficients
+
+_EPS = float(np.finfo(float).eps)
+#: Relative error of one cached power sum per unit of |p| log(N / M), and beyond it (as
+#: :mod:`size_sums` models its own: exp, lgamma and NumPy's pairwise summation, generously).
+TERM_ERROR, SUM_ERROR = 4 * _EPS, 512 * _EPS
+
+
+def tail_start(universe: int, named: int) -> Optional[int]:
+    """
+    Return M, the first size summed in closed form (a power of two >= max(k^2, 16)), or None.
+
+    From M >= k^2 on the falling factorials of the expansion cancel little (as in
+    :mod:`size_sums`); None when M leaves no tail or the scaled power sums would overflow.
+    """
+    start = 1 << (max(16, named * named) - 1).bit_length()
+    if start >= universe - 1 or named * math.log(universe / start) > 600:
+        return None
+    return start
+
+
+@lru_cache(maxsize=64)
+def log_factorials_upto(n: int) -> np.ndarray:
+    """Return log k! for k = 0..n (lgamma, each to a few ulps)."""
+    table = np.array([math.lgamma(k + 1) for k in range(n + 1)])
+    table.flags.writeable = False
+    return table
+
+
+@lru_cache(maxsize=16)
+def _tail_logs(universe: int, start: int, noise: float) -> np.ndarray:
+    """Return the rows log(s/M), log C(N, s) and log a(s) over s = M..N-1."""
+    sizes = np.arange(start, universe)
+    logs = np.vstack((np.log(sizes.astype(float)) - math.log(start),
+                      log_choose_table(universe)[start:universe],
+                      np.log((1 - noise) / sizes + noise / universe)))
+    logs.flags.writeable = False
+    return logs
+
+
+@lru_cache(maxsize=4096)
+def tail_power_sums(universe: int, start: int, noise: float, p: int
+                    ) -> tuple[float, float, float]:
+    """Sum (s/M)^-p times 1, log C(N, s) and log a(s) over s = M..N-1 (scaled: no overflow)."""
+    logs = _tail_logs(universe, start, noise)
+    scaled = np.exp(-p * logs[0])
+    return float(scaled.sum()), float(logs[1] @ scaled), float(logs[2] @ scaled)
+
+
+@lru_cache(maxsize=256)
+def tail_polynomials(universe: int, named: int, start: int) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Return the rows q = 0..k of P_{k-q}(s) P_q(N - s) in powers of s/M, over M^(k-q) N^q.
+
+    P_j is the falling factorial; row q + 1 is row q divided by (s - k + q + 1) (exactly, by
+    synthetic division) times (N - q - s), in integers; each coefficient is rounded once to a
+    float (Python's int division rounds correctly). Also returns their absolute values.
+    """
+    row = list(stirling_coefficients(named))
+    rows = []
+    for q in range(named + 1):
+        scale = start ** (named - q) * universe ** q
+        rows.append([c * start ** j / scale for j, c in enumerate(row)])
+        if q == named:
+            break
+        root = named - q - 1              # divide by (s - root): P_{k-q} = P_{k-q-1} (s - root)
+        quotient = [0] * named
+        carry = 0
+        for j in range(named, 0, -1):
+            carry = row[j] + root * carry
+            quotient[j - 1] = carry
+        assert row[0] + root * carry == 0, 'the falling factorial has the root'
+        row = [(universe - q) * c for c in quotient] + [0]     # times (N - q - s)
+        for j, c in enumerate(quotient):
+            row[j + 1] -= c
+    signed = np.array(rows)
+    signed.flags.writeable = False
+    absolute = np.abs(signed)
+    absolute.flags.writeable = False
+    return signed, absolute
+
+
+@lru_cache(maxsize=1024)
+def power_sums_between(universe: int, start: int, noise: float, low: int, high: int
+                       ) -> np.ndarray:
+    """Return the rows (U, U log C, U log a) for p = low..high, one row per p."""
+    sums = np.array([tail_power_sums(universe, start, noise, p) for p in range(low, high + 1)])
+    sums.flags.writeable = False
+    return sums
