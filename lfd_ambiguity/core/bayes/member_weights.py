@@ -42,6 +42,7 @@ from typing import Any, Callable, Hashable, Iterator, Mapping, Optional, Sequenc
 import numpy as np
 
 from .size_sums import noise_free_size_sum
+from .tail_sums import avoiding_size_sum
 from ..errors import LfdError
 from ..feedback.semirings import WeightSum
 
@@ -261,10 +262,12 @@ class PowerSetWeights(MemberWeights):
 
     def _closed_base(self, required: Member, forbidden: Member) -> Optional[Member]:
         """Return the values every member holds when only its size varies (past SMALL_ROW)."""
-        if self.evidence.noise != 0 or forbidden:
+        counts = self.evidence.counts
+        if self.evidence.noise != 0 or required & forbidden or any(
+                v in forbidden for v in counts):
             return None
-        base = required | frozenset(self.evidence.counts)
-        return base if self.universe - len(base) > SMALL_ROW else None
+        base = required | frozenset(counts)
+        return base if self.universe - len(base) - len(forbidden) > SMALL_ROW else None
 
     def _measure(self, required: Member, forbidden: Member) -> WeightSum:
         small = self._sizes(required, forbidden)
@@ -273,7 +276,9 @@ class PowerSetWeights(MemberWeights):
         base = self._closed_base(required, forbidden)
         if base is not None and self._relevant is not None:
             summed = noise_free_size_sum(self.universe, self._relevant, len(base),
-                                         self.evidence.n)
+                                         self.evidence.n) if not forbidden else (
+                avoiding_size_sum(self.universe, self._relevant, len(base), len(forbidden),
+                                  self.evidence.n))
             if summed is not None:
                 return summed
         if self.evidence.noise > 0 and not forbidden and not required & forbidden:
@@ -302,21 +307,21 @@ class PowerSetWeights(MemberWeights):
                               self.evidence.counts, required)
         return None if found is None else found[0]
 
-    def _sizes_by_weight(self, base: Member) -> Iterator[tuple[int, float]]:
+    def _sizes_by_weight(self, base: Member, forbidden: int = 0) -> Iterator[tuple[int, float]]:
         """
-        Yield the sizes from |base| to |V| heaviest first (ties: the smaller), lazily.
+        Yield the sizes from |base| to |V| - x heaviest first (ties: the smaller), lazily.
 
         Without noise log w is convex in the size below |V| (-log C(N, s) and -n log s both
         are), so it falls from both ends of the range: merging the two ends orders it, and
-        the wildcard |V| joins where its weight falls.
+        the wildcard |V| joins where its weight falls (none avoids x > 0 forbidden values).
         """
         n = self.evidence.n
         log_prior, log_a = self._log_prior, self._log_a
 
         def weight(size: int) -> float:
             return float(log_prior[size]) + n * float(log_a[size])
-        low, high = max(len(base), 1), self.universe - 1
-        wildcard: Optional[float] = weight(self.universe)
+        low, high = max(len(base), 1), self.universe - max(1, forbidden)
+        wildcard: Optional[float] = None if forbidden else weight(self.universe)
         while low <= high or wildcard is not None:
             left = weight(low) if low <= high else NEG_INF
             right = weight(high) if low < high else NEG_INF
@@ -331,10 +336,11 @@ class PowerSetWeights(MemberWeights):
                 yield high, right
                 high -= 1
 
-    def _closed_stream(self, base: Member) -> Iterator[Scored]:
-        """Yield the members holding ``base``, heaviest first; list other values only if needed."""
+    def _closed_stream(self, base: Member, forbidden: Member) -> Iterator[Scored]:
+        """Yield the members holding ``base``, avoiding ``forbidden``, heaviest first, lazily."""
         values = self._values()
-        for size, log_w in self._sizes_by_weight(base):
+        excluded = base | forbidden if forbidden else base
+        for size, log_w in self._sizes_by_weight(base, len(forbidden)):
             if log_w == NEG_INF:
                 return
             extra = size - len(base)
@@ -342,13 +348,13 @@ class PowerSetWeights(MemberWeights):
                 yield log_w, base
             elif extra == 1:
                 for v in values:
-                    if v not in base:
+                    if v not in excluded:
                         yield log_w, base | {v}
             elif size == self.universe:
                 yield log_w, every_value(values)
             else:
                 # V is read only as far as the stream is, unless a member holds much of it.
-                anonymous = (v for v in values if v not in base)
+                anonymous = (v for v in values if v not in excluded)
                 picks = combinations(list(anonymous), extra) if 3 * extra > len(values) else (
                     lazy_combinations(anonymous, extra))
                 for picked in picks:
@@ -357,7 +363,7 @@ class PowerSetWeights(MemberWeights):
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
         base = self._closed_base(required, forbidden)
         if base is not None:
-            yield from self._closed_stream(base)
+            yield from self._closed_stream(base, forbidden)
             return
         small = self._sizes(required, forbidden)
         if small is not None:

@@ -23,7 +23,8 @@ computed once and shared by every parameter of that universe and every later sta
 M >= k^2 on the falling factorial P_{k-q}(s) cancels by at most 2 e^(1/2) (as in
 :mod:`size_sums`); P_q(N - s) may cancel more near s = N, so every user also sums the
 combination with absolute coefficients and bounds its rounding from that, per call.
-:mod:`noisy_sums` sums the noisy power set's sizes this way.
+:mod:`noisy_sums` sums the noisy power set's sizes this way, :func:`avoiding_size_sum` the
+noise-free members that avoid forbidden values (after a wrong verdict).
 """
 
 from functools import lru_cache
@@ -32,7 +33,8 @@ from typing import Optional
 
 import numpy as np
 
-from .size_sums import log_choose_table, stirling_coefficients
+from .size_sums import log_choose_table, log_factorial_table, SIZE_SUM_ERROR, stirling_coefficients
+from ..feedback.semirings import WeightSum
 
 _EPS = float(np.finfo(float).eps)
 #: Relative error of one cached power sum per unit of |p| log(N / M), and beyond it (as
@@ -121,3 +123,61 @@ def power_sums_between(universe: int, start: int, noise: float, low: int, high: 
     sums = np.array([tail_power_sums(universe, start, noise, p) for p in range(low, high + 1)])
     sums.flags.writeable = False
     return sums
+
+
+def avoiding_size_sum(universe: int, relevant: Optional[float], base: int, forbidden: int,
+                      n: int) -> Optional[WeightSum]:
+    """
+    Return the weight (and mean log weight) of noise-free members holding b, avoiding x values.
+
+    The b base values hold all n demonstrations, the x > 0 forbidden ones none. The
+    C(N - b - x, s - b) members of size s weigh rho_s / C(N, s) s^-n, and their count over
+    C(N, s) is P_b(s) P_x(N - s) / P_{b+x}(N); the wildcard holds a forbidden value. The sizes
+    below M are summed one by one, the rest in closed form; None when the measured bound
+    exceeds SIZE_SUM_ERROR or M leaves no tail (then sum every size).
+    """
+    named = base + forbidden
+    start = tail_start(universe, named)
+    if start is None or forbidden < 1 or base + forbidden > universe:
+        return None
+    signed, absolute = tail_polynomials(universe, named, start)
+    signed, absolute = signed[forbidden], absolute[forbidden]
+    sums = power_sums_between(universe, start, 0.0, n - named, n)[::-1]    # p = n - j
+    r0, r_choose, r_log = signed @ sums
+    a0, a_choose, a_log = absolute @ np.abs(sums)
+    if relevant is None or universe == 1:
+        log_rho = -math.log(universe)
+    else:
+        log_rho = math.log(relevant) - math.log(universe - 1)
+    log_falling = math.fsum(math.log(universe - i) for i in range(named))
+    log_m = math.log(start)
+    scale = (log_rho - log_falling + base * log_m + forbidden * math.log(universe)
+             - n * log_m)
+    # log w = log rho - log C(N, s) - n log s; log a(s) = -log s without noise.
+    tail_weighted = log_rho * r0 - r_choose + n * r_log
+    combine = TERM_ERROR * max(named, n) * math.log(universe / start) + SUM_ERROR + (
+        named + 4) * _EPS
+    tail_error = a0 * combine + 4 * _EPS * abs(r0)
+    tail_weighted_error = (abs(log_rho) * a0 + a_choose + n * a_log) * (combine + 8 * _EPS) + (
+        8 * _EPS * abs(tail_weighted))
+    if not r0 > 0 or not tail_weighted < 0:
+        return None
+    # The head: C(N - b - x, s - b) members of size s for s = max(b, 1)..M-1.
+    lf = log_factorial_table(universe)
+    others = universe - named
+    sizes = np.arange(max(base, 1), start)
+    held = sizes - base
+    live = held <= others
+    sizes, held = sizes[live], held[live]
+    log_w = (log_rho - log_choose_table(universe)[sizes]) - n * np.log(sizes.astype(float))
+    terms = lf[others] - lf[held] - lf[others - held] + log_w
+    top = max(float(terms.max()) if terms.size else -math.inf, scale + math.log(r0))
+    head = np.exp(terms - top)
+    tail_share = math.exp(scale - top)
+    total = float(head.sum()) + tail_share * r0
+    weighted = float(head @ log_w) + tail_share * tail_weighted
+    error = (tail_share * tail_error + 8 * _EPS * total) / total
+    error_weighted = (tail_share * tail_weighted_error + 8 * _EPS * abs(weighted)) / abs(weighted)
+    if error > SIZE_SUM_ERROR or error + error_weighted > SIZE_SUM_ERROR:
+        return None
+    return WeightSum(top + math.log(total), weighted / total)
