@@ -41,7 +41,7 @@ from typing import Any, Callable, Hashable, Iterator, Mapping, Optional, Sequenc
 
 import numpy as np
 
-from .size_sums import noise_free_size_sum
+from .size_sums import log_factorial_table, noise_free_size_sum
 from .tail_sums import avoiding_size_sum
 from ..errors import LfdError
 from ..feedback.semirings import WeightSum
@@ -505,10 +505,14 @@ def _descending(weights: np.ndarray, sizes: np.ndarray, inside: np.ndarray) -> I
         batch *= 4
 
 
-@lru_cache(maxsize=64)
 def log_factorials(n: int) -> np.ndarray:
-    """Return log k! for k = 0..n."""
-    return np.concatenate(([0.0], np.cumsum(np.log(np.arange(1, n + 1, dtype=float)))))
+    """
+    Return log k! for k = 0..n, each to a few ulps (size_sums' lgamma table, cached).
+
+    Not a cumulative sum of logs: at n = 10^4 that drifts by up to about 1e-10, which a sum
+    over sizes with most of its mass past a few hundred values carries into log Z.
+    """
+    return log_factorial_table(n)
 
 
 @lru_cache(maxsize=256)
