@@ -35,6 +35,11 @@ factors) for the configured primitives, grip and Section 3 first.
    and 10^4, for a noisy power set with more than 8 distinct demonstrated values, the interval
    family with noise, and every report after a wrong verdict (lines "<case> ratio ...").
 
+8. The sums behind 7, one parameter at |V| = 10 against 10^4 (issue 12, round 5): the noisy
+   power-set measure (eps 0.05; 12 demonstrations over 9 values, then 60 over 9) and the
+   noise-free measure of the members avoiding one forbidden value (after a wrong verdict),
+   each from fresh evidence (lines "<sum> ratio |V|=10^4 / |V|=10: <x>").
+
 Timings are medians of many repeats, the compared cases interleaved so load on a shared
 machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
 """
@@ -457,6 +462,42 @@ def flat_everywhere() -> None:
           'the worst case)')
 
 
+def _sum_case(size: int, noise: float, counts: list[int], forbidden: int
+              ) -> Callable[[], int]:
+    """Return one measure from fresh evidence: values v0.. shown ``counts`` times each."""
+    from lfd_ambiguity.core.bayes.member_weights import Evidence, PowerSetWeights
+    values = tuple(f'v{k}' for k in range(size))
+    evidence = Evidence(size, {values[k]: c for k, c in enumerate(counts)}, noise)
+    weights = PowerSetWeights(size, lambda: values, 0.5, evidence)
+    avoided = frozenset(values[len(counts):len(counts) + forbidden])
+
+    def run() -> int:
+        weights.with_evidence(evidence).measure(frozenset(), avoided)
+        return 1
+    return run
+
+
+#: The sums of section 8: (noise, counts of the demonstrated values, forbidden values).
+SUM_CASES = {'noisy power-set sum (12 over 9 values)': (0.05, [2, 2, 2, 1, 1, 1, 1, 1, 1], 0),
+             'noisy power-set sum (60 over 9 values)': (0.05, [7, 7, 7, 7, 7, 7, 6, 6, 6], 0),
+             'sum avoiding a forbidden value': (0.0, [2, 2, 2, 1, 1, 1, 1, 1, 1], 1)}
+
+
+def sums_flat() -> None:
+    """Print 8: the noisy and the forbidden-value sums, one parameter, |V| = 10^4 against 10."""
+    cases = {(name, size): _sum_case(size, *SUM_CASES[name])
+             for name in SUM_CASES for size in (10, 10_000)}
+    median = interleaved(cases, max(5, REPEATS // 4))
+    print("8. One parameter's measure from fresh evidence (PowerSetWeights.measure), median of "
+          f'{max(5, REPEATS // 4)} samples')
+    for name in SUM_CASES:
+        print(f'   {name}: {median[name, 10] * 1e6:.1f} / {median[name, 10_000] * 1e6:.1f} us '
+              '(|V| = 10 / 10^4)')
+    for name in SUM_CASES:
+        print(f'{name} ratio |V|=10^4 / |V|=10: '
+              f'{median[name, 10_000] / median[name, 10]:.2f}')
+
+
 #: Conversions the decimal benchmark times (0: its defaults; a quadratic int-to-str needs 1).
 DECIMAL_REPEATS = int(os.environ.get('BENCH_DECIMAL_REPEATS', '0'))
 #: Bits of the power of two that, times 3, has 10^6 decimal digits.
@@ -507,6 +548,7 @@ def main() -> int:
     full_path()
     decimal_of_a_million_digits()
     flat_everywhere()
+    sums_flat()
     print(f'load average after: {os.getloadavg()[0]:.2f}')
     return 0
 

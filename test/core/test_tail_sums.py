@@ -19,7 +19,7 @@ from itertools import islice
 import math
 
 from hypothesis import given, settings, strategies as st
-from lfd_ambiguity.core.bayes.member_weights import Evidence, PowerSetWeights
+from lfd_ambiguity.core.bayes.member_weights import Evidence, log_factorials, PowerSetWeights
 from lfd_ambiguity.core.bayes.tail_sums import avoiding_size_sum, tail_start
 from lfd_ambiguity.core.spaces.value_sets import ValueSet
 import oracles
@@ -75,3 +75,10 @@ def test_a_wrong_verdicts_forbidden_values_are_measured_and_streamed_as_the_grid
     assert abs(got.mean_log - expected.mean_log) <= 1e-10 * abs(expected.mean_log)
     assert first == list(islice(grid.stream(required, forbidden), 40))
     assert all(not m & forbidden and m >= required | {'v3', 'v7'} for _, m in first)
+
+
+def test_the_size_tables_log_factorials_are_within_a_few_ulps_at_ten_thousand():
+    table = log_factorials(10_000)
+    worst = max(abs(float(table[k]) - math.lgamma(k + 1)) / math.ulp(max(1.0, table[k]))
+                for k in range(0, 10_001, 7))
+    assert worst <= 4       # a cumulative sum of logs drifts by tens of ulps here

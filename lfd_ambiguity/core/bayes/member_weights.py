@@ -509,7 +509,7 @@ def log_factorials(n: int) -> np.ndarray:
     """
     Return log k! for k = 0..n, each to a few ulps (size_sums' lgamma table, cached).
 
-    Not a cumulative sum of logs: at n = 10^4 that drifts by up to about 1e-10, which a sum
+    Not a cumulative sum of logs: at n = 10^4 that drifts by tens of ulps of log n!, which a sum
     over sizes with most of its mass past a few hundred values carries into log Z.
     """
     return log_factorial_table(n)
