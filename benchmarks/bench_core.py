@@ -487,9 +487,19 @@ def sums_flat() -> None:
     """Print 8: the noisy and the forbidden-value sums, one parameter, |V| = 10^4 against 10."""
     cases = {(name, size): _sum_case(size, *SUM_CASES[name])
              for name in SUM_CASES for size in (10, 10_000)}
-    median = interleaved(cases, max(5, REPEATS // 4))
-    print("8. One parameter's measure from fresh evidence (PowerSetWeights.measure), median of "
-          f'{max(5, REPEATS // 4)} samples')
+    repeats = max(5, REPEATS // 4)
+    samples: dict[tuple, list[float]] = {key: [] for key in cases}
+    for run in cases.values():
+        run()       # the per-universe tables, once
+    for _ in range(repeats):    # the cases alternate sample by sample; CPU time of the thread
+        for key, run in cases.items():
+            start = time.thread_time()
+            for _ in range(10):
+                run()
+            samples[key].append((time.thread_time() - start) / 10)
+    median = {key: statistics.median(times) for key, times in samples.items()}
+    print("8. One parameter's measure from fresh evidence (PowerSetWeights.measure), CPU time "
+          f'of the thread, median of {repeats} samples of 10')
     for name in SUM_CASES:
         print(f'   {name}: {median[name, 10] * 1e6:.1f} / {median[name, 10_000] * 1e6:.1f} us '
               '(|V| = 10 / 10^4)')

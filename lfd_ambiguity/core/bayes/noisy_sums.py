@@ -180,40 +180,17 @@ def _tail(universe: int, relevant: Optional[float], noise: float, named: int, n:
     the sizes. The polynomial rows may cancel; each combination is also summed with absolute
     coefficients, which bounds its rounding, and the bound is returned (None: not positive).
     """
-    signed, absolute = tail_polynomials(universe, named, start)
     width = table.shape[0] - 1
-    signed, absolute = signed[:width + 1], absolute[:width + 1]
-    log_m = math.log(start)
-    # U(e - j) for e = 0..n, j = 0..k: p runs from -k to n.
-    sums = power_sums_between(universe, start, noise, -named, n)
-    index = np.arange(n + 1)[None, :] - np.arange(named + 1)[:, None] + named
-    u0, u_choose, u_a = (sums[:, k][index] for k in range(3))
-    r0, r_choose, r_a = signed @ u0, signed @ u_choose, signed @ u_a
-    a0, a_choose, a_a = absolute @ u0, absolute @ u_choose, absolute @ -u_a
-    # sum_o T[q][o] C(n - o, e) (times n - o, times o), over C(n, e).
-    lf = log_factorials_upto(n)
-    outside = np.arange(table.shape[1])
-    e = np.arange(n + 1)
-    inner = (n - outside)[:, None]
-    with np.errstate(invalid='ignore'):
-        log_k = np.where(e[None, :] <= inner, lf[np.maximum(inner, 0)]
-                         - lf[np.maximum(inner - e[None, :], 0)] - lf[n] + lf[n - e][None, :],
-                         -math.inf)
-    kept = _exp_normal(log_k)
-    nb = table @ kept
-    nb_in = table @ (kept * inner)
-    nb_out = table @ (kept * outside[:, None])
+    r0, r_choose, r_a, a0, a_choose, a_a, base, top, largest = _tail_rows(
+        universe, noise, named, width, n, start)
+    kept, kept_in, kept_out = _binomial_columns(n, table.shape[1])
+    nb, nb_in, nb_out = table @ kept, table @ kept_in, table @ kept_out
     if relevant is None or universe == 1:
         log_rho = -math.log(universe)
     else:
         log_rho = math.log(relevant) - math.log(universe - 1)
     log_falling = math.fsum(math.log(universe - i) for i in range(named))    # log P_k(N)
-    log_alpha, log_b = math.log(1 - noise), math.log(noise / universe)
-    q = np.arange(width + 1)
-    log_base = ((named - q) * log_m + q * math.log(universe))[:, None] + (
-        lf[n] - lf[e] - lf[n - e] + e * (log_alpha - log_m) + (n - e) * log_b)[None, :]
-    top = float(log_base.max())
-    base = _exp_normal(log_base - top)
+    log_b = math.log(noise / universe)
     total = float((base * nb * r0).sum())
     first = log_rho * r0 - r_choose                 # sum of w (log rho - log C(N, s)) <= 0
     weighted = float((base * (nb * first + nb_in * r_a + nb_out * (log_b * r0))).sum())
@@ -223,7 +200,7 @@ def _tail(universe: int, relevant: Optional[float], noise: float, named: int, n:
     # coefficients), the exponentials of the log scales and the sums over o, e and q.
     spread = max(named, n) * math.log(universe / start)
     combine = TERM_ERROR * spread + SUM_ERROR + (named + 4) * _EPS
-    scales = 4 * _EPS * (float(np.abs(log_base).max()) + abs(top) + 2 * lf[n] + 2) + (
+    scales = 4 * _EPS * (largest + abs(top) + 2 * math.lgamma(n + 1) + 2) + (
         table.shape[1] + 4) * _EPS
     cells = base.size
     error = float((base * nb * (a0 * combine + np.abs(r0) * scales)).sum()) + (
@@ -235,6 +212,48 @@ def _tail(universe: int, relevant: Optional[float], noise: float, named: int, n:
         3 * cells + 4) * _EPS * abs(weighted) + cells * _FLUSHED
     return (top + log_rho - log_falling, total, weighted, error / total,
             error_weighted / -weighted)
+
+
+@lru_cache(maxsize=256)
+def _tail_rows(universe: int, noise: float, named: int, width: int, n: int, start: int):
+    """
+    Return what the tail takes from (N, eps, k, W, n) alone, cached (a stream repeats them).
+
+    R[q, e] = sum_j c[q, j] U(e - j) for U and its log C(N, s) and log a(s) weighted forms,
+    the same with |c[q, j]| (the rounding bound), and the row and column scales
+    (M^(k-q) N^q C(n, e) ((1 - eps)/M)^e b^(n-e), over their largest, and its log).
+    """
+    signed, absolute = tail_polynomials(universe, named, start)
+    signed, absolute = signed[:width + 1], absolute[:width + 1]
+    # U(e - j) for e = 0..n, j = 0..k: p runs from -k to n.
+    sums = power_sums_between(universe, start, noise, -named, n)
+    index = np.arange(n + 1)[None, :] - np.arange(named + 1)[:, None] + named
+    u0, u_choose, u_a = (sums[:, k][index] for k in range(3))
+    lf = log_factorials_upto(n)
+    e = np.arange(n + 1)
+    q = np.arange(width + 1)
+    log_m = math.log(start)
+    log_base = ((named - q) * log_m + q * math.log(universe))[:, None] + (
+        lf[n] - lf[e] - lf[n - e] + e * (math.log(1 - noise) - log_m)
+        + (n - e) * math.log(noise / universe))[None, :]
+    top = float(log_base.max())
+    return (signed @ u0, signed @ u_choose, signed @ u_a, absolute @ u0, absolute @ u_choose,
+            absolute @ -u_a, _exp_normal(log_base - top), top, float(np.abs(log_base).max()))
+
+
+@lru_cache(maxsize=256)
+def _binomial_columns(n: int, columns: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Return K[o, e] = C(n - o, e) / C(n, e) for o < ``columns``, and K (n - o), K o."""
+    lf = log_factorials_upto(n)
+    outside = np.arange(columns)
+    e = np.arange(n + 1)
+    inner = (n - outside)[:, None]
+    with np.errstate(invalid='ignore'):
+        log_k = np.where(e[None, :] <= inner, lf[np.maximum(inner, 0)]
+                         - lf[np.maximum(inner - e[None, :], 0)] - lf[n] + lf[n - e][None, :],
+                         -math.inf)
+    kept = _exp_normal(log_k)
+    return kept, kept * inner, kept * outside[:, None]
 
 
 def _part(begin: int, end: int, keep: Optional[int], table, bounds, rows, free, others: int,
@@ -271,13 +290,8 @@ def _part(begin: int, end: int, keep: Optional[int], table, bounds, rows, free, 
         if span > 1:
             powers[1:] = np.exp(lx)[None, :]
             np.cumprod(powers[1:], axis=0, out=powers[1:])
-        # Column by column (few), not @ or einsum: both cost more for these shapes here.
         held_o = coefficients * (low[q][:, None] + columns[None, :])
-        sums = np.zeros((depth, len(sizes)))        # >= 1 where live
-        outside = np.zeros((depth, len(sizes)))
-        for k in range(span):
-            sums += coefficients[:, k, None] * powers[k]
-            outside += held_o[:, k, None] * powers[k]
+        sums, outside = coefficients @ powers, held_o @ powers      # sums >= 1 where live
         # log C(m, j) along j = s - r - W + q: one vector, each row a window of it.
         first_j = begin - named
         held = np.arange(first_j, first_j + len(sizes) + depth - 1)
