@@ -23,15 +23,20 @@ latched ``intent/<primitive>``; ``trigger`` is a bare std_srvs Trigger service. 
 nothing: the difference to our node is what learning, validation and conversion cost.
 With ``entities_like_ours`` it also holds idle twins of our node's other interfaces (what
 rclpy's single-threaded executor scans on every wake-up), to tell that cost apart.
+
+``python -m benchmarks.bare_relay sink``: :class:`BareSink`, the floor of a refusal flood
+(bench_peer.py): it takes the demonstrations and drops them, on our node's Fast DDS profile.
 """
 
 import sys
 from typing import Optional
 
 from lfd_ambiguity.core import DEMONSTRATION, Event, primitives_config, TeachingSession
+from lfd_ambiguity.node.ambiguity_node import MAX_BURST
 from lfd_ambiguity.node.conversion import ambiguity_msg, intent_msg
 from lfd_ambiguity.node.interfaces import (ambiguity_topic, CHOOSE_PARAMETERS, DEMONSTRATIONS,
                                            DIAGNOSTICS, FEEDBACK, intent_topic, SERVICES)
+from lfd_ambiguity.node.memory import use_node_profiles
 from lfd_ambiguity.node.spinning import EXECUTOR_KINDS, spin_until_shutdown
 from lfd_ambiguity_msgs.msg import Ambiguity as AmbiguityMsg, Demonstration, Intent
 import rclpy
@@ -118,10 +123,50 @@ class BareRelay(Node):
         return response
 
 
+class BareSink(Node):
+    """
+    Takes demonstrations and drops them, up to a burst per callback; a Trigger beside them.
+
+    Our node's topic, type, QoS and Fast DDS profile, its burst (MAX_BURST) and executor:
+    what is left of a refusal flood's cost without validation, counts and logs. Trigger's
+    answer says how many it took so far (``message``), which a flood benchmark waits on.
+    """
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__('bare_sink', **kwargs)
+        self.executor_kind = self.declare_parameter('executor', 'single_threaded').value
+        self.burst = self.declare_parameter('burst', MAX_BURST).value
+        self.taken = 0
+        self.subscription = self.create_subscription(
+            DEMONSTRATIONS.type_, DEMONSTRATIONS.name, self._on_demonstration,
+            DEMONSTRATIONS.qos)
+        self.create_service(Trigger, 'trigger', self._on_trigger)
+
+    def _on_demonstration(self, msg: Demonstration) -> None:
+        handle, taken = self.subscription.handle, 1
+        while taken < self.burst:
+            with handle:
+                if handle.take_message(self.subscription.msg_type, False) is None:
+                    break
+            taken += 1
+        self.taken += taken
+
+    def _on_trigger(self, request: Trigger.Request,
+                    response: Trigger.Response) -> Trigger.Response:
+        response.success = True
+        response.message = str(self.taken)
+        return response
+
+
 def main(args: Optional[list[str]] = None) -> int:
-    """Run the relay until interrupted."""
+    """Run the relay (or, with the argument ``sink``, the sink) until interrupted."""
+    args = sys.argv if args is None else args
+    words = args[1:args.index('--ros-args')] if '--ros-args' in args else args[1:]
+    sink = 'sink' in words
+    if sink:
+        use_node_profiles()   # before rclpy.init, as our node's run does
     rclpy.init(args=args)
-    node = BareRelay()
+    node = BareSink() if sink else BareRelay()
     if node.executor_kind not in EXECUTOR_KINDS:
         print(f'bare_relay: unknown executor {node.executor_kind!r}', file=sys.stderr)
         return 2
