@@ -28,15 +28,18 @@ import signal
 from bad_input_catalogue import GRIP
 from lfd_ambiguity.core import LfdError, primitives_config, TeachingSession
 from lfd_ambiguity.core.limits import check_text
-from lfd_ambiguity.node.interfaces import RESET
+from lfd_ambiguity.node.ambiguity_node import MAX_BURST
+from lfd_ambiguity.node.interfaces import DEMONSTRATIONS, RESET
 from lfd_ambiguity.node.memory import PROFILES, use_node_profiles
 from lfd_ambiguity.node.message_handlers import Outcome, RefusalLog
+from lfd_ambiguity.tools.launching import ros_environment, start_module
 from lfd_ambiguity_msgs.msg import Demonstration, ParameterValue
 from lfd_ambiguity_msgs.srv import Reset
 import pytest
+from rclpy.duration import Duration
 from rclpy.serialization import serialize_message
 
-from ros_peer import NodeProcess, write_params
+from ros_peer import LoggedProcess, NodeProcess, write_params
 
 #: The test's flood: the issue's 1 GB of 10 MB strings, scaled down.
 OVERSIZED = 5_000_000
@@ -242,6 +245,40 @@ def test_choose_parameters_answers_during_a_flood_of_refused_demonstrations(peer
     assert all(answer.success for answer in answers), [a.message for a in answers]
     peer.wait_diagnostics(lambda d: peer.counter('refused.unknown_value') == sent, timeout=120)
     assert os.path.getsize(grip_node.log_path) < 200 * 1000
+
+
+class ManagedNode(LoggedProcess):
+    """The managed node on the grip example, started unconfigured."""
+
+    def __init__(self, folder: Path) -> None:
+        self.process = start_module(
+            'lfd_ambiguity.node.lifecycle_node',
+            ['--params-file', str(write_params(folder / 'params.yaml', GRIP)),
+             '-p', f'journal_path:={folder / "managed.sqlite3"}'],
+            ros_environment(int(os.environ['ROS_DOMAIN_ID'])),
+            **self._open_log(folder / 'managed.log'))
+
+
+def test_a_node_not_taking_holds_one_burst_and_its_peer_keeps_the_rest_until_taken(
+        client, tmp_path):
+    # A full KEEP_ALL reader acknowledges nothing more, so a flood waits in the peer's
+    # writer instead of lengthening the history Fast DDS scans for every sample it receives.
+    managed = ManagedNode(tmp_path)
+    try:
+        assert client.lifecycle_state(timeout=20.0) == 'unconfigured'
+        assert client.set_lifecycle('configure')   # inactive: nothing is taken
+        publisher = client.publisher(DEMONSTRATIONS)
+        assert client.wait_until(lambda: publisher.get_subscription_count() > 0, 20.0)
+        sent = 4 * MAX_BURST
+        for index in range(sent):
+            publisher.publish(demonstration(f'red-{index}', 'red'))
+        assert not publisher.wait_for_all_acked(Duration(seconds=3))
+        assert client.set_lifecycle('activate')
+        assert client.wait_for_ambiguity('grip', demonstrations=sent,
+                                         timeout=60.0).demonstrations == sent
+        assert publisher.wait_for_all_acked(Duration(seconds=30))
+    finally:
+        assert managed.stop() == 0, managed.log()
 
 
 def flood_with_one_accepted_in_16(peer, start: int, groups: int) -> None:
