@@ -478,10 +478,14 @@ class AmbiguityParts:
 
     def _serve_waiting(self) -> None:
         """
-        Answer the requests already waiting, as the executor would, service by service.
+        Answer the requests already waiting, service by service, between a flood's bursts.
 
-        At most a short burst's worth of each, so a flood of requests cannot stall the
-        demonstrations either.
+        rclpy's executor serves a service only after every subscription of its wake-up, so a
+        refusal flood would keep requests waiting; this second path has these limits: only
+        after a mostly refused burst; at most REFUSED_BURST requests per service (a flood of
+        requests cannot stall the demonstrations); the executor's own callbacks and
+        ``send_response``, on its thread; services only. A request taken here is simply not
+        there for the executor (EventsExecutor included).
         """
         for role, service in list(self._created.values()):
             if role != SERVICE:
