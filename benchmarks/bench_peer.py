@@ -27,13 +27,14 @@ After each flood of our node, the same flood of a bare sink (benchmarks/bare_rel
 and drops each demonstration, a std_srvs Trigger beside; our topic, QoS and Fast DDS profile)
 gives the floor: its Trigger p50 ratio and the demonstrations it takes a second beside ours.
 Run: python benchmarks/bench_peer.py [--flood N] [--rates 2000,0] [--oversized N --size BYTES]
-[--skip-rss] [--skip-bare]
+[--skip-rss] [--skip-bare] [--pause SECONDS]
 """
 
 import argparse
 from dataclasses import dataclass
 import os
 from pathlib import Path
+import signal
 import statistics
 import subprocess
 import sys
@@ -175,12 +176,14 @@ class Flooded:
 
 def flood_one(call_ms: Callable[[], float], taken: Callable[[], int],
               wait: Callable[[Callable[[], bool], float], bool], env: dict[str, str],
-              pid: int, count: int, calls: int, rate: float, namespace: str = '') -> Flooded:
+              pid: int, count: int, calls: int, rate: float, namespace: str = '',
+              pause: float = 0.0) -> Flooded:
     """
     Time ``calls`` calls idle, then calls one after the other during a flood of ``count``.
 
     ``taken()``: how many demonstrations the node took so far; the flood ends when it has
-    taken ``count`` more.
+    taken ``count`` more. ``pause``: seconds the node is stopped (SIGSTOP) 2 s into the
+    flood, as a load spike would hold it, so that its reader fills.
     """
     idle = [call_ms() for _ in range(calls)]
     before = taken()
@@ -189,6 +192,11 @@ def flood_one(call_ms: Callable[[], float], taken: Callable[[], int],
     flood = start_flooder(env, count, 0, rate, namespace)
     during = []
     while taken() < before + count:
+        if pause and time.monotonic() > started + 2.0:
+            os.kill(pid, signal.SIGSTOP)
+            time.sleep(pause)
+            os.kill(pid, signal.SIGCONT)
+            pause = 0.0
         during.append(call_ms())
         if flood.poll() is not None:   # all published and acknowledged: wait for the count
             if not wait(lambda: taken() >= before + count, 60.0):
@@ -201,11 +209,11 @@ def flood_one(call_ms: Callable[[], float], taken: Callable[[], int],
 
 def choose_during_flood(watcher: Watcher, env: dict[str, str], pid: int, log: Path,
                         count: int, calls: int, rate: float,
-                        sink: Optional['Sink'] = None) -> None:
+                        sink: Optional['Sink'] = None, pause: float = 0.0) -> None:
     """Section 1: choose p50 idle and during a flood of ``count`` refused demonstrations."""
     logged = log.stat().st_size
     ours = flood_one(watcher.choose_ms, lambda: watcher.refused('unknown_value'),
-                     watcher.wait, env, pid, count, calls, rate)
+                     watcher.wait, env, pid, count, calls, rate, pause=pause)
     logged = log.stat().st_size - logged
     pace = f'{rate:g} a second' if rate else 'as fast as the node takes them'
     print(f'choose_parameters p50 idle: {statistics.median(ours.idle):.2f} ms '
@@ -220,7 +228,7 @@ def choose_during_flood(watcher: Watcher, env: dict[str, str], pid: int, log: Pa
     if sink is None:
         return
     bare = flood_one(sink.trigger_ms, sink.taken, watcher.wait, env, sink.pid, count, calls,
-                     rate, SINK_NAMESPACE)
+                     rate, SINK_NAMESPACE, pause)
     print(f'bare sink (takes and drops them; Trigger) p50 idle: '
           f'{statistics.median(bare.idle):.2f} ms, during the same flood: '
           f'{statistics.median(bare.during):.2f} ms ({len(bare.during)} calls in '
@@ -281,6 +289,9 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument('--skip-rss', action='store_true')
     parser.add_argument('--skip-bare', action='store_true',
                         help='no bare sink flooded after our node')
+    parser.add_argument('--pause', type=float, default=0.0,
+                        help='seconds each flooded node is stopped (SIGSTOP) 2 s into the '
+                        'flood, as a load spike would hold it')
     parser.add_argument('--flooder', type=int, help=argparse.SUPPRESS)
     parser.add_argument('--rate', type=float, default=0.0, help=argparse.SUPPRESS)
     parser.add_argument('--namespace', default='', help=argparse.SUPPRESS)
@@ -307,7 +318,7 @@ def main(argv: Optional[list[str]] = None) -> int:
                 sink = None if bare is None else Sink(watcher, bare)
                 for rate in (float(r) for r in args.rates.split(',') if r):
                     choose_during_flood(watcher, env, node.pid, log, args.flood, args.calls,
-                                        rate, sink)
+                                        rate, sink, args.pause)
                 if not args.skip_rss:
                     memory_after_oversized(watcher, env, node.pid, args.oversized, args.size)
             finally:
