@@ -19,8 +19,10 @@ rmw_fastrtps makes every Fast DDS reader keep its sample buffers for reuse, each
 largest sample it held (PREALLOCATED_WITH_REALLOC): a peer that floods 5 MB demonstrations
 leaves the node holding as many 5 MB buffers as were queued at once, for good, refused or not.
 The node's Fast DDS profile (``fastdds_profiles.xml``) makes readers DYNAMIC (a buffer is
-freed once its sample is taken) and sets everything else as rmw_fastrtps would; the ROS QoS of
-every topic and service (:mod:`.interfaces`) is applied as before. glibc keeps what was freed
+freed once its sample is taken) and holds at most a burst (256 samples) in each: a flood waits
+in the peer's writer, and Fast DDS's scans of a reader's history on every sample received stay
+short. Everything else is as rmw_fastrtps sets it; the ROS QoS of every topic and service
+(:mod:`.interfaces`) is applied as before. glibc keeps what was freed
 in its heap; :func:`give_back_freed_memory` returns it after input refused for its size.
 docs/benchmarks.md has the measurements.
 """
@@ -31,7 +33,7 @@ import os
 from pathlib import Path
 from typing import Callable, MutableMapping, Optional
 
-#: The node's Fast DDS profile: DYNAMIC readers, the rest as rmw_fastrtps sets it.
+#: The node's Fast DDS profile: DYNAMIC readers of a burst at most, the rest as rmw sets it.
 PROFILES = Path(__file__).with_name('fastdds_profiles.xml')
 #: Settings by which a user configures Fast DDS; with any of them we leave Fast DDS alone.
 USER_SETTINGS = ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE',
