@@ -94,8 +94,8 @@ class IntakeGate(MutuallyExclusiveCallbackGroup):
     """
     The callback group of the demonstration and feedback subscriptions, open while active.
 
-    Closed, the executor takes nothing from them, so their KEEP_ALL queues keep every message
-    that arrives until the node is activated again.
+    Closed, the executor takes nothing from them: their readers hold one burst (the Fast DDS
+    profile) and the peers' reliable writers keep the rest, so nothing is lost until activation.
     """
 
     def __init__(self) -> None:
