@@ -18,13 +18,14 @@ from collections import Counter
 from itertools import product
 import math
 from pathlib import Path
+import struct
 
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import (CartesianSpace, CartSet, DemonstrationError, ExplicitFamily,
                                 IntentionLearner, load_params_file, PowerSetFamily, Primitive,
                                 primitives_config, ValueSet)
 from lfd_ambiguity.core.acting.explanations import cartesian_phrase, explain
-from lfd_ambiguity.core.bayes.member_weights import (MAX_GRID_CELLS, no_weight,
+from lfd_ambiguity.core.bayes.member_weights import (MAX_GRID_CELLS, no_weight, pool,
                                                      PosteriorUnavailable, value_set_too_large)
 from lfd_ambiguity.core.bayes.posterior import Observations, Posterior
 from lfd_ambiguity.core.bayes.posterior_factors import PosteriorFactors
@@ -303,3 +304,25 @@ def test_noisy_power_set_in_python_and_on_the_grid(shown):
     free = primitive.value_sets[1].ordered(colour.counts)
     in_python = noisy_power_set(30, 0.5, 0.1, colour.counts, frozenset(), free, lambda extra: ())
     assert (in_python is None) == (shown > SMALL_FREE)
+
+
+def _pooled_by_the_general_sums(terms) -> tuple[float, float]:
+    """Pool's sums over any number of live cells: the top, the scaled shares, their sums."""
+    live = [t for t in terms if t[0] > -math.inf]
+    top = max(t[0] for t in live)
+    scaled = [math.exp(t[0] - top) for t in live]
+    total = sum(scaled)
+    return top + math.log(total), sum(s * t[1] for s, t in zip(scaled, live)) / total
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.floats(-1e6, 0.0) | st.sampled_from([0.0, -0.0]),
+       st.floats(-1e3, 1e3) | st.sampled_from([0.0, -0.0]),
+       st.lists(st.floats(-1e6, 0.0), max_size=3))
+def test_one_live_cell_pools_to_the_same_bits_as_the_general_sums(log_w, log_count, dead):
+    # A saturated power set has one live cell: pool's short path must give the same floats.
+    terms = [(-math.inf, x) for x in dead[:1]] + [(log_count + log_w, log_w)] + [
+        (-math.inf, x) for x in dead[1:]]
+    pooled = pool(terms)
+    assert struct.pack('<2d', pooled.log_total, pooled.mean_log) == struct.pack(
+        '<2d', *_pooled_by_the_general_sums(terms))

@@ -86,6 +86,11 @@ def pool(terms: Sequence[tuple[float, float]]) -> WeightSum:
     live = [t for t in terms if t[0] > NEG_INF]
     if not live:
         return WeightSum(NEG_INF, 0.0)
+    if len(live) == 1:   # one live cell (a saturated power set): the sums below, unrolled
+        top, log_w = live[0]
+        scale = math.exp(top - top)
+        total = 0.0 + scale
+        return WeightSum(top + math.log(total), (0.0 + scale * log_w) / total)
     top = max(t[0] for t in live)
     scaled = [math.exp(t[0] - top) for t in live]
     total = sum(scaled)

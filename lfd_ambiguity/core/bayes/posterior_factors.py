@@ -277,9 +277,14 @@ class PosteriorFactors:
             log_total += part.log_total
             mean_log += part.mean_log
         bits = max(0.0, (log_total - mean_log) / _LN2)
-        best = [factor.heaviest() for factor in self.factors]
-        if any(b is None for b in best):
-            return PosteriorSummary(log_total, bits, effective_hypotheses(bits), None, math.nan)
-        score = sum(b[0] for b in best)
-        return PosteriorSummary(log_total, bits, effective_hypotheses(bits),
-                                tuple(b[1] for b in best), math.exp(score - log_total))
+        score = 0.0     # the heaviest members' log weights, summed in order
+        members = []
+        for factor in self.factors:
+            best = factor.heaviest()
+            if best is None:
+                return PosteriorSummary(log_total, bits, effective_hypotheses(bits), None,
+                                        math.nan)
+            score += best[0]
+            members.append(best[1])
+        return PosteriorSummary(log_total, bits, effective_hypotheses(bits), tuple(members),
+                                math.exp(score - log_total))

@@ -53,7 +53,7 @@ def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n:
     if others <= SMALL_ROW:
         terms = []
         best, best_size = NEG_INF, 0
-        for size, lc, lp, la in noise_free_row(universe, relevant, base, others):
+        for size, lc, lp, la in _noise_free_cells(universe, relevant, base):
             log_w = lp + n * la
             terms.append((lc + log_w, log_w))
             if log_w > best:
@@ -81,6 +81,13 @@ def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n:
     return (WeightSum(float(top + math.log(total)),
                       float((scaled * log_weight).sum() / total)),
             first + k, float(log_weight[k]))
+
+
+@lru_cache(maxsize=1024)
+def _noise_free_cells(universe: int, relevant: Optional[float], base: int
+                      ) -> tuple[tuple[int, float, float, float], ...]:
+    """Return :func:`noise_free_row` of the members holding ``base`` values (built once)."""
+    return noise_free_row(universe, relevant, base, universe - base)
 
 
 @lru_cache(maxsize=64)
