@@ -101,7 +101,10 @@ class IntentionLearner:
     def check_demonstration(self, pairs: Sequence[tuple[str, str]] | Mapping[str, str]
                             ) -> Instance:
         """Validate a demonstration without applying it; return its instance or refuse."""
-        instance = self.primitive.instance(pairs)
+        return self.check_demonstrated(self.primitive.instance(pairs))
+
+    def check_demonstrated(self, instance: Instance) -> Instance:
+        """Refuse a demonstration of a valid ``instance`` that feedback marked wrong."""
         if instance in self.negatives:
             raise DemonstrationError(
                 f'{self.primitive.name}: {self._show(instance)} was marked wrong by feedback; '
@@ -200,6 +203,9 @@ class IntentionLearner:
             if isinstance(self.initial_space, CartesianSpace) else None
         self._phrase: tuple = (None, '')
         self._member_sets: dict[int, tuple[frozenset, ParameterSet]] = {}
+        self._kept_posterior: Optional[PosteriorReport] = None
+        #: The last intent with the posterior report and best instance it was made of.
+        self._kept_intent: tuple = (None, None, None)
         self._changed()
 
     @property
@@ -252,10 +258,20 @@ class IntentionLearner:
                 not self.negatives) else self.posterior().summary()
         except PosteriorUnavailable as error:
             return PosteriorReport(False, note=str(error))
-        return PosteriorReport(True, summary.entropy_bits, summary.effective_hypotheses,
-                               self._most_probable_phrase(summary),
-                               summary.most_probable_probability,
-                               most_probable_members=summary.most_probable)
+        phrase = self._most_probable_phrase(summary)
+        kept = self._kept_posterior
+        # A repeated demonstration mostly leaves the report as it was: the same one again.
+        # (None of these floats is ever -0.0 or nan, so == is equality of what is published.)
+        if kept is not None and kept.most_probable is phrase and (
+                kept.entropy_bits == summary.entropy_bits
+                and kept.most_probable_probability == summary.most_probable_probability
+                and kept.effective_hypotheses == summary.effective_hypotheses
+                and kept.most_probable_members == summary.most_probable):
+            return kept
+        kept = self._kept_posterior = PosteriorReport(
+            True, summary.entropy_bits, summary.effective_hypotheses, phrase,
+            summary.most_probable_probability, most_probable_members=summary.most_probable)
+        return kept
 
     def _most_probable_phrase(self, summary: PosteriorSummary) -> str:
         """Read the most probable hypothesis aloud ('' if none); an unchanged one is reused."""
@@ -335,10 +351,15 @@ class IntentionLearner:
                 self.posterior().best_instance()[0])
         except LfdError as error:
             return no_intent(name, str(error))
-        return most_probable_intent(self.primitive, members,
-                                    isinstance(self.initial_space, CartesianSpace),
-                                    posterior.most_probable, posterior.most_probable_probability,
-                                    best)
+        kept = self._kept_intent
+        if kept[0] is posterior and kept[1] == best:   # the same report and best instance
+            return kept[2]
+        intent = most_probable_intent(self.primitive, members,
+                                      isinstance(self.initial_space, CartesianSpace),
+                                      posterior.most_probable,
+                                      posterior.most_probable_probability, best)
+        self._kept_intent = (posterior, best, intent)
+        return intent
 
     # -- snapshots: the state as plain data, and back without replaying events -----------
 

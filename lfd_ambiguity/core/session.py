@@ -46,6 +46,7 @@ from .persistence import snapshots
 from .persistence.events import Applied, DEMONSTRATION, Event, FEEDBACK, RESET
 from .persistence.fingerprint import describe, fingerprint
 from .persistence.journal import IdJournaled, Journal, JournalEntry, JournalHealth
+from .spaces.value_sets import Instance
 
 Pairs = Sequence[tuple[str, str]]
 #: What happens to an input, as tallied per event kind (``<kind>.<outcome>``).
@@ -124,8 +125,9 @@ class TeachingSession:
         self._uncounted: Counter[str] = Counter()   # what replay would tally: nothing kept
         #: (primitive, instance) -> its normalised demonstration (JSON and digest computed).
         self._templates: dict[tuple[str, tuple[str, ...]], Event] = {}
-        #: Named values (as a message gives them: a list of pairs) that passed their checks.
-        self._checked: set[tuple[tuple[str, str], ...]] = set()
+        #: (primitive, named values as a message gives them: a list of pairs) that passed
+        #: their checks -> the instance they name and its normalised event.
+        self._checked: dict[tuple[str, tuple], tuple[Instance, Event]] = {}
         self._known_rows = KnownRows()   # compact choose rows validated before
         #: Per event kind: validate (return the normalised event), then apply (return the
         #: demonstrations it forgot).
@@ -515,43 +517,32 @@ class TeachingSession:
     def _check_demonstration(self, event: Event) -> Event:
         learner = self.learner(event.primitive)
         self._event_id(event, 'demonstration')
-        pairs, unchecked = self._checked_pairs(event)
+        raw = event.payload.get('parameters') if isinstance(event.payload, Mapping) else None
+        try:
+            key = (event.primitive, tuple(raw)) if type(raw) is list else None
+            known = self._checked.get(key)
+        except TypeError:   # unhashable pieces (lists): checked in full below
+            key, known = None, None
+        if known is not None:   # the same pairs always pass the same checks and name the same
+            learner.check_demonstrated(known[0])   # instance; the negatives are asked each time
+            return known[1].with_id(event.event_id)
+        pairs = _payload_pairs(event.payload, 'parameters')
+        check_pairs(pairs, event.primitive)
         instance = learner.check_demonstration(pairs)
-        if unchecked is not None:   # kept only once they named an instance: bounded in size
-            if len(self._checked) >= EVENT_TEMPLATES:
-                self._checked.clear()
-            self._checked.add(unchecked)
-        key = (event.primitive, instance)
-        template = self._templates.get(key)
+        template = self._templates.get((event.primitive, instance))
         if template is None:   # teachers repeat instances: their JSON and digest are reused
             template = Event(DEMONSTRATION, event.primitive, '',
                              {'parameters': learner.primitive.named(instance)})
             template.digest()
             if len(self._templates) >= EVENT_TEMPLATES:
                 self._templates.clear()
-            self._templates[key] = template
+            self._templates[(event.primitive, instance)] = template
+        if key is not None and all(type(p) is tuple for p in raw):
+            # Kept only once they named an instance: bounded in size.
+            if len(self._checked) >= EVENT_TEMPLATES:
+                self._checked.clear()
+            self._checked[key] = (instance, template)
         return template.with_id(event.event_id)
-
-    def _checked_pairs(self, event: Event
-                       ) -> tuple[Sequence[tuple[str, str]], Optional[tuple]]:
-        """
-        Read and check an event's named values; pairs that passed before pass at once.
-
-        Return them, and the key to remember them by if they were checked now (else None).
-        """
-        raw = event.payload.get('parameters') if isinstance(event.payload, Mapping) else None
-        try:
-            key = tuple(raw) if type(raw) is list else None
-            known = key in self._checked
-        except TypeError:   # unhashable pieces (lists): checked in full below
-            key, known = None, False
-        if known:   # the same pairs always pass the same checks (they depend on nothing else)
-            return raw, None
-        pairs = _payload_pairs(event.payload, 'parameters')
-        check_pairs(pairs, event.primitive)
-        if key is not None and not all(type(p) is tuple for p in raw):
-            key = None
-        return pairs, key
 
     def _apply_demonstration(self, event: Event) -> int:
         # Admitted: its payload is the checked instance, named in parameter order.

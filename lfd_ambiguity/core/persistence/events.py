@@ -73,10 +73,10 @@ class Event:
 
         The content (kind, primitive, payload) does not hold the id, so both are equal.
         """
-        other = Event(self.kind, self.primitive, event_id, self.payload)
-        for key in ('_payload_json', '_digest'):
-            if key in self.__dict__:
-                other.__dict__[key] = self.__dict__[key]
+        other = object.__new__(Event)   # the fields and the kept JSON and digest, copied
+        fields = other.__dict__
+        fields.update(self.__dict__)
+        fields['event_id'] = event_id
         return other
 
 
