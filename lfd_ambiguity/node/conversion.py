@@ -72,25 +72,37 @@ def ambiguity_msg(report: SpaceReport, stamp: Time,
     return msg
 
 
-def _fill_state(msg: AmbiguityMsg, report: SpaceReport, stamp: Time, max_digits: int) -> None:
-    """Set every field of ``msg`` that may change without the cart sets changing."""
-    decimal = report.ambiguity.decimal(max_digits)
+def _fill_state(msg: AmbiguityMsg, report: SpaceReport, stamp: Time, max_digits: int,
+                filled: Optional[SpaceReport] = None) -> None:
+    """
+    Set every field of ``msg`` that may change without the cart sets changing.
+
+    ``filled``: the report ``msg`` was last filled from (same ``max_digits``): the parts it
+    shares with ``report`` (the same ambiguity, the same posterior report: immutable) are
+    already in ``msg`` and are not set again.
+    """
     msg.stamp = stamp
     msg.demonstrations = report.demonstrations
-    msg.ambiguity = decimal or ''
-    msg.decimal_omitted = decimal is None
-    msg.log2_ambiguity = report.ambiguity.log2
-    msg.collapsed = report.collapsed
-    msg.positive_feedback = report.positive_feedback
-    msg.negative_feedback = report.negative_feedback
-    msg.negatives = report.negatives
+    if filled is None or filled.ambiguity is not report.ambiguity:
+        decimal = report.ambiguity.decimal(max_digits)
+        msg.ambiguity = decimal or ''
+        msg.decimal_omitted = decimal is None
+        msg.log2_ambiguity = report.ambiguity.log2
+        msg.collapsed = report.collapsed
+    if filled is None or filled.positive_feedback != report.positive_feedback or (
+            filled.negative_feedback != report.negative_feedback
+            or filled.negatives != report.negatives):
+        msg.positive_feedback = report.positive_feedback
+        msg.negative_feedback = report.negative_feedback
+        msg.negatives = report.negatives
     posterior = report.posterior
-    msg.posterior_available = posterior.available
-    msg.posterior_entropy_bits = posterior.entropy_bits
-    msg.effective_hypotheses = posterior.effective_hypotheses
-    msg.most_probable = posterior.most_probable
-    msg.most_probable_probability = posterior.most_probable_probability
-    msg.posterior_note = posterior.note
+    if filled is None or filled.posterior is not posterior:
+        msg.posterior_available = posterior.available
+        msg.posterior_entropy_bits = posterior.entropy_bits
+        msg.effective_hypotheses = posterior.effective_hypotheses
+        msg.most_probable = posterior.most_probable
+        msg.most_probable_probability = posterior.most_probable_probability
+        msg.posterior_note = posterior.note
 
 
 class AmbiguityMessages:
@@ -106,7 +118,9 @@ class AmbiguityMessages:
     """
 
     def __init__(self) -> None:
-        self._last: dict[str, tuple[tuple[CartSetReport, ...], int, AmbiguityMsg]] = {}
+        #: Per primitive: the cart sets, max_digits and report the kept message holds.
+        self._last: dict[str, tuple[tuple[CartSetReport, ...], int, AmbiguityMsg,
+                                    SpaceReport]] = {}
 
     def message(self, report: SpaceReport, stamp: Time,
                 max_digits: int = MAX_DECIMAL_DIGITS) -> AmbiguityMsg:
@@ -116,7 +130,7 @@ class AmbiguityMessages:
             msg = ambiguity_msg(report, stamp, max_digits)
         elif kept[0] == report.cart_sets:   # C-level, identical reports compare at once
             msg = kept[2]
-            _fill_state(msg, report, stamp, max_digits)
+            _fill_state(msg, report, stamp, max_digits, kept[3])
         else:
             msg = AmbiguityMsg(
                 primitive=report.primitive, space_kind=report.space_kind,
@@ -124,7 +138,7 @@ class AmbiguityMessages:
                            for state, old, new in zip(kept[2].cart_sets, kept[0],
                                                       report.cart_sets)])
             _fill_state(msg, report, stamp, max_digits)
-        self._last[report.primitive] = (report.cart_sets, max_digits, msg)
+        self._last[report.primitive] = (report.cart_sets, max_digits, msg, report)
         return msg
 
 

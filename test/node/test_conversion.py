@@ -25,6 +25,7 @@ from lfd_ambiguity.core.acting.intents import Intent
 from lfd_ambiguity.node.conversion import (ambiguity_msg, AmbiguityMessages, intent_msg,
                                            IntentMessages)
 from lfd_ambiguity_msgs.msg import Intent as IntentMsg
+import pytest
 from rclpy.serialization import serialize_message
 
 CONFIG = {
@@ -74,6 +75,52 @@ def test_kept_messages_equal_fresh_ones_after_every_change(history):
         intent = session.intent(primitive)
         # Field by field (repr: a NaN equals itself; the wire form holds undefined padding).
         assert repr(intents.message(intent, IntentMsg)) == repr(intent_msg(intent, IntentMsg))
+
+
+def _grip_config(colour_cart_set: str) -> dict:
+    """Return CONFIG with the grip colour's cart-set family ``colour_cart_set``."""
+    grip = {**CONFIG['grip'], 'colour': {**CONFIG['grip']['colour'],
+                                         'cart_set': colour_cart_set}}
+    return {**CONFIG, 'grip': grip}
+
+
+def _fresh_replay(config: dict, events):
+    """Return a session that took ``events`` afresh: nothing kept from an earlier state."""
+    session = TeachingSession(primitives_config(config))
+    for kind, k, instance in events:
+        if kind == 'demonstrate':
+            session.demonstrate('grip', instance, f'd{k}')
+        else:
+            session.feedback('grip', instance, False, f'f{k}')
+    return session
+
+
+@pytest.mark.parametrize('colour_cart_set', ['power_set', 'value_or_wildcard'])
+def test_the_steady_cycle_publishes_what_a_fresh_session_would_after_every_demonstration(
+        colour_cart_set):
+    # Repeats reuse the kept posterior report, intent and message fields: every byte as a
+    # session that computed the same state from nothing, before and after a wrong verdict.
+    config = _grip_config(colour_cart_set)
+    session = TeachingSession(primitives_config(config))
+    messages, intents = AmbiguityMessages(), IntentMessages()
+    cycle = [{'type': t, 'colour': c} for t, c in
+             (('cube', 'red'), ('ball', 'green'), ('cube', 'blue'))]
+    events = []
+    for k in range(24):
+        if k == 12:   # a verdict: the negatives (and what depends on them) change
+            events.append(('wrong', k, {'type': 'ball', 'colour': 'blue'}))
+            session.feedback('grip', events[-1][2], False, f'f{k}')
+        events.append(('demonstrate', k, cycle[k % 3] if k < 12 else cycle[k % 2]))
+        report = session.demonstrate('grip', events[-1][2], f'd{k}')
+        stamp = Time(sec=k)
+        fresh = _fresh_replay(config, events)
+        fresh_report = fresh.report('grip')
+        assert report == fresh_report and report.demonstrations == k + 1
+        assert serialize_message(messages.message(report, stamp)) == serialize_message(
+            ambiguity_msg(fresh_report, stamp))
+        assert session.intent('grip') == fresh.intent('grip')
+        assert repr(intents.message(session.intent('grip'), IntentMsg)) == repr(
+            intent_msg(fresh.intent('grip'), IntentMsg))
 
 
 def test_the_kept_message_is_reused_until_the_cart_sets_change():
