@@ -694,10 +694,16 @@ class TeachingSession:
         if learner is None:
             return None, (), None
         kept = kept_support_choices(learner.hypotheses)
-        key = (tuple(names), tuple(values))
         try:
+            # One string for the rows (a deserialised request's strings are new: hashing and
+            # comparing one string costs far less than hundreds), exact as long as no value
+            # holds the separator (no valid value does: those requests are not kept).
+            joined = '\x00'.join(values)
+            if joined.count('\x00') != max(0, len(values) - 1):
+                return None, (), None
+            key = (tuple(names), len(values), joined)
             return kept, key, kept.get(key)
-        except TypeError:
+        except TypeError:   # not strings, or names that do not hash
             return None, (), None
 
     def explain(self, primitive: str, top_n: int, containing: Pairs = ()) -> Explanations:

@@ -333,3 +333,22 @@ def test_support_choices_are_kept_per_state_bounded_and_never_for_refusals(monke
         session.choose_rows('grip', (['type'], 'colour'), ['cube', 'red'])
     assert unhashable.value.reason == 'bad_type'
     assert not kept
+
+
+def test_rows_holding_the_key_separator_are_never_kept_and_always_refused():
+    # The kept choices are found by the rows joined with NUL: a request whose values hold it
+    # could join like another one, so it is answered without them (validation refuses it).
+    session = TeachingSession(primitives_config(load_params_file(str(GRIP))))
+    session.demonstrate('grip', [('type', 'ball'), ('colour', 'green')])
+    kept = choosers.kept_support_choices(session.learners['grip'].hypotheses)
+    valid = session.choose_rows('grip', ['type', 'colour'], ['cube', 'red', 'ball', 'green'])
+    assert list(kept.values()) == [valid]
+    # The same joined text and length as each other: neither may stand for the other.
+    for values in (['cube', 'red\x00', '', 'green'], ['cube', 'red', '\x00', 'green']):
+        for _ in range(2):
+            with pytest.raises(LfdError) as refused:
+                session.choose_rows('grip', ['type', 'colour'], values)
+            assert refused.value.reason == 'bad_text'
+    assert list(kept.values()) == [valid]
+    assert session.choose_rows('grip', ['type', 'colour'],
+                               ['cube', 'red', 'ball', 'green']) is valid
