@@ -198,6 +198,8 @@ class IntentionLearner:
         self.positive_feedback = 0
         self.negative_feedback = 0
         self._cart_reports: dict[int, tuple[CartSet, CartSetReport]] = {}
+        #: The last Cartesian space reported and its cart-set reports.
+        self._space_cart_sets: tuple = (None, ())
         # A Cartesian posterior's factors, kept up to date: the report without negatives.
         self._factors = PosteriorFactors(self.primitive, self.initial_space, self.preference) \
             if isinstance(self.initial_space, CartesianSpace) else None
@@ -323,8 +325,11 @@ class IntentionLearner:
     def _new_report(self) -> SpaceReport:
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
-            cart_sets = tuple(self._cart_set_report(k, c)
-                              for k, c in enumerate(self.space.cart_sets))
+            space, cart_sets = self._space_cart_sets
+            if space is not self.space:   # a space never changes: the same one, the same reports
+                cart_sets = tuple(self._cart_set_report(k, c)
+                                  for k, c in enumerate(self.space.cart_sets))
+                self._space_cart_sets = (self.space, cart_sets)
         self._report = SpaceReport(
             self.primitive.name, self.space.kind, self.demonstrations,
             self.hypotheses.ambiguity(), cart_sets, self.positive_feedback,
