@@ -21,7 +21,9 @@ the posterior, the outcome text), the ambiguity message fill, the intent (the co
 its message) and rclpy's serialisation of both (what ``publish`` spends before DDS). Prints
 the median of each part (perf counters), with ``--inside`` the share of named core steps
 inside the handler (each wrapped in a timer for this run only), and with ``--profile``
-cProfile's top functions.
+cProfile's top functions. ``--wakeups`` instead times one idle wake-up of rclpy's
+single-threaded executor (``spin_once(0)``: the walk over the node's entities, the wait set,
+nothing ready) for the bare relay, the relay with idle twins of our entities and our node.
 Run: ``.venv/bin/python -m benchmarks.profile_path [--large] [--journal DIR] [--profile]``;
 another checkout's ``lfd_ambiguity`` first on PYTHONPATH (a folder holding only a link to it)
 times that tree with this script (run it from another folder: the current one comes first).
@@ -146,6 +148,50 @@ class CallbackPath:
             inside.close_demonstration(keep)
 
 
+def executor_wakeups(count: int, rounds: int = 10) -> dict[str, float]:
+    """
+    Return the median of ``rounds`` medians of ``count`` idle ``spin_once(0)`` per node, in us.
+
+    Each node on its own single-threaded executor, in this process, interleaved by round so
+    load hits all alike; journal off (its file is not touched by a wake-up).
+    """
+    import rclpy
+    from lfd_ambiguity.node.ambiguity_node import AmbiguityNode
+    from lfd_ambiguity.node.spinning import make_executor
+    from .bare_relay import BareRelay
+    rclpy.init(args=['--ros-args', '--params-file', str(CONFIG)])
+    relay = rclpy.parameter.Parameter('config', value=str(CONFIG))
+    try:
+        nodes = {'bare relay': BareRelay(parameter_overrides=[relay]),
+                 'relay with twins of our entities': BareRelay(parameter_overrides=[
+                     relay, rclpy.parameter.Parameter('entities_like_ours', value=True)]),
+                 'ours (journal off)': AmbiguityNode(parameter_overrides=[
+                     rclpy.parameter.Parameter('journal_path', value='')])}
+        executors = {}
+        for name, node in nodes.items():
+            executors[name] = make_executor('single_threaded', node.context)
+            executors[name].add_node(node)
+            for _ in range(20):   # the latched publishes and start-up work, out of the way
+                executors[name].spin_once(timeout_sec=0.05)
+        clock = time.perf_counter
+        medians: dict[str, list[float]] = {name: [] for name in nodes}
+        for _ in range(rounds):
+            for name, executor in executors.items():
+                samples = []
+                for _ in range(count):
+                    started = clock()
+                    executor.spin_once(timeout_sec=0)
+                    samples.append(clock() - started)
+                medians[name].append(statistics.median(samples) * 1e6)
+        for name, node in nodes.items():
+            executors[name].remove_node(node)
+            executors[name].shutdown(timeout_sec=1.0)
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()
+    return {name: statistics.median(values) for name, values in medians.items()}
+
+
 def main(argv: Optional[list[str]] = None) -> int:
     """Time the parts, print their medians; profile the whole callback with --profile."""
     p = argparse.ArgumentParser(description=__doc__.split('\n\n')[0].strip())
@@ -161,7 +207,17 @@ def main(argv: Optional[list[str]] = None) -> int:
     p.add_argument('--profile', action='store_true', help='print cProfile top 25 (cumulative)')
     p.add_argument('--inside', action='store_true',
                    help="time named steps inside the handler (adds each wrapper's cost)")
+    p.add_argument('--wakeups', action='store_true',
+                   help='time idle executor wake-ups (relay, relay with twins, ours) instead')
     args = p.parse_args(argv)
+    if args.wakeups:
+        wakeups = executor_wakeups(args.count)
+        relay = wakeups['bare relay']
+        print(f'idle spin_once(0) of rclpy\'s single-threaded executor, median of 10 rounds '
+              f'of {args.count}:')
+        for name, us in wakeups.items():
+            print(f'  {name:<34} {us:8.1f} us  ({us / relay:.2f} x the relay)')
+        return 0
     inside = Inside() if args.inside else None
     mapping = large_mapping() if args.large else load_params_file(str(args.config))
     with tempfile.TemporaryDirectory(dir=args.journal) as folder:
