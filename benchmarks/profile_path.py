@@ -213,7 +213,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     if args.wakeups:
         wakeups = executor_wakeups(args.count)
         relay = wakeups['bare relay']
-        print(f'idle spin_once(0) of rclpy\'s single-threaded executor, median of 10 rounds '
+        print(f"idle spin_once(0) of rclpy's single-threaded executor, median of 10 rounds "
               f'of {args.count}:')
         for name, us in wakeups.items():
             print(f'  {name:<34} {us:8.1f} us  ({us / relay:.2f} x the relay)')
