@@ -222,6 +222,49 @@ def test_an_exact_tie_past_the_budget_is_refused_not_ranked_by_float(monkeypatch
     assert intent.chosen == {} and 'equally probable' in intent.note
 
 
+def _past_the_count_cap() -> TeachingSession:
+    """Leave 66 x 66 classes of values after a negative: more than the best instance tries."""
+    values = [f'v{i}' for i in range(70)]
+    session = TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['x', 'y'], 'noise': 0.05,
+        'x': {'values': values}, 'y': {'values': values}}}))
+    for i in range(65):
+        session.demonstrate('grip', [('x', values[i]), ('y', values[i + 1])])
+    session.feedback('grip', [('x', 'v0'), ('y', 'v0')], False)
+    return session
+
+
+def test_each_near_tie_refusal_says_word_for_word_what_tied_and_the_way_out(monkeypatch):
+    # What a peer reads (docs/acting.md quotes the first): one text per place that refuses.
+    tied_values = ('2 values of 3 are equally probable to within 1e-09, and weighing them '
+                   'exactly would take more than 0.2 s; give candidates, or demonstrations '
+                   'that tell them apart')
+    capped = _past_the_count_cap()
+    _exact_sums_spend_the_budget(monkeypatch)
+    learner = _explicit_x().learner('grip')
+    after_negatives = _explicit_x_and_y()
+    for negative in (('b', 'p'), ('a', 'p')):
+        after_negatives.feedback('grip', [('x', negative[0]), ('y', negative[1])], False)
+    refusals = {
+        'grip: 2 candidates are equally probable to within 1e-09, and weighing them exactly '
+        'would take more than the compute budget; give only one of them, or demonstrations '
+        'that tell them apart': lambda: _choose(learner, 'bayesian', [('a',), ('b',)]),
+        tied_values: lambda: _choose(learner, 'bayesian', []),
+        'grip: 2 candidates teach equally much to within rounding, and weighing them exactly '
+        'would take more than the compute budget; give only one of them, or use the '
+        'ambiguity criterion': lambda: suggest(learner, [('a',), ('b',), ('c',)], 'entropy'),
+        'the exact posterior would take more than the compute budget of 1 s; give candidates '
+        'or demonstrations instead': lambda: after_negatives.choose('grip', strategy='bayesian'),
+        'too many distinct values to find the most probable instance exactly; give '
+        'candidates instead': lambda: capped.choose('grip', strategy='bayesian'),
+    }
+    for text, attempt in refusals.items():
+        with pytest.raises(ComplexityError) as refused:
+            attempt()
+        assert (str(refused.value), refused.value.reason) == (text, 'too_complex')
+    assert learner.intent().note == tied_values
+
+
 def test_the_support_search_never_skips_a_score_a_rounding_step_above_the_best():
     # Candidate 1 beats candidate 0 by 10^-15: as floats within the old slack, "at most a tie".
     scores = [Fraction(1, 2), Fraction(1, 2) + Fraction(1, 10 ** 15)]
