@@ -12,85 +12,86 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Near-ties found one way on every scale: the same as the three ways they replace."""
+"""Near-ties, on every scale: floats of exactly equal values are found, far ones are not."""
 
 from fractions import Fraction
 import math
 
 from hypothesis import given, settings, strategies as st
-from lfd_ambiguity.core.acting.exact_posterior import near_ties as old_near_ties
 from lfd_ambiguity.core.bayes.ties import near_best, near_ties, TIE_TOLERANCE
+import pytest
+
+TOLERANCE = Fraction(TIE_TOLERANCE)
 
 
-def _old_intent_near(masses):
-    """Find the intent's near-ties of log masses as intents._first_best did."""
-    top = max(masses)
-    return [k for k, m in enumerate(masses) if top - m <= TIE_TOLERANCE * max(1.0, abs(top))]
+def _rounded(value: Fraction, steps: int, log: bool = False) -> float:
+    """Return the float of ``value`` (or of its log) a few rounding steps off, as sums err."""
+    x = math.log(value.numerator) - math.log(value.denominator) if log else float(value)
+    for _ in range(abs(steps)):
+        x = math.nextafter(x, math.copysign(math.inf, steps))
+    return x
 
 
-def _old_posterior_near(probabilities):
-    """Find the best instance's near-ties as posterior._near_best's filter did."""
-    top = max(probabilities)
-    return [k for k, p in enumerate(probabilities)
-            if p >= top - TIE_TOLERANCE * abs(top) and (p > 0 or top == 0)]
+#: Exact values, several of them equal, each with how many rounding steps its float is off.
+exact_values = st.lists(st.tuples(
+    st.fractions(Fraction(1, 10 ** 6), 1, max_denominator=10 ** 6) | st.sampled_from(
+        [Fraction(11, 15), Fraction(4, 15), Fraction(1, 3), 1 - TOLERANCE / 3]),
+    st.integers(-4, 4)), min_size=1, max_size=10).flatmap(
+        lambda picked: st.permutations(picked + picked[:len(picked) // 2]))
 
 
-def _old_explanation_ties(edge, beyond):
-    """Count the hypotheses past the cut that tie its edge, as explanations did."""
-    return sum(1 for p in beyond if edge - p <= TIE_TOLERANCE * edge)
+def _far_apart(a: Fraction, b: Fraction) -> bool:
+    return abs(a - b) > 2 * TOLERANCE * max(a, b)
 
 
-def _around(base: float, steps: list[int]) -> list[float]:
-    """Values a few tolerances (and rounding steps) around ``base``: near-ties and not."""
-    return [base * (1 + s * TIE_TOLERANCE / 4) if s % 3 else math.nextafter(base, s)
-            for s in steps]
+@settings(max_examples=500, deadline=None)
+@given(exact_values)
+def test_floats_of_equal_values_fall_in_one_group_and_far_neighbours_never_do(picked):
+    exact = [value for value, _ in picked]
+    floats = [_rounded(value, steps) for value, steps in picked]
+    group_of = {k: g for g, group in enumerate(near_ties(floats)) for k in group}
+    for i in range(len(exact)):
+        for j in range(i):
+            if exact[i] == exact[j] and floats[i] != floats[j]:
+                assert group_of.get(i) == group_of.get(j) is not None, (exact[i], floats)
+    for group in near_ties(floats):
+        for before, k in zip(group, group[1:]):   # neighbours, low to high
+            assert not _far_apart(exact[before], exact[k]), (exact[before], exact[k])
 
 
-probabilities = st.one_of(
-    st.lists(st.floats(0, 1), min_size=1, max_size=12),
-    st.builds(_around, st.floats(1e-300, 1),
-              st.lists(st.integers(-9, 9), min_size=1, max_size=12)),
-    st.lists(st.sampled_from([0.0, 1.0, 0.5, 11 / 15, 1 - 1e-10]), min_size=1, max_size=8))
-logs = st.one_of(
-    st.lists(st.floats(-1e6, 0), min_size=1, max_size=12),
-    st.builds(lambda base, steps: [base + s * TIE_TOLERANCE / 4 * max(1, abs(base))
-                                   for s in steps],
-              st.floats(-1e4, 0), st.lists(st.integers(-9, 9), min_size=1, max_size=12)))
+@settings(max_examples=500, deadline=None)
+@given(exact_values)
+def test_fractions_group_exactly_equal_values_and_nothing_farther_than_the_tolerance(picked):
+    exact = [value for value, _ in picked]
+    groups = near_ties(exact)
+    for group in groups:
+        for before, k in zip(group, group[1:]):
+            assert exact[k] - exact[before] <= TOLERANCE * exact[k]
+    grouped = {k for group in groups for k in group}
+    assert grouped == {k for k, v in enumerate(exact) if exact.count(v) > 1} | {
+        k for k, v in enumerate(exact) if any(
+            w != v and abs(w - v) <= TOLERANCE * max(v, w) for w in exact)}
 
 
-@settings(max_examples=2000, deadline=None)
-@given(probabilities)
-def test_near_ties_of_probabilities_are_the_old_groups(values):
-    assert near_ties(values) == old_near_ties(values)
-    exact = [Fraction(v) for v in values]
-    assert near_ties(exact) == old_near_ties(exact)
+@settings(max_examples=500, deadline=None)
+@pytest.mark.parametrize('scale', ['probability', 'log'])
+@given(picked=exact_values)
+def test_near_best_keeps_every_float_of_the_exact_largest_and_nothing_far_below(scale, picked):
+    exact = [value for value, _ in picked]
+    floats = [_rounded(value, steps, scale == 'log') for value, steps in picked]
+    kept = near_best(floats, scale)
+    assert kept == sorted(kept)
+    top = max(exact)
+    assert {k for k, v in enumerate(exact) if v == top} <= set(kept)
+    assert all(not _far_apart(exact[k], top) for k in kept)
 
 
-@settings(max_examples=2000, deadline=None)
-@given(probabilities)
-def test_near_best_of_probabilities_is_the_old_best_instance_filter(values):
-    # The old filter rounded top - TIE_TOLERANCE x top before comparing: within a rounding
-    # step of that edge it may call the other way (the edge itself is a tolerance, not a tie).
-    top = max(values)
-    same = [k for k, p in enumerate(values) if not _on_the_edge(p, top)]
-    assert [k for k in near_best(values) if k in same] == [
-        k for k in _old_posterior_near(values) if k in same]
-
-
-def _on_the_edge(p: float, top: float) -> bool:
-    """Tell whether ``p`` lies within a few rounding steps of top - TIE_TOLERANCE x top."""
-    edge = Fraction(top) - Fraction(TIE_TOLERANCE) * Fraction(top)
-    return abs(Fraction(p) - edge) <= 4 * Fraction(math.ulp(top))
-
-
-@settings(max_examples=2000, deadline=None)
-@given(logs)
-def test_near_best_of_log_masses_is_the_old_intent_filter(masses):
-    assert near_best(masses, 'log') == _old_intent_near(masses)
-
-
-@settings(max_examples=2000, deadline=None)
-@given(probabilities)
-def test_near_best_past_the_cut_counts_the_old_explanation_ties(values):
-    edge, beyond = max(values), sorted(values, reverse=True)[1:]
-    assert len(near_best([edge] + beyond)) - 1 == _old_explanation_ties(edge, beyond)
+def test_exact_zeros_need_no_weighing_yet_tie_a_largest_of_zero():
+    assert near_ties([0.0, 0.0, 0.5, 0.5]) == [[2, 3]]
+    assert near_ties([Fraction(0), 0.0]) == [] and near_best([]) == []
+    assert near_best([0.0, 0.0]) == [0, 1] and near_best([0.0, 1e-300]) == [1]
+    assert near_best([-math.inf, -math.inf], 'log') == [0, 1]
+    assert near_best([-math.inf, -2.0, -2.0 - 1e-10], 'log') == [1, 2]
+    # On the log scale the tolerance is absolute below 1 and relative beyond it.
+    assert near_best([-0.5, -0.5 - 2e-9], 'log') == [0]
+    assert near_best([-1e4, -1e4 - 5e-6], 'log') == [0, 1]

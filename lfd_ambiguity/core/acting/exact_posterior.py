@@ -41,7 +41,8 @@ import gmpy2
 from ..bayes.interval_sums import IntervalWeights
 from ..bayes.member_lists import ListedWeights, SingleOrWildcardWeights
 from ..bayes.member_weights import Evidence, MemberWeights, PowerSetWeights
-from ..bayes.posterior import Posterior, TIE_TOLERANCE
+from ..bayes.posterior import Posterior
+from ..bayes.ties import near_ties
 from ..feedback.budget import check_deadline
 from ..feedback.negatives import constrained_total
 from ..feedback.semirings import CountSemiring
@@ -49,8 +50,7 @@ from ..spaces.value_sets import Instance
 
 __all__ = ['as_fraction', 'class_scores', 'decimal_fraction', 'exact_hypothesis_order',
            'exact_order_keys', 'exact_scores', 'ExactPosterior', 'ExactWeights', 'first_of_each',
-           'mirror_class', 'near_ties', 'parameter_weights', 'probability_score',
-           'symmetry_classes', 'TIE_TOLERANCE']
+           'mirror_class', 'parameter_weights', 'probability_score', 'symmetry_classes']
 
 Values = frozenset[Hashable]
 Number = Callable[[Real], Real]
@@ -509,7 +509,6 @@ def mirror_class(family, counts: Mapping, hard: Values = frozenset(),
     return lambda v: (_MIRROR, min(value_set.position(v), last - value_set.position(v)))
 
 
-_TOLERANCE_OF = {float: TIE_TOLERANCE, Fraction: Fraction(TIE_TOLERANCE)}
 _SWAPPABLE = object()   # a token no value equals: stands for "any value of this class"
 _MIRROR = object()      # a token no value equals: "a value or its mirror image"
 _CERTAIN = object()     # a token no value equals: "any value every member with weight holds"
@@ -530,21 +529,3 @@ def probability_score(log_p: float) -> Real:
     with _precise():
         return as_fraction(gmpy2.exp(gmpy2.mpfr(log_p)))
 
-
-def near_ties(values: Sequence[Real]) -> list[list[int]]:
-    """Group indices whose values lie within TIE_TOLERANCE of a neighbour (groups of two+)."""
-    order = sorted(range(len(values)), key=values.__getitem__)
-    groups, current = [], order[:1]
-    for before, k in zip(order, order[1:]):
-        a, b = values[before], values[k]
-        if not isinstance(a, float) or not isinstance(b, float):   # fractions: stay exact
-            a, b = Fraction(a), Fraction(b)
-        if b - a <= max(abs(a), abs(b)) * _TOLERANCE_OF[type(a)] and b > 0:
-            current.append(k)
-        else:
-            if len(current) > 1:
-                groups.append(current)
-            current = [k]
-    if len(current) > 1:
-        groups.append(current)
-    return groups

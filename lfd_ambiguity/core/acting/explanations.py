@@ -27,8 +27,9 @@ from dataclasses import dataclass
 from math import prod
 from typing import Optional, Sequence
 
-from .exact_posterior import exact_hypothesis_order, TIE_TOLERANCE
+from .exact_posterior import exact_hypothesis_order
 from ..bayes.posterior import Posterior
+from ..bayes.ties import may_tie
 from ..feedback.budget import ComplexityError, compute_budget
 from ..feedback.hypothesis_search import Found
 from ..spaces.value_sets import Instance, Primitive
@@ -183,7 +184,7 @@ def _top_past_ties(posterior: Posterior, limit: int, containing: Optional[Instan
     if len(scores) > limit:   # keep beyond the cut only what ties the last one kept
         edge = posterior.probability(scores[limit - 1])
         kept = limit + sum(1 for score in scores[limit:]
-                           if edge - posterior.probability(score) <= TIE_TOLERANCE * edge)
+                           if may_tie(posterior.probability(score), edge))
         found = Found(found.hypotheses[:kept], found.truncated)
     return found
 

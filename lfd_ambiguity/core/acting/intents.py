@@ -26,10 +26,10 @@ from dataclasses import dataclass, field
 import math
 from typing import Mapping, Sequence
 
-from .exact_posterior import (exact_order_keys, ExactWeights, first_of_each, mirror_class,
-                              TIE_TOLERANCE)
+from .exact_posterior import exact_order_keys, ExactWeights, first_of_each, mirror_class
 from ..bayes.posterior_factors import PosteriorFactors
-from ..feedback.budget import ComplexityError, compute_budget
+from ..bayes.ties import near_best, refused_past_budget, TIE_TOLERANCE
+from ..feedback.budget import compute_budget
 from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
@@ -106,15 +106,14 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
     """
     Return the index of the heaviest value, the first of equals: near-ties compared exactly.
 
-    The log masses are floats; values within TIE_TOLERANCE of the top are weighed again
+    The log masses are floats; values that may tie the top (:func:`near_best`) are weighed again
     (:func:`exact_order_keys`: bounded floats, fractions where those overlap), so an exact tie
     goes to the first, as documented. Past TIE_BUDGET_SECONDS: too_complex, never the floats.
     Only an ordered family gets here (a symmetric one needs no sum: ParameterFactor.most_shown);
     it weighs one value per mirror pair when the evidence allows (:func:`mirror_class`).
     """
-    top = max(masses)
-    near = [k for k, m in enumerate(masses) if top - m <= TIE_TOLERANCE * max(1.0, abs(top))]
-    if len(near) == 1 or top == -math.inf:
+    near = near_best(masses, 'log')
+    if len(near) == 1 or max(masses) == -math.inf:
         return near[0]
     mirrored = mirror_class(factor.family, factor.counts)
     if mirrored is not None:   # the first of each mirror pair stands for both
@@ -126,15 +125,12 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
 
     def single(k: int) -> frozenset:
         return frozenset((values[near[k]],))
-    try:
-        with compute_budget(TIE_BUDGET_SECONDS):
-            keys = exact_order_keys(len(near), lambda k: bounded.measure(single(k), _EMPTY),
-                                    lambda k: exact.measure(single(k), _EMPTY))
-    except ComplexityError:
-        raise ComplexityError(
-            f'{len(near)} values of {weights.evidence.universe} are equally probable to within '
-            f'{TIE_TOLERANCE:g}, and weighing them exactly would take more than '
-            f'{TIE_BUDGET_SECONDS:g} s; give candidates, or demonstrations that tell them '
-            'apart') from None
+    refusal = refused_past_budget(f'{len(near)} values of {weights.evidence.universe}',
+                                  budget=f'{TIE_BUDGET_SECONDS:g} s',
+                                  way_out='give candidates, or demonstrations that tell them '
+                                          'apart')
+    with refusal, compute_budget(TIE_BUDGET_SECONDS):
+        keys = exact_order_keys(len(near), lambda k: bounded.measure(single(k), _EMPTY),
+                                lambda k: exact.measure(single(k), _EMPTY))
     heaviest = max(keys)
     return near[keys.index(heaviest)]

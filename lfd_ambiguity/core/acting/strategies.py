@@ -31,10 +31,11 @@ from typing import Callable, Sequence, Union
 
 from .candidates import Candidates, rank, Ranking
 from .choosers import Choice, choose, instances_assignment, ParameterChoice, with_hypothesis
-from .exact_posterior import exact_scores, near_ties, probability_score, TIE_TOLERANCE
+from .exact_posterior import exact_scores, probability_score
 from .intents import factorised_best_instance
 from ..bayes.posterior import Posterior, PosteriorUnavailable
-from ..feedback.budget import ComplexityError, compute_budget
+from ..bayes.ties import near_ties, refused_past_budget
+from ..feedback.budget import compute_budget
 from ..limits import check_choice
 from ..spaces.hypothesis_spaces import HypothesisSpace
 from ..spaces.value_sets import Instance, Primitive
@@ -149,15 +150,9 @@ def exact_ties(posterior: Posterior, instances: Sequence[Instance],
     scores: list[Real] = list(probabilities)
     for group in near_ties(probabilities):
         members = sorted(group)
-        try:
+        with refused_past_budget(f'{posterior.primitive.name}: {len(members)} candidates'):
             exact = exact_scores(posterior, [instances[k] for k in members],
                                  [probabilities[k] for k in members])
-        except ComplexityError:
-            raise ComplexityError(
-                f'{posterior.primitive.name}: {len(members)} candidates are equally probable '
-                f'to within {TIE_TOLERANCE:g}, and weighing them exactly would take more than '
-                'the compute budget; give only one of them, or demonstrations that tell them '
-                'apart') from None
         for k, score in zip(members, exact):
             scores[k] = score
     return scores

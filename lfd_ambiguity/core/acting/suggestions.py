@@ -41,10 +41,11 @@ import math
 from numbers import Real
 from typing import Optional, Sequence
 
-from .exact_posterior import class_scores, ExactPosterior, near_ties, probability_score
+from .exact_posterior import class_scores, ExactPosterior, probability_score
 from ..bayes.posterior import Observations, Posterior, PosteriorUnavailable
+from ..bayes.ties import near_ties, refused_past_budget
 from ..errors import LfdError
-from ..feedback.budget import check_deadline, ComplexityError, compute_budget
+from ..feedback.budget import check_deadline, compute_budget
 from ..feedback.feedback_space import with_negatives
 from ..limits import check_choice
 from ..spaces.ambiguity import Ambiguity
@@ -236,10 +237,7 @@ def _exact_rarer_answers(posterior: Posterior, instances: Sequence[Instance],
     def exact_q(exact: ExactPosterior, k: int) -> Fraction:
         with_it = exact.mass(instances[k])
         return min(with_it, exact.normaliser() - with_it)
-    try:
+    with refused_past_budget(f'{posterior.primitive.name}: {len(instances)} candidates',
+                             alike='teach equally much to within rounding',
+                             way_out='give only one of them, or use the ambiguity criterion'):
         return class_scores(posterior, instances, floats, bounded_q, exact_q)
-    except ComplexityError:
-        raise ComplexityError(
-            f'{posterior.primitive.name}: {len(instances)} candidates teach equally much to '
-            'within rounding, and weighing them exactly would take more than the compute '
-            'budget; give only one of them, or use the ambiguity criterion') from None

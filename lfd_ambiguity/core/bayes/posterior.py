@@ -38,6 +38,7 @@ from .member_weights import (Evidence, MemberWeights, no_weight, POSTERIOR_MAX_U
                              PosteriorUnavailable, PowerSetWeights, value_set_too_large)
 from .posterior_factors import effective_hypotheses, PosteriorFactors, PosteriorSummary
 from .preference import Preference
+from .ties import near_best, TIE_TOLERANCE
 from ..feedback.budget import check_deadline, compute_budget
 from ..feedback.hypothesis_search import best_first, contains_any, Found
 from ..feedback.negatives import ComplexityError, constrained_total, normalise, ParameterTerms
@@ -49,8 +50,6 @@ from ..spaces.value_sets import Instance, Primitive
 
 _LN2 = math.log(2)
 _EMPTY: frozenset = frozenset()
-#: Two float probabilities this close (relative) may be an exact tie: compare them exactly.
-TIE_TOLERANCE = 1e-9
 #: How far a float upper bound may fall below the float it bounds (rounding).
 _BOUND_SLACK = 1e-12
 
@@ -266,8 +265,8 @@ def _near_best(candidates: Sequence[Instance], upper, score) -> list[tuple[int, 
             break   # sorted by bound: nothing after can come near the best
         scored[k] = score(candidates[k])
         top = max(top, scored[k])
-    return [(k, p) for k, p in sorted(scored.items())
-            if p >= top - TIE_TOLERANCE * abs(top) and (p > 0 or top == 0)]
+    indices = sorted(scored)
+    return [(indices[i], scored[indices[i]]) for i in near_best([scored[k] for k in indices])]
 
 
 class _LazyInstances:

@@ -70,6 +70,8 @@ def near_ties(values: Sequence[Real], scale: Scale = 'probability') -> list[list
 
 def near_best(values: Sequence[Real], scale: Scale = 'probability') -> list[int]:
     """Return, in order, the indices whose values may tie the largest (equal ones included)."""
+    if not values:
+        return []
     top = max(values)
     return [k for k, value in enumerate(values) if may_tie(value, top, scale)]
 
