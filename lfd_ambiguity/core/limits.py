@@ -75,15 +75,13 @@ def check_pairs(pairs: Sequence[tuple[str, str]], what: str) -> None:
         raise LfdError(f'{what} has {len(pairs)} parameter entries (limit {MAX_PAIRS})',
                        'too_many_parameters')
     for index, (name, value) in enumerate(pairs):
-        if _plain_text(name) and _plain_text(value):
-            continue   # valid: no message built (this runs for every demonstration)
-        check_text(name, f'{what}: name of parameter entry {index}')
-        check_text(value, f'{what}: value of parameter {name!r}')
-
-
-def _plain_text(text: object) -> bool:
-    """Tell whether check_text accepts ``text`` (the same rules, without its messages)."""
-    return isinstance(text, str) and len(text) <= MAX_TEXT and _NOT_TEXT.search(text) is None
+        try:   # labels are built only to refuse: this runs for every new demonstration
+            check_text(name, '')
+            check_text(value, '')
+        except LfdError:   # the same checks again, to word the refusal
+            check_text(name, f'{what}: name of parameter entry {index}')
+            check_text(value, f'{what}: value of parameter {name!r}')
+            raise
 
 
 def check_count(items: Sequence[object], limit: int, what: str, reason: str) -> None:
