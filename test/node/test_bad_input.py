@@ -45,6 +45,18 @@ def seeded() -> TeachingSession:
     return session
 
 
+def refused_unchanged(session: TeachingSession, attempt, reason: str, fragment: str,
+                      where: str = '') -> LfdError:
+    """Run ``attempt``: refused for ``reason``, naming ``fragment``, the report unchanged."""
+    before = session.report('grip')
+    with pytest.raises(LfdError) as refused:
+        attempt()
+    assert refused.value.reason == reason, where
+    assert fragment in str(refused.value), (where, str(refused.value))
+    assert session.report('grip') == before, where
+    return refused.value
+
+
 def test_the_catalogue_has_at_least_twelve_kinds_of_bad_input():
     kinds = (len(DEMONSTRATIONS) + len(CHOOSE_REQUESTS) + len(RESET_REQUESTS)
              + len(STRATEGY_REQUESTS) + len(FEEDBACK))
@@ -58,24 +70,17 @@ def test_the_catalogue_has_at_least_twelve_kinds_of_bad_input():
                          ids=[d[0] for d in DEMONSTRATIONS])
 def test_core_refuses_bad_demonstration(name, ident, primitive, pairs, reason, fragment):
     session = seeded()
-    before = session.report('grip')
-    with pytest.raises(LfdError) as refused:
-        session.demonstrate(primitive, pairs, ident)
-    assert (refused.value.reason, session.refused) == (reason, Counter({reason: 1}))
-    assert fragment in str(refused.value)
-    assert session.report('grip') == before
-    assert len(str(refused.value)) < 600      # an oversized input is never echoed whole
+    refused = refused_unchanged(session, lambda: session.demonstrate(primitive, pairs, ident),
+                                reason, fragment)
+    assert session.refused == Counter({reason: 1})
+    assert len(str(refused)) < 600      # an oversized input is never echoed whole
 
 
 @pytest.mark.parametrize('name, primitive, candidates, reason, fragment', CHOOSE_REQUESTS,
                          ids=[c[0] for c in CHOOSE_REQUESTS])
 def test_core_refuses_bad_choose_request(name, primitive, candidates, reason, fragment):
     session = seeded()
-    before = session.report('grip')
-    with pytest.raises(LfdError) as refused:
-        session.choose(primitive, candidates)
-    assert refused.value.reason == reason and fragment in str(refused.value)
-    assert session.report('grip') == before
+    refused_unchanged(session, lambda: session.choose(primitive, candidates), reason, fragment)
 
 
 def sized() -> TeachingSession:
@@ -91,7 +96,6 @@ def _sized_ball(size: str) -> list[tuple[str, str]]:
 @pytest.mark.parametrize('name, text, reason, fragment', NUMERIC, ids=[n[0] for n in NUMERIC])
 def test_core_refuses_text_that_names_no_bin_wherever_it_comes(name, text, reason, fragment):
     session = sized()
-    before = session.report('grip')
     attempts = {
         'demonstration': lambda: session.demonstrate('grip', _sized_ball(text), 'n1'),
         'verdict': lambda: session.give_feedback('grip', _sized_ball(text), False, 'n2'),
@@ -100,11 +104,7 @@ def test_core_refuses_text_that_names_no_bin_wherever_it_comes(name, text, reaso
             'grip', ['type', 'colour', 'size'], ['ball', 'green', text]),
     }
     for where, attempt in attempts.items():
-        with pytest.raises(LfdError) as refused:
-            attempt()
-        assert refused.value.reason == reason, where
-        assert fragment in str(refused.value), (where, str(refused.value))
-        assert session.report('grip') == before, where
+        refused_unchanged(session, attempt, reason, fragment, where)
     assert session.refused[reason] == len(attempts)
 
 
@@ -122,23 +122,18 @@ def test_core_refuses_bad_strategy(name, strategy, reason, fragment):
                          ids=[f[0] for f in FEEDBACK])
 def test_core_refuses_bad_feedback(name, ident, primitive, pairs, correct, reason, fragment):
     session = seeded()
-    before = session.report('grip')
-    with pytest.raises(LfdError) as refused:
-        session.apply(Event(FEEDBACK_KIND, primitive, ident,
-                            {'parameters': pairs, 'correct': correct}))
-    assert refused.value.reason == reason and fragment in str(refused.value)
-    assert session.report('grip') == before and session.tally['feedback.refused'] == 1
+    refused_unchanged(session, lambda: session.apply(Event(
+        FEEDBACK_KIND, primitive, ident, {'parameters': pairs, 'correct': correct})),
+        reason, fragment)
+    assert session.tally['feedback.refused'] == 1
 
 
 @pytest.mark.parametrize('name, primitive, ident, reason, fragment', RESET_REQUESTS,
                          ids=[r[0] for r in RESET_REQUESTS])
 def test_core_refuses_bad_reset(name, primitive, ident, reason, fragment):
     session = seeded()
-    before = session.report('grip')
-    with pytest.raises(LfdError) as refused:
-        session.reset(primitive, ident or None)
-    assert refused.value.reason == reason and fragment in str(refused.value)
-    assert session.report('grip') == before
+    refused_unchanged(session, lambda: session.reset(primitive, ident or None), reason,
+                      fragment)
 
 
 @pytest.mark.parametrize('text', ['nul\x00inside', 'lone \udc80 surrogate'])
