@@ -528,4 +528,3 @@ def probability_score(log_p: float) -> Real:
         return math.exp(log_p)
     with _precise():
         return as_fraction(gmpy2.exp(gmpy2.mpfr(log_p)))
-
