@@ -78,10 +78,11 @@ def check_pairs(pairs: Sequence[tuple[str, str]], what: str) -> None:
         try:   # labels are built only to refuse: this runs for every new demonstration
             check_text(name, '')
             check_text(value, '')
-        except LfdError:   # the same checks again, to word the refusal
-            check_text(name, f'{what}: name of parameter entry {index}')
-            check_text(value, f'{what}: value of parameter {name!r}')
-            raise
+            continue
+        except LfdError:
+            pass   # the same checks again below, to word the refusal (with no chained error)
+        check_text(name, f'{what}: name of parameter entry {index}')
+        check_text(value, f'{what}: value of parameter {name!r}')
 
 
 def check_count(items: Sequence[object], limit: int, what: str, reason: str) -> None:

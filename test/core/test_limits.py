@@ -60,3 +60,11 @@ def test_each_rule_of_check_text_is_worded_whole():
         check_pairs([('x', 'a')] * (MAX_PAIRS + 1), 'grip')
     assert (str(refused.value), refused.value.reason) == (
         'grip has 65 parameter entries (limit 64)', 'too_many_parameters')
+
+
+def test_a_refused_entry_chains_no_earlier_error_that_would_keep_the_payload_alive():
+    # A chained error's traceback holds the frame with every pair: a node that keeps refusals
+    # would keep each flood message's megabytes (the RSS bound of test_peer_bounds).
+    with pytest.raises(LfdError) as refused:
+        check_pairs([('x', 'v' * (MAX_TEXT + 1))], 'grip')
+    assert refused.value.__context__ is None and refused.value.__cause__ is None
