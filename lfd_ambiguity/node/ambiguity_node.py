@@ -424,6 +424,7 @@ class AmbiguityParts:
             line = self._refusals.line(outcome)
             if line is not None:
                 logger.warning(line)
+                self._refusals.said(outcome.refusal)
             self._oversized = self._oversized or outcome.refusal[1] in SIZE_REASONS
         elif outcome.level == 'warning':
             logger.warning(outcome.text)

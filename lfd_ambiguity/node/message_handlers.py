@@ -109,6 +109,10 @@ class RefusalLog:
         held = self._held.pop(kind, 0)
         return outcome.text + (f' (and {held} more like it)' if held else '')
 
+    def said(self, kind: tuple[str, str]) -> None:
+        """Start a kind's period again once its line is written, so stamps keep a period apart."""
+        self._last[kind] = self._clock()
+
     def overdue(self) -> list[str]:
         """Say the refusals held back of every kind whose period has passed since its line."""
         if not self._held:

@@ -118,6 +118,19 @@ def refusal(reason: str, text: str = 'refused demonstration') -> Outcome:
     return Outcome('warning', f'{text}: {reason}', refusal=('demonstration', reason))
 
 
+def test_a_refusal_lines_period_starts_again_once_written_so_late_writes_keep_a_second_apart():
+    clock = Clock()
+    log = RefusalLog(1.0, clock)
+    assert log.line(refusal('unknown_value')) == 'refused demonstration: unknown_value'
+    clock.now += 0.004                  # the line reached the log 4 ms after it was decided
+    log.said(('demonstration', 'unknown_value'))
+    clock.now += 0.998                  # a second after the decision, not after the write
+    assert log.line(refusal('unknown_value')) is None
+    clock.now += 0.006
+    assert log.line(refusal('unknown_value')) == \
+        'refused demonstration: unknown_value (and 1 more like it)'
+
+
 def test_refusal_log_says_one_line_per_reason_a_second_and_how_many_it_held_back():
     clock = Clock()
     log = RefusalLog(1.0, clock)
