@@ -51,7 +51,7 @@ import numpy as np
 
 from .member_weights import check_grid, Member, size_arrays
 from .size_sums import log_factorial_table, SIZE_SUM_ERROR
-from .tail_sums import (log_factorials_upto, power_sums_between, SUM_ERROR, tail_polynomials,
+from .tail_sums import (power_sums_between, SUM_ERROR, tail_polynomials,
                         tail_start, TERM_ERROR)
 from ..feedback.semirings import WeightSum
 
@@ -229,7 +229,7 @@ def _tail_rows(universe: int, noise: float, named: int, width: int, n: int, star
     sums = power_sums_between(universe, start, noise, -named, n)
     index = np.arange(n + 1)[None, :] - np.arange(named + 1)[:, None] + named
     u0, u_choose, u_a = (sums[:, k][index] for k in range(3))
-    lf = log_factorials_upto(n)
+    lf = log_factorial_table(n)
     e = np.arange(n + 1)
     q = np.arange(width + 1)
     log_m = math.log(start)
@@ -244,7 +244,7 @@ def _tail_rows(universe: int, noise: float, named: int, width: int, n: int, star
 @lru_cache(maxsize=256)
 def _binomial_columns(n: int, columns: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Return K[o, e] = C(n - o, e) / C(n, e) for o < ``columns``, and K (n - o), K o."""
-    lf = log_factorials_upto(n)
+    lf = log_factorial_table(n)
     outside = np.arange(columns)
     e = np.arange(n + 1)
     inner = (n - outside)[:, None]

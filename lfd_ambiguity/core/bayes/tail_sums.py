@@ -55,14 +55,6 @@ def tail_start(universe: int, named: int) -> Optional[int]:
     return start
 
 
-@lru_cache(maxsize=64)
-def log_factorials_upto(n: int) -> np.ndarray:
-    """Return log k! for k = 0..n (lgamma, each to a few ulps)."""
-    table = np.array([math.lgamma(k + 1) for k in range(n + 1)])
-    table.flags.writeable = False
-    return table
-
-
 @lru_cache(maxsize=16)
 def _tail_logs(universe: int, start: int, noise: float) -> np.ndarray:
     """Return the rows log(s/M), log C(N, s) and log a(s) over s = M..N-1."""
