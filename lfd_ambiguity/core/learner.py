@@ -27,6 +27,7 @@ from .bayes.preference import Preference
 from .errors import DemonstrationError, LfdError
 from .feedback.budget import compute_budget, unbounded
 from .feedback.feedback_space import with_negatives
+from .last_value import equal, LastValue, same
 from .persistence.snapshots import LearnerState, SnapshotError
 from .spaces.ambiguity import Ambiguity
 from .spaces.cart_sets import CartSet
@@ -76,6 +77,22 @@ class SpaceReport:
     def collapsed(self) -> bool:
         """Tell whether the demonstrations left no hypothesis."""
         return self.ambiguity.collapsed
+
+
+def _same_published(kept: PosteriorSummary, summary: PosteriorSummary) -> bool:
+    """Tell whether a report of ``summary`` publishes the kept one's fields (== each)."""
+    # (None of these floats is ever -0.0 or nan, so == is equality of what is published;
+    # the phrase is made of the members by the learner's _phrase: == members, the same phrase.)
+    return (kept.entropy_bits == summary.entropy_bits
+            and kept.most_probable_probability == summary.most_probable_probability
+            and kept.effective_hypotheses == summary.effective_hypotheses
+            and kept.most_probable == summary.most_probable)
+
+
+def _same_report_equal_best(kept: tuple[PosteriorReport, Instance],
+                            key: tuple[PosteriorReport, Instance]) -> bool:
+    """Tell whether the posterior report is the same (kept while unchanged), the best one ==."""
+    return kept[0] is key[0] and kept[1] == key[1]
 
 
 @dataclass
@@ -198,16 +215,20 @@ class IntentionLearner:
         self.positive_feedback = 0
         self.negative_feedback = 0
         self._cart_reports: dict[int, tuple[CartSet, CartSetReport]] = {}
-        #: The last Cartesian space reported and its cart-set reports.
-        self._space_cart_sets: tuple = (None, ())
+        #: The last Cartesian space reported and its cart-set reports (a space never changes).
+        self._space_cart_sets: LastValue[tuple[CartSetReport, ...]] = LastValue(same)
         # A Cartesian posterior's factors, kept up to date: the report without negatives.
         self._factors = PosteriorFactors(self.primitive, self.initial_space, self.preference) \
             if isinstance(self.initial_space, CartesianSpace) else None
-        self._phrase: tuple = (None, '')
-        self._member_sets: dict[int, tuple[frozenset, ParameterSet]] = {}
-        self._kept_posterior: Optional[PosteriorReport] = None
-        #: The last intent with the posterior report and best instance it was made of.
-        self._kept_intent: tuple = (None, None, None)
+        #: The most probable hypothesis's phrase, by its members (equal ones come anew).
+        self._phrase: LastValue[str] = LastValue(equal)
+        #: Per parameter: its member of the most probable hypothesis, read as explanations do.
+        self._member_sets: list[LastValue[ParameterSet]] = [
+            LastValue(equal) for _ in self.primitive.value_sets]
+        #: The last posterior report, by the summary it was made of (see _same_published).
+        self._kept_posterior: LastValue[PosteriorReport] = LastValue(_same_published)
+        #: The last intent, by the posterior report and best instance it was made of.
+        self._kept_intent: LastValue[Intent] = LastValue(_same_report_equal_best)
         self._changed()
 
     @property
@@ -260,28 +281,23 @@ class IntentionLearner:
                 not self.negatives) else self.posterior().summary()
         except PosteriorUnavailable as error:
             return PosteriorReport(False, note=str(error))
-        phrase = self._most_probable_phrase(summary)
-        kept = self._kept_posterior
         # A repeated demonstration mostly leaves the report as it was: the same one again.
-        # (None of these floats is ever -0.0 or nan, so == is equality of what is published.)
-        if kept is not None and kept.most_probable is phrase and (
-                kept.entropy_bits == summary.entropy_bits
-                and kept.most_probable_probability == summary.most_probable_probability
-                and kept.effective_hypotheses == summary.effective_hypotheses
-                and kept.most_probable_members == summary.most_probable):
-            return kept
-        kept = self._kept_posterior = PosteriorReport(
-            True, summary.entropy_bits, summary.effective_hypotheses, phrase,
-            summary.most_probable_probability, most_probable_members=summary.most_probable)
-        return kept
+        kept = self._kept_posterior
+        if kept.holds(summary):
+            return kept.value
+        return kept.keep(summary, PosteriorReport(
+            True, summary.entropy_bits, summary.effective_hypotheses,
+            self._most_probable_phrase(summary), summary.most_probable_probability,
+            most_probable_members=summary.most_probable))
 
     def _most_probable_phrase(self, summary: PosteriorSummary) -> str:
         """Read the most probable hypothesis aloud ('' if none); an unchanged one is reused."""
         members = summary.most_probable
         if members is None:
             return ''
-        if self._phrase[0] == members:      # an unchanged hypothesis (V compares by identity)
-            return self._phrase[1]
+        kept = self._phrase
+        if kept.holds(members):      # an unchanged hypothesis (V compares by identity)
+            return kept.value
         if not isinstance(self.initial_space, CartesianSpace):
             text = hypothesis_phrase(self.primitive, members, False,
                                      self.preference.noun_parameter)
@@ -289,20 +305,19 @@ class IntentionLearner:
             text = phrase(self.primitive, tuple(
                 self._parameter_set(k, m) for k, m in enumerate(members)),
                 self.preference.noun_parameter)
-        self._phrase = (members, text)
-        return text
+        return kept.keep(members, text)
 
     def _parameter_set(self, k: int, member: frozenset) -> ParameterSet:
         """Read one parameter's member as explanations do, reusing an unchanged member's."""
-        kept = self._member_sets.get(k)
+        kept = self._member_sets[k]
         # An equal member (a stream builds it anew) is compared in C, not sorted again.
-        if kept is None or (kept[0] is not member and kept[0] != member):
-            value_set = self.primitive.value_sets[k]
-            whole = len(member) == len(value_set)      # V: already in order, never sorted
-            kept = self._member_sets[k] = (member, ParameterSet(
-                value_set.parameter, value_set.values if whole else value_set.ordered(member),
-                whole and len(value_set) > 1, self.initial_space.cart_sets[k].family.ordered))
-        return kept[1]
+        if kept.holds(member):
+            return kept.value
+        value_set = self.primitive.value_sets[k]
+        whole = len(member) == len(value_set)      # V: already in order, never sorted
+        return kept.keep(member, ParameterSet(
+            value_set.parameter, value_set.values if whole else value_set.ordered(member),
+            whole and len(value_set) > 1, self.initial_space.cart_sets[k].family.ordered))
 
     def _cart_set_report(self, k: int, cart_set: CartSet) -> CartSetReport:
         """Report one cart set; a cart set is immutable, so an unchanged one reuses its report."""
@@ -325,11 +340,9 @@ class IntentionLearner:
     def _new_report(self) -> SpaceReport:
         cart_sets: tuple[CartSetReport, ...] = ()
         if isinstance(self.space, CartesianSpace):
-            space, cart_sets = self._space_cart_sets
-            if space is not self.space:   # a space never changes: the same one, the same reports
-                cart_sets = tuple(self._cart_set_report(k, c)
-                                  for k, c in enumerate(self.space.cart_sets))
-                self._space_cart_sets = (self.space, cart_sets)
+            kept = self._space_cart_sets
+            cart_sets = kept.value if kept.holds(self.space) else kept.keep(self.space, tuple(
+                self._cart_set_report(k, c) for k, c in enumerate(self.space.cart_sets)))
         self._report = SpaceReport(
             self.primitive.name, self.space.kind, self.demonstrations,
             self.hypotheses.ambiguity(), cart_sets, self.positive_feedback,
@@ -356,15 +369,12 @@ class IntentionLearner:
                 self.posterior().best_instance()[0])
         except LfdError as error:
             return no_intent(name, str(error))
-        kept = self._kept_intent
-        if kept[0] is posterior and kept[1] == best:   # the same report and best instance
-            return kept[2]
-        intent = most_probable_intent(self.primitive, members,
-                                      isinstance(self.initial_space, CartesianSpace),
-                                      posterior.most_probable,
-                                      posterior.most_probable_probability, best)
-        self._kept_intent = (posterior, best, intent)
-        return intent
+        kept, key = self._kept_intent, (posterior, best)
+        if kept.holds(key):
+            return kept.value
+        return kept.keep(key, most_probable_intent(
+            self.primitive, members, isinstance(self.initial_space, CartesianSpace),
+            posterior.most_probable, posterior.most_probable_probability, best))
 
     # -- snapshots: the state as plain data, and back without replaying events -----------
 
