@@ -80,6 +80,12 @@ def _fill_state(msg: AmbiguityMsg, report: SpaceReport, stamp: Time, max_digits:
     ``filled``: the report ``msg`` was last filled from (same ``max_digits``): the parts it
     shares with ``report`` (the same ambiguity, the same posterior report: immutable) are
     already in ``msg`` and are not set again.
+
+    Not a :class:`~lfd_ambiguity.core.last_value.LastValue`: nothing is made from a key and
+    given back; one message per primitive is written over in place, group by group, against
+    the report it holds. Identity tells an unchanged part: the core hands out the same object
+    for it (a space's ambiguity, the learner's kept posterior report); a new equal one is only
+    set again. The counts are ints, compared by ==.
     """
     msg.stamp = stamp
     msg.demonstrations = report.demonstrations
