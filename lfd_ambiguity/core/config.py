@@ -38,9 +38,10 @@ demonstration, a verdict or a candidate give a number as text for it: ``size: {v
 l, xl], bins: [0.03, 0.06, 0.10]}`` reads ``'0.047'`` as ``m`` (see config/sizes.yaml).
 """
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 import re
-from typing import Any, Mapping, Optional
+from typing import Any, Iterator, Mapping, Optional
 import unicodedata
 
 from .bayes.preference import Preference, preference_config
@@ -282,6 +283,19 @@ def _read_params_file(path: str) -> str:
                           f'{error.start}); save the file as UTF-8', 'malformed_yaml') from None
 
 
+@contextmanager
+def _refusing_malformed_yaml(path: str) -> Iterator[None]:
+    """Refuse what PyYAML cannot parse (or what nests too deeply) as malformed YAML."""
+    import yaml  # local: the pure core needs PyYAML only for params files
+    try:
+        yield
+    except yaml.YAMLError as error:
+        raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
+    except RecursionError:
+        raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \
+            from None
+
+
 def _compose(text: str, path: str) -> tuple[Any, dict[int, str]]:
     """Compose YAML ``text`` into nodes; return the root and the explicit tag of each node."""
     import yaml  # local: the pure core needs PyYAML only for params files
@@ -304,17 +318,12 @@ def _compose(text: str, path: str) -> tuple[Any, dict[int, str]]:
                 self.tags[id(node)] = event.tag
             return node
 
-    try:
+    with _refusing_malformed_yaml(path):
         loader = Composer(text)
         try:
             return loader.get_single_node(), loader.tags
         finally:
             loader.dispose()
-    except yaml.YAMLError as error:
-        raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
-    except RecursionError:
-        raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \
-            from None
 
 
 class _Scan:
@@ -416,13 +425,8 @@ def load_params_file(path: str, node_name: str = 'ambiguity_node') -> dict[str, 
     """Read the ``ros__parameters`` of ``node_name`` (or ``/**``) from a ROS params YAML."""
     import yaml  # local: the pure core needs PyYAML only for params files
     text = _read_params_file(path)
-    try:
+    with _refusing_malformed_yaml(path):
         document = yaml.safe_load(text)
-    except yaml.YAMLError as error:
-        raise ConfigError(f'{path}: malformed YAML: {error}', 'malformed_yaml') from None
-    except RecursionError:
-        raise ConfigError(f'{path}: malformed YAML: nested too deeply', 'malformed_yaml') \
-            from None
     if not isinstance(document, Mapping):
         raise ConfigError(f'{path}: not a ROS parameters file (top level is not a mapping)',
                           'not_a_mapping')
