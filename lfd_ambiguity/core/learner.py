@@ -89,12 +89,6 @@ def _same_published(kept: PosteriorSummary, summary: PosteriorSummary) -> bool:
             and kept.most_probable == summary.most_probable)
 
 
-def _same_report_equal_best(kept: tuple[PosteriorReport, Instance],
-                            key: tuple[PosteriorReport, Instance]) -> bool:
-    """Tell whether the posterior report is the same (kept while unchanged), the best one ==."""
-    return kept[0] is key[0] and kept[1] == key[1]
-
-
 @dataclass
 class IntentionLearner:
     """Positive examples in, a shrinking hypothesis space out (paper, Section 2.2)."""
@@ -227,8 +221,9 @@ class IntentionLearner:
             LastValue(equal) for _ in self.primitive.value_sets]
         #: The last posterior report, by the summary it was made of (see _same_published).
         self._kept_posterior: LastValue[PosteriorReport] = LastValue(_same_published)
-        #: The last intent, by the posterior report and best instance it was made of.
-        self._kept_intent: LastValue[Intent] = LastValue(_same_report_equal_best)
+        #: The last intent of the kept posterior report, by its best instance (made anew with
+        #: each new report: the same report and an equal best instance, the same intent).
+        self._kept_intent: LastValue[Intent] = LastValue(equal)
         self._changed()
 
     @property
@@ -285,10 +280,12 @@ class IntentionLearner:
         kept = self._kept_posterior
         if kept.holds(summary):
             return kept.value
-        return kept.keep(summary, PosteriorReport(
+        report = PosteriorReport(
             True, summary.entropy_bits, summary.effective_hypotheses,
             self._most_probable_phrase(summary), summary.most_probable_probability,
-            most_probable_members=summary.most_probable))
+            most_probable_members=summary.most_probable)
+        self._kept_intent = LastValue(equal)   # a new report: no intent of it yet
+        return kept.keep(summary, report)
 
     def _most_probable_phrase(self, summary: PosteriorSummary) -> str:
         """Read the most probable hypothesis aloud ('' if none); an unchanged one is reused."""
@@ -369,10 +366,10 @@ class IntentionLearner:
                 self.posterior().best_instance()[0])
         except LfdError as error:
             return no_intent(name, str(error))
-        kept, key = self._kept_intent, (posterior, best)
-        if kept.holds(key):
+        kept = self._kept_intent   # the memo of this report: ``posterior`` is the kept one
+        if kept.holds(best):
             return kept.value
-        return kept.keep(key, most_probable_intent(
+        return kept.keep(best, most_probable_intent(
             self.primitive, members, isinstance(self.initial_space, CartesianSpace),
             posterior.most_probable, posterior.most_probable_probability, best))
 
