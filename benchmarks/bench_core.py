@@ -318,10 +318,20 @@ def posterior_report(demonstrations: int = 60) -> None:
         print(f'   {name:36s} {statistics.median(times) * 1e6:8.1f} us')
 
 
-def _session(size: int, parameters: int):
-    """Return a session (journal off) of one power-set primitive and its parameter names."""
+def _session(size: int, parameters: int, distinct: bool = False):
+    """
+    Return a session (journal off) of one power-set primitive and its parameter names.
+
+    ``distinct``: parameter i has size + i values (no two parameters of one size).
+    """
     from lfd_ambiguity.core import PrimitiveConfig, TeachingSession
     space = power_set_space(size, parameters)
+    if distinct:
+        primitive = Primitive('grip', tuple(
+            ValueSet(f'p{i}', tuple(f'v{k}' for k in range(size + i)))
+            for i in range(parameters)))
+        space = CartesianSpace(primitive, tuple(CartSet(PowerSetFamily(v))
+                                                for v in primitive.value_sets))
     return (TeachingSession({'grip': PrimitiveConfig(space.primitive, space, Preference())}),
             space.primitive.parameters)
 
@@ -330,14 +340,27 @@ def _session(size: int, parameters: int):
 NEW_VALUES = 8
 
 
-def full_path_times(size: int, parameters: int, cycles: int) -> dict[str, list[float]]:
-    """Time the full path of each new-value demonstration, and choose bayesian after it."""
+def _forget_results() -> None:
+    """Empty the memo of noise-free power-set results (the per-universe tables stay)."""
+    from lfd_ambiguity.core.bayes.power_set_sums import noise_free_power_set
+    noise_free_power_set.cache_clear()
+
+
+def full_path_times(size: int, parameters: int, cycles: int, distinct: bool = False
+                    ) -> dict[str, list[float]]:
+    """
+    Time the full path of each new-value demonstration, and choose bayesian after it.
+
+    ``distinct``: parameters of sizes size + i, and the memo of results emptied before each
+    timed call, so no parameter reuses another's sum or an earlier cycle's.
+    """
     from builtin_interfaces.msg import Time
     from lfd_ambiguity.core import DEMONSTRATION, Event
     from lfd_ambiguity.node.conversion import AmbiguityMessages, fill_choice
     from lfd_ambiguity_msgs.srv import ChooseParameters
-    session, names = _session(size, parameters)
-    chooser, _ = _session(size, parameters)     # choose on its own copy: no garbage between
+    session, names = _session(size, parameters, distinct)
+    chooser, _ = _session(size, parameters, distinct)   # choose on its own copy
+    forget = _forget_results if distinct else (lambda: None)
     messages, stamp = AmbiguityMessages(), Time()
     candidates = [[(name, f'v{k}') for name in names] for k in range(3)]
     times: dict[str, list[float]] = {'demonstrate': [], 'choose': [], 'demonstrate wall': []}
@@ -347,12 +370,14 @@ def full_path_times(size: int, parameters: int, cycles: int) -> dict[str, list[f
                         {'parameters': [[name, f'v{j}'] for name in names]})
                   for j in range(NEW_VALUES)]
         for event in events:
+            forget()
             start, start_wall = clock(), wall()
             messages.message(session.apply(event).report, stamp)
             times['demonstrate'].append(clock() - start)
             times['demonstrate wall'].append(wall() - start_wall)
         for event in events:
             chooser.apply(event)
+            forget()
             start = clock()
             fill_choice(ChooseParameters.Response(),
                         chooser.choose('grip', candidates, 'bayesian'))

@@ -174,6 +174,8 @@ def test_reports_at_thousands_of_values_are_the_direct_sums_after_every_event(ev
             patched.setattr(member_weights, 'noise_free_size_sum', lambda *a: None)
             patched.setattr('lfd_ambiguity.core.bayes.power_set_sums.noise_free_size_sum',
                             lambda *a: None)
+            patched.setattr('lfd_ambiguity.core.bayes.posterior_factors.noise_free_power_set',
+                            noise_free_power_set.__wrapped__)     # not the kept results
             _apply(slow, kind, k, step)
             want = slow.report().posterior
         assert (got.available, got.note, got.most_probable) == (
@@ -187,6 +189,21 @@ def test_reports_at_thousands_of_values_are_the_direct_sums_after_every_event(ev
                 values = primitive.value_sets[k].values
                 if len(member) == len(values) > 3:   # the wildcard: V itself, never rebuilt
                     assert member is every_value(values)
+
+
+def test_parameters_of_one_size_share_one_noise_free_sum_and_equal_the_fresh_sum():
+    primitive, space = _primitive(3_000)
+    learner = IntentionLearner(primitive, space, preference=Preference())
+    learner.demonstrate([('type', 'cube'), ('colour', 'v1'), ('shade', 'v2')])
+    noise_free_power_set.cache_clear()
+    learner.demonstrate([('type', 'ball'), ('colour', 'v7'), ('shade', 'v9')])
+    learner.report()
+    kept = noise_free_power_set.cache_info()
+    # type (3 values) and the two alike parameters of 3 000 values: two sums, one shared.
+    assert (kept.misses, kept.hits) == (2, 1)
+    for universe, base in [(3, 2), (3_000, 2)]:
+        assert noise_free_power_set(universe, 0.5, base, 2) == (
+            noise_free_power_set.__wrapped__(universe, 0.5, base, 2))
 
 
 def test_choose_bayesian_at_ten_thousand_values_is_the_direct_choice():

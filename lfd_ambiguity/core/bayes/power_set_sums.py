@@ -38,8 +38,11 @@ from ..feedback.semirings import WeightSum
 SMALL_CELLS = 512
 #: Most free demonstrated values whose subset counts a noisy sum lists (2^8 at most).
 SMALL_FREE = 8
+#: How many noise-free results are kept: one per (|V|, prior, hard values, demonstrations).
+NOISE_FREE_KEPT = 4096
 
 
+@lru_cache(maxsize=NOISE_FREE_KEPT)
 def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n: int
                          ) -> tuple[WeightSum, int, float]:
     """
@@ -47,7 +50,8 @@ def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n:
 
     The given values must include every demonstrated one (n demonstrations). Return the total
     (as :meth:`PowerSetWeights.measure`), the heaviest size and its log weight (ties: smaller
-    size, as :meth:`PowerSetWeights.stream`).
+    size, as :meth:`PowerSetWeights.stream`). A pure function of its arguments, so kept: the
+    parameters of one size with as many hard values share it, in one state and across states.
     """
     others = universe - base
     if others <= SMALL_ROW:
