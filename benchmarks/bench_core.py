@@ -30,7 +30,9 @@ factors) for the configured primitives, grip and Section 3 first.
    |V| = 10 and 10^4 (4 parameters) and at 50 parameters of 10^4 values; choose ``bayesian``
    with 3 candidates on the same states; the exact decimal of an ambiguity of 10^6 digits after
    one demonstration. These print the lines a checker reads (goals: ratio <= 3, 50 x 10^4 <=
-   2000 us, decimal <= 50 ms).
+   2000 us, decimal <= 50 ms). Beside them (round 6), 50 parameters of 50 distinct sizes
+   10^4 + i with the noise-free results forgotten before each call: what a parameter costs
+   when it shares no sum with another.
 7. The cases issue 12 left (round 4): the same full path and the intent after it, at |V| = 10
    and 10^4, for a noisy power set with more than 8 distinct demonstrated values, the interval
    family with noise, and every report after a wrong verdict (lines "<case> ratio ...").
@@ -341,9 +343,11 @@ NEW_VALUES = 8
 
 
 def _forget_results() -> None:
-    """Empty the memo of noise-free power-set results (the per-universe tables stay)."""
+    """Empty the memos of noise-free power-set results (the per-universe tables stay)."""
     from lfd_ambiguity.core.bayes.power_set_sums import noise_free_power_set
+    from lfd_ambiguity.core.bayes.size_sums import noise_free_size_sum
     noise_free_power_set.cache_clear()
+    noise_free_size_sum.cache_clear()
 
 
 def full_path_times(size: int, parameters: int, cycles: int, distinct: bool = False
@@ -405,11 +409,13 @@ def interleaved_samples(keys: list, run: Callable[[Any], dict[str, list[float]]]
 
 def full_path() -> None:
     """Print 5: the full path's lines for the checker, and choose bayesian beside them."""
-    cases = {'10': (10, 4), '10^4': (10_000, 4), '50 x 10^4': (10_000, 50)}
-    for name, (size, parameters) in cases.items():
-        full_path_times(size, parameters, 1)     # warm the per-universe caches
+    cases = {'10': (10, 4, False), '10^4': (10_000, 4, False),
+             '50 x 10^4': (10_000, 50, False), 'distinct': (10_000, 50, True)}
+    for name, (size, parameters, distinct) in cases.items():
+        full_path_times(size, parameters, 1, distinct)     # warm the per-universe caches
     samples, median = interleaved_samples(
-        list(cases), lambda name: full_path_times(*cases[name], 1), max(5, REPEATS // 2))
+        list(cases), lambda name: full_path_times(*cases[name][:2], 1, cases[name][2]),
+        max(5, REPEATS // 2))
     print('5. Full path of one demonstration of a new value (validation, Algorithm 1, report '
           'with posterior, message fill; journal off), median of '
           f'{len(samples["10"]["demonstrate"])}; then choose bayesian with 3 candidates. CPU '
@@ -427,6 +433,11 @@ def full_path() -> None:
     print('choose bayesian ratio |V|=10^4 / |V|=10: '
           f'{median["10^4"]["choose"] / median["10"]["choose"]:.2f}')
     print(f'choose bayesian 50 x 10^4: {median["50 x 10^4"]["choose"] * 1e6:.0f} us')
+    print('   50 parameters of distinct sizes 10^4 + i, no noise-free result kept from another '
+          'parameter or an earlier call (the per-universe tables stay):')
+    print(f'50 distinct sizes, one demonstration with nothing kept: '
+          f'{median["distinct"]["demonstrate"] * 1e6:.0f} us; choose bayesian: '
+          f'{median["distinct"]["choose"] * 1e6:.0f} us')
 
 
 #: The cases of section 7: (family, noise, a wrong verdict first, demonstrations per cycle).

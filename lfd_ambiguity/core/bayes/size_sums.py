@@ -126,13 +126,19 @@ def _tail_factors(b: int, start: int) -> tuple[tuple[int, float, float], ...]:
                  for k, c in enumerate(stirling_coefficients(b)) if c)
 
 
+#: How many closed-form sums are kept: one per (|V|, prior, hard values, demonstrations).
+SIZE_SUMS_KEPT = 4096
+
+
+@lru_cache(maxsize=SIZE_SUMS_KEPT)
 def noise_free_size_sum(universe: int, relevant: float, b: int, n: int
                         ) -> Optional[WeightSum]:
     """
     Return the total weight (and mean log weight) of the members holding b given values.
 
     As :func:`~power_set_sums.noise_free_power_set` sums it over every size, with an error
-    within SIZE_SUM_ERROR; None when that bound cannot be met (then sum every size).
+    within SIZE_SUM_ERROR; None when that bound cannot be met (then sum every size). A pure
+    function of its arguments, kept: parameters alike (and choose's candidates) share it.
     """
     start = _head_start(b)
     if start >= universe - 1 or (b - n) * math.log(universe / start) > 600:
