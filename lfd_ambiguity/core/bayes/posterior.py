@@ -87,6 +87,8 @@ class Posterior:
         demos = observations.demonstrated
         self.cartesian = isinstance(initial_space, CartesianSpace)
         self.parameters: list[_Parameter] = []
+        #: Per parameter, the weight of the members holding its hard values (no negatives).
+        self._parts: dict[int, WeightSum] = {}
         #: The per-parameter factors (Cartesian spaces only).
         self.factors: Optional[PosteriorFactors] = None
         if self.cartesian:
@@ -130,15 +132,30 @@ class Posterior:
             terms.append(ParameterTerms(frozenset(hard), p.weights.measure, count, named))
         return terms
 
+    def _required(self, extra: Optional[Instance]) -> list[frozenset]:
+        """Per parameter, the values every member holds (and ``extra``'s value, if given)."""
+        if extra is None:
+            return [p.hard for p in self.parameters]
+        return [p.hard if v in p.hard else p.hard | {v}
+                for p, v in zip(self.parameters, self._key(extra))]
+
     def total(self, extra: Optional[Instance] = None) -> WeightSum:
         """Posterior mass (unnormalised) of the hypotheses, those containing ``extra`` if given."""
         semiring = WeightSemiring()
         if self.observations.negatives:
             return constrained_total(self._terms(extra), self._negatives(), semiring)
-        # No negatives: a product over the parameters, in order, stopping at the first empty.
+        # No negatives: a product over the parameters, in order, stopping at the first empty;
+        # a parameter that already holds extra's value gives the normaliser's part again.
+        key = self._key(extra) if extra is not None else None
         result = semiring.one
-        for term in self._terms(extra):
-            result = semiring.mul(result, term.measure(term.hard, _EMPTY))
+        for k, p in enumerate(self.parameters):
+            if key is None or key[k] in p.hard:
+                part = self._parts.get(k)
+                if part is None:
+                    part = self._parts[k] = p.weights.measure(p.hard, _EMPTY)
+            else:
+                part = p.weights.measure(p.hard | {key[k]}, _EMPTY)
+            result = semiring.mul(result, part)
             if semiring.is_zero(result):
                 return semiring.zero
         return result
@@ -189,6 +206,9 @@ class Posterior:
 
     def top(self, limit: int, containing: Optional[Instance] = None) -> Found:
         """Return the ``limit`` most probable hypotheses (best first), scored by log weight."""
+        if not self.observations.negatives:     # no negative: nothing forbidden, none joint
+            return best_first([p.weights.stream(hard, _EMPTY) for p, hard in zip(
+                self.parameters, self._required(containing))], lambda h: False, limit)
         terms = self._terms(containing)
         norm = normalise(terms, self._negatives())
         if norm.collapsed:

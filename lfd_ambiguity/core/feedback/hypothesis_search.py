@@ -92,6 +92,8 @@ def _best_first(streams: Sequence[Iterator[Scored]],
         members = tuple(lst.get(k)[1] for lst, k in zip(lists, index))
         if not reject(members):
             found.append((-negative_score, members))
+            if len(found) == limit:
+                break       # nothing more is asked: no need to read the streams further
         for axis in range(len(lists)):
             step = index[:axis] + (index[axis] + 1,) + index[axis + 1:]
             if step in seen:
