@@ -70,6 +70,24 @@ class PosteriorSummary:
     most_probable_probability: float
 
 
+#: The weights without evidence of each (family, prior, noise): the prior tables, shared by
+#: every factor of that family (each weighs them by its own counts via with_evidence).
+_PRIORS: dict[tuple[int, float, float], tuple[CartSetFamily, MemberWeights]] = {}
+PRIORS_KEPT = 256
+
+
+def prior_weights(family: CartSetFamily, relevant: float, noise: float) -> MemberWeights:
+    """Return the family's weights without evidence, built once per (family, prior, noise)."""
+    key = (id(family), relevant, noise)
+    kept = _PRIORS.get(key)
+    if kept is None or kept[0] is not family:
+        if len(_PRIORS) >= PRIORS_KEPT:
+            _PRIORS.clear()
+        kept = _PRIORS[key] = (family, family_weights(
+            family, relevant, Evidence(len(family.value_set.values), {}, noise)))
+    return kept[1]
+
+
 class ParameterFactor:
     """One parameter's part of the posterior: its value counts and what they weigh."""
 
@@ -105,8 +123,7 @@ class ParameterFactor:
         """Return the members weighed by the current counts (the prior tables are shared)."""
         if self._weights is None:
             if self._template is None:
-                self._template = family_weights(self.family, self.relevant,
-                                                Evidence(self.universe, {}, self.noise))
+                self._template = prior_weights(self.family, self.relevant, self.noise)
             self._weights = self._template.with_evidence(
                 Evidence(self.universe, self.counts, self.noise))
         return self._weights
