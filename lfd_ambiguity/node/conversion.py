@@ -54,13 +54,32 @@ def instance_msg(named: dict[str, str]) -> InstanceMsg:
     return InstanceMsg(parameters=[ParameterValue(name=k, value=v) for k, v in named.items()])
 
 
+_new = object.__new__
+#: Whether rosidl checks field types (ROS_PYTHON_CHECK_FIELDS=1), as its constructor reads it.
+_CHECK_FIELDS: bool = CartSetState()._check_fields
+
+
 def cart_set_state(cart_set: CartSetReport, max_digits: int = MAX_DECIMAL_DIGITS
                    ) -> CartSetState:
-    """Build the message of one parameter's cart set (its size as a decimal up to max_digits)."""
-    return CartSetState(parameter=cart_set.parameter, family=cart_set.family,
-                        size=cart_set.size.decimal(max_digits) or '',
-                        log2_size=cart_set.size.log2,
-                        demonstrated_values=list(cart_set.demonstrated_values))
+    """
+    Build the message of one parameter's cart set (its size as a decimal up to max_digits).
+
+    Unchecked (the default), its fields are set directly: keyword parsing and five property
+    setters cost three times as much, one message per parameter per new value.
+    """
+    size = cart_set.size
+    if _CHECK_FIELDS:
+        return CartSetState(parameter=cart_set.parameter, family=cart_set.family,
+                            size=size.decimal(max_digits) or '', log2_size=size.log2,
+                            demonstrated_values=list(cart_set.demonstrated_values))
+    state = _new(CartSetState)
+    state._check_fields = False
+    state._parameter = cart_set.parameter
+    state._family = cart_set.family
+    state._size = size.decimal(max_digits) or ''
+    state._log2_size = size.log2
+    state._demonstrated_values = list(cart_set.demonstrated_values)
+    return state
 
 
 def ambiguity_msg(report: SpaceReport, stamp: Time,

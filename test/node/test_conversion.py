@@ -22,9 +22,9 @@ from builtin_interfaces.msg import Time
 from hypothesis import given, settings, strategies as st
 from lfd_ambiguity.core import LfdError, primitives_config, TeachingSession
 from lfd_ambiguity.core.acting.intents import Intent
-from lfd_ambiguity.node.conversion import (ambiguity_msg, AmbiguityMessages, intent_msg,
-                                           IntentMessages)
-from lfd_ambiguity_msgs.msg import Intent as IntentMsg
+from lfd_ambiguity.node.conversion import (ambiguity_msg, AmbiguityMessages, cart_set_state,
+                                           intent_msg, IntentMessages)
+from lfd_ambiguity_msgs.msg import CartSetState, Intent as IntentMsg
 import pytest
 from rclpy.serialization import serialize_message
 
@@ -121,6 +121,22 @@ def test_the_steady_cycle_publishes_what_a_fresh_session_would_after_every_demon
         assert session.intent('grip') == fresh.intent('grip')
         assert repr(intents.message(session.intent('grip'), IntentMsg)) == repr(
             intent_msg(fresh.intent('grip'), IntentMsg))
+
+
+@pytest.mark.parametrize('digits', [40000, 1])
+def test_a_cart_set_state_is_what_the_message_constructor_builds(digits):
+    session = TeachingSession(primitives_config(CONFIG))
+    session.demonstrate('grip', {'type': 'ball', 'colour': 'red'}, 'a')
+    report = session.demonstrate('grip', {'type': 'cube', 'colour': 'red'}, 'b')
+    for cart_set in report.cart_sets:
+        got = cart_set_state(cart_set, digits)
+        want = CartSetState(parameter=cart_set.parameter, family=cart_set.family,
+                            size=cart_set.size.decimal(digits) or '',
+                            log2_size=cart_set.size.log2,
+                            demonstrated_values=list(cart_set.demonstrated_values))
+        assert got == want and serialize_message(got) == serialize_message(want)
+        assert got._check_fields == want._check_fields and repr(got) == repr(want)
+        assert got.demonstrated_values is not cart_set.demonstrated_values   # its own list
 
 
 def test_the_kept_message_is_reused_until_the_cart_sets_change():
