@@ -104,6 +104,27 @@ def test_closed_size_sum_at_ten_thousand_values_needs_no_pass_over_the_sizes(uni
             assert_close_sums(got, *term_by_term(universe, relevant, b, n))
 
 
+def test_a_head_too_spread_for_one_product_is_summed_in_logs_alike():
+    head = size_sums._head.__wrapped__
+    assert head(20_000, 0.5, 8, 64)[0] == 'product'
+    assert head(20_000, 0.5, 120, 16_384)[0] == 'logs'      # log C(s, 120) spans > 600
+    for universe, b, n in [(10_000, 8, 8), (10_000, 40, 5), (20_000, 70, 90), (3_000, 2, 400)]:
+        start = size_sums._head_start(b)
+        product = head(universe, 0.5, b, start)
+        assert product[0] == 'product'
+        with pytest.MonkeyPatch.context() as patched:
+            patched.setattr(size_sums, '_HEAD_SPREAD', -1.0)
+            logs = head(universe, 0.5, b, start)
+            patched.setattr(size_sums, '_head', lambda *key: logs)
+            in_logs = size_sums._head_sum(universe, 0.5, b, start, n)
+        assert logs[0] == 'logs'
+        with pytest.MonkeyPatch.context() as patched:
+            patched.setattr(size_sums, '_head', lambda *key: product)
+            as_product = size_sums._head_sum(universe, 0.5, b, start, n)
+        assert as_product[0] == pytest.approx(in_logs[0], rel=1e-14, abs=1e-12)
+        assert as_product[1] == pytest.approx(in_logs[1], rel=1e-14)
+
+
 def _weights(universe: int, counts: dict, relevant=0.5) -> PowerSetWeights:
     values = tuple(f'v{k}' for k in range(universe))
     return PowerSetWeights(universe, lambda: values, relevant, Evidence(universe, counts, 0.0))

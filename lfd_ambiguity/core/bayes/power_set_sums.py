@@ -67,13 +67,11 @@ def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n:
     if summed is not None:
         # log w is convex in the size (both -log C(N, s) and -n log s are), so the heaviest
         # size is an end of the range or the wildcard; ties prefer the smaller, as the grid.
-        log_prior, log_a = size_arrays(universe, relevant, 0.0)
         best, best_size = NEG_INF, 0
-        for size in sorted({max(base, 1), universe - 1, universe}):
-            if size >= max(base, 1):
-                log_w = float(log_prior[size]) + n * float(log_a[size])
-                if log_w > best:
-                    best, best_size = log_w, size
+        for size, log_prior, log_a in _range_ends(universe, relevant, base):
+            log_w = log_prior + n * log_a
+            if log_w > best:
+                best, best_size = log_w, size
         return summed, best_size, best
     log_choose, log_prior, log_a, first = _noise_free_arrays(universe, relevant, base)
     log_weight = log_prior + n * log_a
@@ -85,6 +83,16 @@ def noise_free_power_set(universe: int, relevant: Optional[float], base: int, n:
     return (WeightSum(float(top + math.log(total)),
                       float((scaled * log_weight).sum() / total)),
             first + k, float(log_weight[k]))
+
+
+@lru_cache(maxsize=1024)
+def _range_ends(universe: int, relevant: float, base: int
+                ) -> tuple[tuple[int, float, float], ...]:
+    """Return (size, log prior, log a) of the ends of the size range and the wildcard, in order."""
+    log_prior, log_a = size_arrays(universe, relevant, 0.0)
+    first = max(base, 1)
+    return tuple((size, float(log_prior[size]), float(log_a[size]))
+                 for size in sorted({first, universe - 1, universe}) if size >= first)
 
 
 @lru_cache(maxsize=1024)

@@ -91,19 +91,55 @@ def _tail_sums(universe: int, start: int, p: int) -> tuple[float, float, float]:
             float(scaled @ log_choose_table(universe)[start:universe]))
 
 
+#: Widest spread of the head's log(count x prior) the product form takes (then no share
+#: underflows: the first size's term stays above e^-SPREAD and what underflows is < e^-708).
+_HEAD_SPREAD = 600.0
+
+
 @lru_cache(maxsize=1024)
-def _head(universe: int, relevant: float, b: int, start: int) -> tuple[np.ndarray, np.ndarray]:
-    """Return, for the head sizes max(b, 1)..M-1, log s and rows log(count x prior), log prior."""
+def _head(universe: int, relevant: float, b: int, start: int) -> tuple:
+    """
+    Return the head sizes s = max(b, 1)..M-1 prepared for every n.
+
+    ('product', log(s / first), rows, c, log first): the rows A, A x log weight at n = 0 and
+    A x log s with A = count x prior / e^c, so at n the weights are one matrix product with
+    (s / first)^-n; ('logs', log s, rows of log(count x prior) and log prior) past the spread.
+    """
     first = max(b, 1)
     log_rest = math.log(relevant) - math.log(universe - 1)
     log_choose = log_choose_table(universe)
-    log_s = np.log(np.arange(first, start, dtype=float))
+    sizes = np.arange(first, start, dtype=float)
+    log_s = np.log(sizes)
     log_cb = np.array([math.lgamma(s + 1) - math.lgamma(s - b + 1) - math.lgamma(b + 1)
                        for s in range(first, start)])
-    rows = np.vstack((log_rest - float(log_choose[b]) + log_cb,
-                      log_rest - log_choose[first:start]))
-    rows.flags.writeable = False
-    return log_s, rows
+    log_count = log_rest - float(log_choose[b]) + log_cb     # log(count x prior) at n = 0
+    log_prior = log_rest - log_choose[first:start]
+    shift = float(log_count.max())
+    if shift - float(log_count.min()) > _HEAD_SPREAD:
+        rows = np.vstack((log_count, log_prior))
+        rows.flags.writeable = False
+        return 'logs', log_s, rows
+    shares = np.exp(log_count - shift)
+    rows = np.vstack((shares, shares * log_prior, shares * log_s))
+    log_ratios = log_s - math.log(first)
+    rows.flags.writeable = log_ratios.flags.writeable = False
+    return 'product', log_ratios, rows, shift, math.log(first)
+
+
+def _head_sum(universe: int, relevant: float, b: int, start: int, n: int
+              ) -> tuple[float, float]:
+    """Return the head's log total and mean log weight at n demonstrations, term by term."""
+    head = _head(universe, relevant, b, start)
+    if head[0] == 'product':
+        _, log_ratios, rows, shift, log_first = head
+        total, weighted, logs = (rows @ np.exp(log_ratios * -n)).tolist()
+        return shift - n * log_first + math.log(total), (weighted - n * logs) / total
+    _, log_s, rows = head
+    terms, log_w = rows - n * log_s
+    top = float(terms.max())
+    shares = np.exp(terms - top)
+    total = float(shares.sum())
+    return top + math.log(total), float(shares @ log_w) / total
 
 
 @lru_cache(maxsize=1024)
@@ -126,6 +162,21 @@ def _tail_factors(b: int, start: int) -> tuple[tuple[int, float, float], ...]:
                  for k, c in enumerate(stirling_coefficients(b)) if c)
 
 
+@lru_cache(maxsize=1024)
+def _constants(universe: int, relevant: float, b: int) -> Optional[tuple]:
+    """
+    Return what the sum needs besides n, or None when no tail lies below N - 1.
+
+    M, log(N / M), log(rho / (N - 1)), the tail factors and offset, log M, log(1 - rho), log N.
+    """
+    start = _head_start(b)
+    if start >= universe - 1:
+        return None
+    return (start, math.log(universe / start), math.log(relevant) - math.log(universe - 1),
+            _tail_factors(b, start), _tail_offset(universe, relevant, b, start),
+            math.log(start), math.log(1 - relevant), math.log(universe))
+
+
 #: How many closed-form sums are kept: one per (|V|, prior, hard values, demonstrations).
 SIZE_SUMS_KEPT = 4096
 
@@ -140,13 +191,16 @@ def noise_free_size_sum(universe: int, relevant: float, b: int, n: int
     within SIZE_SUM_ERROR; None when that bound cannot be met (then sum every size). A pure
     function of its arguments, kept: parameters alike (and choose's candidates) share it.
     """
-    start = _head_start(b)
-    if start >= universe - 1 or (b - n) * math.log(universe / start) > 600:
+    constants = _constants(universe, relevant, b)
+    if constants is None:
         return None
-    log_rest = math.log(relevant) - math.log(universe - 1)
+    start, log_span, log_rest, tail_factors, tail_offset, log_start, log_wild, log_universe = (
+        constants)
+    if (b - n) * log_span > 600:
+        return None
     # The tail: sum_k c_k M^(k-b) U(n-k), U the cached scaled power sums.
     s0 = s1 = a0 = a1 = 0.0
-    for k, factor, size in _tail_factors(b, start):
+    for k, factor, size in tail_factors:
         u0, u_log, u_choose = _tail_sums(universe, start, n - k)
         bracket = log_rest * u0 - u_choose - n * u_log      # every part <= 0
         s0 += factor * u0
@@ -155,26 +209,19 @@ def noise_free_size_sum(universe: int, relevant: float, b: int, n: int
         a1 -= size * bracket
     if s0 <= 0 or s1 >= 0:
         return None
-    factors = len(_tail_factors(b, start))
-    delta = _TERM_ERROR * max(n, abs(n - b)) * math.log(universe / start) + _SUM_ERROR
+    factors = len(tail_factors)
+    delta = _TERM_ERROR * max(n, abs(n - b)) * log_span + _SUM_ERROR
     relative0 = a0 / s0 * delta + 4 * factors * _EPS
     relative1 = a1 / -s1 * delta + 4 * factors * _EPS
     # log(count x weight) of size s: log_rest - log C(N, b) + log C(s, b) - n log s.
-    tail_log = (_tail_offset(universe, relevant, b, start) - n * math.log(start)
-                + math.log(s0))
+    tail_log = tail_offset - n * log_start + math.log(s0)
     tail_mean = s1 / s0
-    # The head, term by term: row 0 log(count x weight), row 1 log weight.
-    log_s, rows = _head(universe, relevant, b, start)
-    terms, log_w = rows - n * log_s
-    head_top = float(terms.max())
-    shares = np.exp(terms - head_top)
-    head_total = float(shares.sum())
-    head_log = head_top + math.log(head_total)
-    head_mean = float(shares @ log_w) / head_total
+    head_log, head_mean = _head_sum(universe, relevant, b, start, n)
     # The wildcard (s = N), then the three parts in log space.
-    wild_log = math.log(1 - relevant) - n * math.log(universe)
+    wild_log = log_wild - n * log_universe
     top = max(head_log, tail_log, wild_log)
-    head, tail, wild = (math.exp(x - top) for x in (head_log, tail_log, wild_log))
+    head, tail, wild = math.exp(head_log - top), math.exp(tail_log - top), math.exp(
+        wild_log - top)
     total = head + tail + wild
     mean = (head * head_mean + tail * tail_mean + wild * wild_log) / total
     # The tail's errors reach log Z and the mean only through its share.
