@@ -228,7 +228,7 @@ class IntentionLearner:
             return Posterior(self.primitive, self.initial_space, self.preference, observations)
         if self._posterior is None:
             self._posterior = Posterior(self.primitive, self.initial_space, self.preference,
-                                        self._observations())
+                                        self._observations(), self._factors)
         return self._posterior
 
     def _checked_posterior(self, observations: Observations) -> Optional[Posterior]:

@@ -33,7 +33,6 @@ explicit lists) are weighed in :mod:`member_lists`.
 
 from abc import ABC, abstractmethod
 from collections import OrderedDict
-import copy
 from functools import lru_cache
 from itertools import combinations, islice
 import math
@@ -49,6 +48,7 @@ from ..feedback.semirings import WeightSum
 Member = frozenset[Hashable]
 Scored = tuple[float, Member]
 NEG_INF = -math.inf
+_new = object.__new__
 #: Largest value set (or instance space, for Ĥ) whose binomial sums the posterior runs.
 POSTERIOR_MAX_UNIVERSE = 20_000
 #: Most (count inside, size) cells one power-set sum may hold (memory bound, 8 bytes each).
@@ -159,7 +159,8 @@ class MemberWeights(ABC):
         """Weigh the same members by new evidence (same universe and noise), sharing the prior."""
         assert evidence.noise == self.evidence.noise and evidence.universe == (
             self.evidence.universe), 'the prior tables depend on the universe and the noise'
-        weighed = copy.copy(self)
+        weighed = _new(type(self))      # copy.copy's shallow copy, without its reduce protocol
+        weighed.__dict__.update(self.__dict__)
         weighed.evidence = evidence
         weighed._forget()
         return weighed

@@ -79,7 +79,9 @@ class Posterior:
     """The posterior of one primitive's current state; each query is exact closed form."""
 
     def __init__(self, primitive: Primitive, initial_space: HypothesisSpace,
-                 preference: Preference, observations: Observations) -> None:
+                 preference: Preference, observations: Observations,
+                 factors: Optional[PosteriorFactors] = None) -> None:
+        """``factors``: those of exactly these demonstrations and confirmations (copied)."""
         self.primitive = primitive
         self.preference = preference
         self.observations = observations
@@ -92,8 +94,9 @@ class Posterior:
         #: The per-parameter factors (Cartesian spaces only).
         self.factors: Optional[PosteriorFactors] = None
         if self.cartesian:
-            self.factors = PosteriorFactors.observed(primitive, initial_space, preference, demos,
-                                                     observations.confirmed)
+            self.factors = factors.snapshot() if factors is not None else (
+                PosteriorFactors.observed(primitive, initial_space, preference, demos,
+                                          observations.confirmed))
             if self.factors.too_large:
                 raise value_set_too_large(primitive.name)
             self.parameters = [_Parameter(f.weights(), f.hard, f.family, f.values)

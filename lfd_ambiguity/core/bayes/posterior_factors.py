@@ -43,6 +43,7 @@ from ..spaces.hypothesis_spaces import CartesianSpace
 from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
+_new = object.__new__
 _LN2 = math.log(2)
 
 
@@ -118,6 +119,13 @@ class ParameterFactor:
         """Require ``value`` in every member (a confirmed attempt held it)."""
         if value not in self.hard:
             self.hard = self.hard | {value}
+
+    def snapshot(self) -> 'ParameterFactor':
+        """Return a copy that later counts leave as it is (the tables and weights shared)."""
+        copied = _new(type(self))
+        copied.__dict__.update(self.__dict__)     # copy.copy's result, a few times faster
+        copied.counts = dict(self.counts)
+        return copied
 
     def weights(self) -> MemberWeights:
         """Return the members weighed by the current counts (the prior tables are shared)."""
@@ -267,6 +275,13 @@ class PosteriorFactors:
         for instance in confirmed:
             factors.confirm(instance)
         return factors
+
+    def snapshot(self) -> 'PosteriorFactors':
+        """Return a copy of the factors as they are: O(parameters + distinct values)."""
+        copied = _new(type(self))
+        copied.__dict__.update(self.__dict__)
+        copied.factors = [f.snapshot() for f in self.factors]
+        return copied
 
     def demonstrate(self, instance: Instance, times: int = 1) -> None:
         """Count a demonstration (a strong sample) on every parameter."""
