@@ -309,10 +309,8 @@ class IntentionLearner:
         cached = self._cart_reports.get(k)
         if cached is None or cached[0] is not cart_set:
             cached = self._cart_reports[k] = (cart_set, CartSetReport(
-                parameter=cart_set.parameter,
-                family=cart_set.family.name,
-                size=cart_set.size_ambiguity(),
-                demonstrated_values=cart_set.demonstrated_values()))
+                cart_set.parameter, cart_set.family.name, cart_set.size_ambiguity(),
+                cart_set.demonstrated_values()))
         return cached[1]
 
     def report(self) -> SpaceReport:

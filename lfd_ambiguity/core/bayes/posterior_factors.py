@@ -173,6 +173,8 @@ class PowerSetFactor(ParameterFactor):
         self._best: Optional[Scored] = None
         self._anonymous: tuple = (None, 0, [])
         self._member: tuple = (None, 0, _EMPTY)
+        #: V as one member (every_value's), once the wildcard is the heaviest.
+        self._wildcard: Optional[Member] = None
 
     def measure(self) -> WeightSum:
         if self.noise == 0:
@@ -231,12 +233,14 @@ class PowerSetFactor(ParameterFactor):
 
     def _power_member(self, extra: int) -> Member:
         """Return the hard values and the first ``extra`` others in value-set order (cached)."""
+        if extra and len(self.hard) + extra == self.universe:    # every value: the wildcard V
+            if self._wildcard is None:
+                self._wildcard = every_value(self.values)
+            return self._wildcard
         hard, cached_extra, member = self._member
         if hard is not self.hard or cached_extra != extra:
             if not extra:
                 member = self.hard
-            elif len(self.hard) + extra == self.universe:    # every value: the wildcard V
-                member = every_value(self.values)
             else:
                 member = self.hard | frozenset(self._anonymous_values(extra))
             self._member = (self.hard, extra, member)
