@@ -346,8 +346,8 @@ def _forget_results() -> None:
     """Empty the memos of noise-free power-set results (the per-universe tables stay)."""
     from lfd_ambiguity.core.bayes.power_set_sums import noise_free_power_set
     from lfd_ambiguity.core.bayes.size_sums import noise_free_size_sum
-    noise_free_power_set.cache_clear()
-    noise_free_size_sum.cache_clear()
+    for memo in (noise_free_power_set, noise_free_size_sum):
+        getattr(memo, 'cache_clear', lambda: None)()    # a tree without these memos: none
 
 
 def full_path_times(size: int, parameters: int, cycles: int, distinct: bool = False

@@ -326,3 +326,30 @@ def test_one_live_cell_pools_to_the_same_bits_as_the_general_sums(log_w, log_cou
     pooled = pool(terms)
     assert struct.pack('<2d', pooled.log_total, pooled.mean_log) == struct.pack(
         '<2d', *_pooled_by_the_general_sums(terms))
+
+
+def test_a_kept_posterior_copies_the_factors_and_equals_one_replayed_from_its_observations():
+    primitive = Primitive('grip', (ValueSet('type', ('cube', 'ball', 'cone')),
+                                   ValueSet('colour', tuple(f'c{k}' for k in range(300)))))
+    space = CartesianSpace(primitive, tuple(CartSet(PowerSetFamily(v))
+                                            for v in primitive.value_sets))
+    for noise in (0.0, 0.1):
+        learner = IntentionLearner(primitive, space, preference=Preference(noise))
+        learner.demonstrate([('type', 'cube'), ('colour', 'c1')])
+        learner.demonstrate([('type', 'ball'), ('colour', 'c1')])
+        learner.feedback([('type', 'cone'), ('colour', 'c2')], True)
+        kept = learner.posterior()
+        observations = Observations(dict(learner.demonstrated), learner.confirmed)
+        candidates = [('cube', 'c1'), ('cone', 'c7'), ('ball', 'c2')]
+        before = (kept.normaliser, [kept.total(x) for x in candidates], kept.top(2))
+        assert kept.factors is not learner._factors
+        learner.demonstrate([('type', 'cone'), ('colour', 'c9')])     # moves the learner's
+        replayed = Posterior(primitive, space, learner.preference, observations)
+        assert kept.normaliser == replayed.normaliser == before[0]
+        assert [kept.total(x) for x in candidates] == [replayed.total(x) for x in candidates]
+        assert [kept.total(x) for x in candidates] == before[1]
+        assert kept.top(2) == replayed.top(2) == before[2]
+        assert [f.counts for f in kept.factors.factors] == [
+            f.counts for f in replayed.factors.factors]
+        # The prior tables are one per (family, prior, noise): shared, never rebuilt.
+        assert kept.factors.factors[1]._template is replayed.factors.factors[1]._template
