@@ -244,7 +244,7 @@ class IntentionLearner:
             return Posterior(self.primitive, self.initial_space, self.preference, observations)
         if self._posterior is None:
             self._posterior = Posterior(self.primitive, self.initial_space, self.preference,
-                                        self._observations())
+                                        self._observations(), self._factors)
         return self._posterior
 
     def _checked_posterior(self, observations: Observations) -> Optional[Posterior]:
@@ -321,10 +321,8 @@ class IntentionLearner:
         cached = self._cart_reports.get(k)
         if cached is None or cached[0] is not cart_set:
             cached = self._cart_reports[k] = (cart_set, CartSetReport(
-                parameter=cart_set.parameter,
-                family=cart_set.family.name,
-                size=cart_set.size_ambiguity(),
-                demonstrated_values=cart_set.demonstrated_values()))
+                cart_set.parameter, cart_set.family.name, cart_set.size_ambiguity(),
+                cart_set.demonstrated_values()))
         return cached[1]
 
     def report(self) -> SpaceReport:

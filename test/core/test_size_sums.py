@@ -104,6 +104,27 @@ def test_closed_size_sum_at_ten_thousand_values_needs_no_pass_over_the_sizes(uni
             assert_close_sums(got, *term_by_term(universe, relevant, b, n))
 
 
+def test_a_head_too_spread_for_one_product_is_summed_in_logs_alike():
+    head = size_sums._head.__wrapped__
+    assert head(20_000, 0.5, 8, 64)[0] == 'product'
+    assert head(20_000, 0.5, 120, 16_384)[0] == 'logs'      # log C(s, 120) spans > 600
+    for universe, b, n in [(10_000, 8, 8), (10_000, 40, 5), (20_000, 70, 90), (3_000, 2, 400)]:
+        start = size_sums._head_start(b)
+        product = head(universe, 0.5, b, start)
+        assert product[0] == 'product'
+        with pytest.MonkeyPatch.context() as patched:
+            patched.setattr(size_sums, '_HEAD_SPREAD', -1.0)
+            logs = head(universe, 0.5, b, start)
+            patched.setattr(size_sums, '_head', lambda *key: logs)
+            in_logs = size_sums._head_sum(universe, 0.5, b, start, n)
+        assert logs[0] == 'logs'
+        with pytest.MonkeyPatch.context() as patched:
+            patched.setattr(size_sums, '_head', lambda *key: product)
+            as_product = size_sums._head_sum(universe, 0.5, b, start, n)
+        assert as_product[0] == pytest.approx(in_logs[0], rel=1e-14, abs=1e-12)
+        assert as_product[1] == pytest.approx(in_logs[1], rel=1e-14)
+
+
 def _weights(universe: int, counts: dict, relevant=0.5) -> PowerSetWeights:
     values = tuple(f'v{k}' for k in range(universe))
     return PowerSetWeights(universe, lambda: values, relevant, Evidence(universe, counts, 0.0))
@@ -174,6 +195,8 @@ def test_reports_at_thousands_of_values_are_the_direct_sums_after_every_event(ev
             patched.setattr(member_weights, 'noise_free_size_sum', lambda *a: None)
             patched.setattr('lfd_ambiguity.core.bayes.power_set_sums.noise_free_size_sum',
                             lambda *a: None)
+            patched.setattr('lfd_ambiguity.core.bayes.posterior_factors.noise_free_power_set',
+                            noise_free_power_set.__wrapped__)     # not the kept results
             _apply(slow, kind, k, step)
             want = slow.report().posterior
         assert (got.available, got.note, got.most_probable) == (
@@ -187,6 +210,21 @@ def test_reports_at_thousands_of_values_are_the_direct_sums_after_every_event(ev
                 values = primitive.value_sets[k].values
                 if len(member) == len(values) > 3:   # the wildcard: V itself, never rebuilt
                     assert member is every_value(values)
+
+
+def test_parameters_of_one_size_share_one_noise_free_sum_and_equal_the_fresh_sum():
+    primitive, space = _primitive(3_000)
+    learner = IntentionLearner(primitive, space, preference=Preference())
+    learner.demonstrate([('type', 'cube'), ('colour', 'v1'), ('shade', 'v2')])
+    noise_free_power_set.cache_clear()
+    learner.demonstrate([('type', 'ball'), ('colour', 'v7'), ('shade', 'v9')])
+    learner.report()
+    kept = noise_free_power_set.cache_info()
+    # type (3 values) and the two alike parameters of 3 000 values: two sums, one shared.
+    assert (kept.misses, kept.hits) == (2, 1)
+    for universe, base in [(3, 2), (3_000, 2)]:
+        assert noise_free_power_set(universe, 0.5, base, 2) == (
+            noise_free_power_set.__wrapped__(universe, 0.5, base, 2))
 
 
 def test_choose_bayesian_at_ten_thousand_values_is_the_direct_choice():

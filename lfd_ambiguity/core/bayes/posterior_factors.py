@@ -43,6 +43,7 @@ from ..spaces.hypothesis_spaces import CartesianSpace
 from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
+_new = object.__new__
 _LN2 = math.log(2)
 
 
@@ -68,6 +69,24 @@ class PosteriorSummary:
     #: instances (unrestricted space); None when no hypothesis has weight.
     most_probable: Optional[tuple[Member, ...]]
     most_probable_probability: float
+
+
+#: The weights without evidence of each (family, prior, noise): the prior tables, shared by
+#: every factor of that family (each weighs them by its own counts via with_evidence).
+_PRIORS: dict[tuple[int, float, float], tuple[CartSetFamily, MemberWeights]] = {}
+PRIORS_KEPT = 256
+
+
+def prior_weights(family: CartSetFamily, relevant: float, noise: float) -> MemberWeights:
+    """Return the family's weights without evidence, built once per (family, prior, noise)."""
+    key = (id(family), relevant, noise)
+    kept = _PRIORS.get(key)
+    if kept is None or kept[0] is not family:
+        if len(_PRIORS) >= PRIORS_KEPT:
+            _PRIORS.clear()
+        kept = _PRIORS[key] = (family, family_weights(
+            family, relevant, Evidence(len(family.value_set.values), {}, noise)))
+    return kept[1]
 
 
 class ParameterFactor:
@@ -101,12 +120,18 @@ class ParameterFactor:
         if value not in self.hard:
             self.hard = self.hard | {value}
 
+    def snapshot(self) -> 'ParameterFactor':
+        """Return a copy that later counts leave as it is (the tables and weights shared)."""
+        copied = _new(type(self))
+        copied.__dict__.update(self.__dict__)     # copy.copy's result, a few times faster
+        copied.counts = dict(self.counts)
+        return copied
+
     def weights(self) -> MemberWeights:
         """Return the members weighed by the current counts (the prior tables are shared)."""
         if self._weights is None:
             if self._template is None:
-                self._template = family_weights(self.family, self.relevant,
-                                                Evidence(self.universe, {}, self.noise))
+                self._template = prior_weights(self.family, self.relevant, self.noise)
             self._weights = self._template.with_evidence(
                 Evidence(self.universe, self.counts, self.noise))
         return self._weights
@@ -148,6 +173,8 @@ class PowerSetFactor(ParameterFactor):
         self._best: Optional[Scored] = None
         self._anonymous: tuple = (None, 0, [])
         self._member: tuple = (None, 0, _EMPTY)
+        #: V as one member (every_value's), once the wildcard is the heaviest.
+        self._wildcard: Optional[Member] = None
 
     def measure(self) -> WeightSum:
         if self.noise == 0:
@@ -206,12 +233,14 @@ class PowerSetFactor(ParameterFactor):
 
     def _power_member(self, extra: int) -> Member:
         """Return the hard values and the first ``extra`` others in value-set order (cached)."""
+        if extra and len(self.hard) + extra == self.universe:    # every value: the wildcard V
+            if self._wildcard is None:
+                self._wildcard = every_value(self.values)
+            return self._wildcard
         hard, cached_extra, member = self._member
         if hard is not self.hard or cached_extra != extra:
             if not extra:
                 member = self.hard
-            elif len(self.hard) + extra == self.universe:    # every value: the wildcard V
-                member = every_value(self.values)
             else:
                 member = self.hard | frozenset(self._anonymous_values(extra))
             self._member = (self.hard, extra, member)
@@ -250,6 +279,13 @@ class PosteriorFactors:
         for instance in confirmed:
             factors.confirm(instance)
         return factors
+
+    def snapshot(self) -> 'PosteriorFactors':
+        """Return a copy of the factors as they are: O(parameters + distinct values)."""
+        copied = _new(type(self))
+        copied.__dict__.update(self.__dict__)
+        copied.factors = [f.snapshot() for f in self.factors]
+        return copied
 
     def demonstrate(self, instance: Instance, times: int = 1) -> None:
         """Count a demonstration (a strong sample) on every parameter."""
