@@ -208,7 +208,9 @@ class IntentionLearner:
         self.negatives = frozenset()
         self.positive_feedback = 0
         self.negative_feedback = 0
-        self._cart_reports: dict[int, tuple[CartSet, CartSetReport]] = {}
+        #: Per parameter: the report of its last cart set (a cart set never changes).
+        self._cart_reports: list[LastValue[CartSetReport]] = [
+            LastValue(same) for _ in self.primitive.value_sets]
         #: The last Cartesian space reported and its cart-set reports (a space never changes).
         self._space_cart_sets: LastValue[tuple[CartSetReport, ...]] = LastValue(same)
         # A Cartesian posterior's factors, kept up to date: the report without negatives.
@@ -318,12 +320,10 @@ class IntentionLearner:
 
     def _cart_set_report(self, k: int, cart_set: CartSet) -> CartSetReport:
         """Report one cart set; a cart set is immutable, so an unchanged one reuses its report."""
-        cached = self._cart_reports.get(k)
-        if cached is None or cached[0] is not cart_set:
-            cached = self._cart_reports[k] = (cart_set, CartSetReport(
-                cart_set.parameter, cart_set.family.name, cart_set.size_ambiguity(),
-                cart_set.demonstrated_values()))
-        return cached[1]
+        kept = self._cart_reports[k]
+        return kept.value if kept.holds(cart_set) else kept.keep(cart_set, CartSetReport(
+            cart_set.parameter, cart_set.family.name, cart_set.size_ambiguity(),
+            cart_set.demonstrated_values()))
 
     def report(self) -> SpaceReport:
         """Summarise the current space: exact ambiguity, cart sets, feedback and posterior."""

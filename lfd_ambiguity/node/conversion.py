@@ -30,6 +30,7 @@ from ..core import CartSetReport, Choice, DEMONSTRATION, Event, FEEDBACK, SpaceR
 from ..core.acting.explanations import Explanations
 from ..core.acting.intents import Intent
 from ..core.acting.suggestions import Suggestions
+from ..core.last_value import equal, LastValue
 from ..core.spaces.ambiguity import MAX_DECIMAL_DIGITS
 
 
@@ -304,20 +305,21 @@ class IntentMessages:
     """
 
     def __init__(self) -> None:
-        self._last: dict[tuple[str, Any], tuple[Intent, Any]] = {}
-        self._lists: dict[tuple[str, str], tuple[tuple[str, ...], str]] = {}
+        #: Per (primitive, message type): the last message, by its intent.
+        self._last: dict[tuple[str, Any], LastValue[Any]] = {}
+        #: Per (primitive, parameter): the JSON entry of its last acceptable values.
+        self._lists: dict[tuple[str, str], LastValue[str]] = {}
         #: Per primitive: the entries and the rest ``data`` was joined from, and ``data``.
         self._data_of: dict[str, tuple[list[str], str, str]] = {}
 
     def message(self, intent: Intent, msg_type: Any) -> Any:
         """Return the message of ``intent``: the kept one, or one built from kept parts."""
-        key = (intent.primitive, msg_type)
-        kept = self._last.get(key)
-        if kept is not None and (kept[0] is intent or kept[0] == intent):
-            return kept[1]
-        msg = _intent_msg(intent, msg_type, self._data(intent))
-        self._last[key] = (intent, msg)
-        return msg
+        kept = self._last.get((intent.primitive, msg_type))
+        if kept is None:
+            kept = self._last[intent.primitive, msg_type] = LastValue(equal)
+        if kept.holds(intent):
+            return kept.value
+        return kept.keep(intent, _intent_msg(intent, msg_type, self._data(intent)))
 
     def _data(self, intent: Intent) -> str:
         """Return what :func:`intent_data` returns, each unchanged acceptable list reused."""
@@ -325,10 +327,10 @@ class IntentMessages:
         for name in sorted(intent.acceptable):
             values = tuple(intent.acceptable[name])
             kept = self._lists.get((intent.primitive, name))
-            if kept is None or kept[0] != values:   # the entry '"name": [...]', kept whole
-                kept = self._lists[(intent.primitive, name)] = (
-                    values, f'{json.dumps(name)}: {json.dumps(list(values))}')
-            entries.append(kept[1])
+            if kept is None:
+                kept = self._lists[intent.primitive, name] = LastValue(equal)
+            entries.append(kept.value if kept.holds(values) else kept.keep(   # kept whole
+                values, f'{json.dumps(name)}: {json.dumps(list(values))}'))
         rest = (f'}}, "chosen": {json.dumps(dict(intent.chosen), sort_keys=True)}, '
                 f'"hypothesis": {json.dumps(intent.hypothesis)}, '
                 f'"note": {json.dumps(intent.note)}}}')
