@@ -44,6 +44,7 @@ import numpy as np
 from .size_sums import log_factorial_table, noise_free_size_sum
 from .tail_sums import avoiding_size_sum
 from ..errors import LfdError
+from ..feedback.hypothesis_search import Complement, listed
 from ..feedback.semirings import WeightSum
 
 Member = frozenset[Hashable]
@@ -143,6 +144,11 @@ class MemberWeights(ABC):
     @abstractmethod
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
         """Those members, heaviest first, each with its log weight."""
+
+    def search_stream(self, required: Member, forbidden: Member
+                      ) -> Iterator[tuple[float, 'Member | Complement']]:
+        """As :meth:`stream`, but a member of nearly every value may come as a Complement."""
+        return self.stream(required, forbidden)
 
     def likely_values(self, values: Sequence[Hashable], tolerance: float
                       ) -> Sequence[Hashable]:
@@ -341,22 +347,34 @@ class PowerSetWeights(MemberWeights):
                 yield high, right
                 high -= 1
 
-    def _closed_stream(self, base: Member, forbidden: Member) -> Iterator[Scored]:
-        """Yield the members holding ``base``, avoiding ``forbidden``, heaviest first, lazily."""
+    def _closed_stream(self, base: Member, forbidden: Member
+                       ) -> Iterator[tuple[float, 'Member | Complement']]:
+        """
+        Yield the members holding ``base``, avoiding ``forbidden``, heaviest first, lazily.
+
+        A member holding more of the anonymous values than it leaves out comes as a
+        Complement, its left-out values read from the end of V: O(|base| + |left out|) each.
+        """
         values = self._values()
         excluded = base | forbidden if forbidden else base
         for size, log_w in self._sizes_by_weight(base, len(forbidden)):
             if log_w == NEG_INF:
                 return
             extra = size - len(base)
+            left_out = len(values) - len(excluded) - extra
             if extra == 0:
                 yield log_w, base
+            elif size == self.universe:
+                yield log_w, every_value(values)
+            elif left_out < extra:
+                # combinations(anonymous, extra) in order, each as the values it leaves out.
+                whole = every_value(values)
+                for dropped in colex_from_end(values, excluded, left_out):
+                    yield log_w, Complement(whole, forbidden | dropped)
             elif extra == 1:
                 for v in values:
                     if v not in excluded:
                         yield log_w, base | {v}
-            elif size == self.universe:
-                yield log_w, every_value(values)
             else:
                 # V is read only as far as the stream is, unless a member holds much of it.
                 anonymous = (v for v in values if v not in excluded)
@@ -366,6 +384,11 @@ class PowerSetWeights(MemberWeights):
                     yield log_w, base | frozenset(picked)
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        for log_w, member in self.search_stream(required, forbidden):
+            yield log_w, listed(member)
+
+    def search_stream(self, required: Member, forbidden: Member
+                      ) -> Iterator[tuple[float, 'Member | Complement']]:
         base = self._closed_base(required, forbidden)
         if base is not None:
             yield from self._closed_stream(base, forbidden)
@@ -404,6 +427,32 @@ class PowerSetWeights(MemberWeights):
                 for picked in subsets_summing(tuple(demonstrated), demonstrated_counts, t, c):
                     for extra in combinations(anonymous or (), j):
                         yield log_w, base | frozenset(picked) | frozenset(extra)
+
+
+def colex_from_end(values: Sequence[Hashable], excluded: Member, r: int) -> Iterator[Member]:
+    """
+    Yield what each of combinations(A, |A| - r) leaves out, in its order, reading A lazily.
+
+    A is ``values`` without ``excluded``. Lexicographic order of the combinations is colex
+    order of the left-out r-sets counted from the end of A, so V is read from its end only as
+    far as the left-out values reach.
+    """
+    source = (v for v in reversed(values) if v not in excluded)
+    items = list(islice(source, r))
+    if len(items) < r:
+        return
+    index = list(range(r))
+    yield frozenset(items)
+    while r:
+        # The lowest position that can move up one (the top one needs one more value read).
+        i = next((i for i in range(r - 1) if index[i] + 1 < index[i + 1]), r - 1)
+        if i == r - 1 and index[i] + 1 >= len(items):
+            items.extend(islice(source, 1))
+            if index[i] + 1 >= len(items):
+                return
+        index[i] += 1
+        index[:i] = range(i)
+        yield frozenset(map(items.__getitem__, index))
 
 
 def lazy_combinations(source: Iterator[Hashable], r: int) -> Iterator[tuple]:

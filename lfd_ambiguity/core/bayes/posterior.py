@@ -193,7 +193,7 @@ class Posterior:
         norm = normalise(terms, self._negatives())
         if norm.collapsed:
             return Found((), False)
-        streams = [p.weights.stream(t.hard, f)
+        streams = [p.weights.search_stream(t.hard, f)
                    for p, t, f in zip(self.parameters, terms, norm.forbidden)]
         return best_first(streams, lambda h: contains_any(h, norm.joint), limit)
 

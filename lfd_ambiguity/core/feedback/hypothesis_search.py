@@ -19,7 +19,8 @@ Each parameter offers its members lazily, best first (smallest first, or heavies
 weight first); the product's score is the sum of the members' scores, so the k best hypotheses
 come from a heap over index tuples (the classic k-best of a sum of sorted lists). Hypotheses
 that contain a negative are skipped. Used for the most specific remaining hypothesis and for
-the top-N explanations.
+the top-N explanations. A stream may give a member of nearly every value as a
+:class:`Complement`: the search reads only membership, and lists the members it returns.
 """
 
 from dataclasses import dataclass
@@ -34,6 +35,32 @@ Scored = tuple[float, Member]
 SEARCH_BUDGET = 200_000
 #: Pops between two looks at the clock.
 CLOCK_EVERY = 512
+
+
+class Complement:
+    """A member holding every value of ``whole`` but ``dropped``, held in O(|dropped|)."""
+
+    __slots__ = ('whole', 'dropped')
+
+    def __init__(self, whole: Member, dropped: Member) -> None:
+        self.whole = whole
+        #: A subset of ``whole``.
+        self.dropped = dropped
+
+    def __contains__(self, value: Hashable) -> bool:
+        return value not in self.dropped and value in self.whole
+
+    def __len__(self) -> int:
+        return len(self.whole) - len(self.dropped)
+
+    def listed(self) -> Member:
+        """Return the member as a frozenset (O(|whole|))."""
+        return self.whole - self.dropped
+
+
+def listed(member: 'Member | Complement') -> Member:
+    """Return ``member`` as a frozenset (a Complement is listed, a frozenset is itself)."""
+    return member.listed() if isinstance(member, Complement) else member
 
 
 class LazyList:
@@ -91,7 +118,7 @@ def _best_first(streams: Sequence[Iterator[Scored]],
         negative_score, index = heapq.heappop(heap)
         members = tuple(lst.get(k)[1] for lst, k in zip(lists, index))
         if not reject(members):
-            found.append((-negative_score, members))
+            found.append((-negative_score, tuple(map(listed, members))))
         for axis in range(len(lists)):
             step = index[:axis] + (index[axis] + 1,) + index[axis + 1:]
             if step in seen:
