@@ -25,7 +25,7 @@ from .bayes.posterior import Observations, Posterior, PosteriorUnavailable
 from .bayes.posterior_factors import PosteriorFactors, PosteriorSummary
 from .bayes.preference import Preference
 from .errors import DemonstrationError, LfdError
-from .feedback.budget import compute_budget, unbounded
+from .feedback.budget import compute_budget, report_budget
 from .feedback.feedback_space import with_negatives
 from .persistence.snapshots import LearnerState, SnapshotError
 from .spaces.ambiguity import Ambiguity
@@ -319,7 +319,7 @@ class IntentionLearner:
         """Summarise the current space: exact ambiguity, cart sets, feedback and posterior."""
         if self._report is not None:
             return self._report
-        with unbounded():   # the state was accepted: its report is never refused
+        with report_budget():   # accepted: never refused; the posterior within one budget
             return self._new_report()
 
     def _new_report(self) -> SpaceReport:

@@ -39,7 +39,8 @@ from .member_weights import (Evidence, MemberWeights, no_weight, POSTERIOR_MAX_U
 from .posterior_factors import effective_hypotheses, PosteriorFactors, PosteriorSummary
 from .preference import Preference
 from .ties import near_best, TIE_TOLERANCE
-from ..feedback.budget import check_deadline, compute_budget
+from ..feedback import budget
+from ..feedback.budget import check_deadline, compute_budget, optional
 from ..feedback.hypothesis_search import best_first, contains_any, Found
 from ..feedback.negatives import ComplexityError, constrained_total, normalise, ParameterTerms
 from ..feedback.semirings import WeightSemiring, WeightSum
@@ -144,17 +145,36 @@ class Posterior:
         return result
 
     def summary(self) -> PosteriorSummary:
-        """Return entropy and the most probable hypothesis; refuse (PosteriorUnavailable)."""
+        """
+        Return entropy and the most probable hypothesis; refuse (PosteriorUnavailable).
+
+        After negatives the sums and the search are optional parts of a report (one compute
+        budget, :func:`~lfd_ambiguity.core.feedback.budget.optional`): past it, unavailable.
+        """
         if self.factors is not None and not self.observations.negatives:
             return self.factors.summary()
-        log_z = self.normaliser.log_total
-        bits = self.entropy_bits()
-        found = self.top(1)
+        try:
+            with optional():
+                log_z = self.normaliser.log_total
+                bits = self.entropy_bits()
+                found = self.top(1)
+        except ComplexityError:
+            raise self._beyond_budget() from None
         if not found.hypotheses:
+            if found.truncated:     # not collapsed: the search ran out before the first
+                raise self._beyond_budget()
             return PosteriorSummary(log_z, bits, effective_hypotheses(bits), None, math.nan)
         score, members = found.hypotheses[0]
         return PosteriorSummary(log_z, bits, effective_hypotheses(bits), members,
                                 self.probability(score))
+
+    def _beyond_budget(self) -> PosteriorUnavailable:
+        """Return the refusal of a posterior after negatives that the compute budget cannot fit."""
+        count = len(self.observations.negatives)
+        return PosteriorUnavailable(
+            f'{self.primitive.name}: weighing the posterior after {count} wrong '
+            f'verdict{"s" if count != 1 else ""} would take more than the compute budget of '
+            f'{budget.COMPUTE_BUDGET_SECONDS:g} s (the ambiguity is exact)')
 
     @cached_property
     def normaliser(self) -> WeightSum:

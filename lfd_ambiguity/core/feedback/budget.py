@@ -23,6 +23,11 @@ call is refused ``too_complex`` with nothing changed. CPU time, not wall-clock t
 loaded by other work then refuses nothing an idle one accepts, and the same verdict gets the
 same answer every time. Cost estimates compare with :func:`remaining` before a
 loop starts, so a hopeless call is refused at once rather than after the budget.
+
+The report of an accepted event runs inside :func:`report_budget`: what it must give (the exact
+count) is never refused, and what it may leave out (the posterior after negatives, inside
+:func:`optional`) gets what is left of one budget counted from the report's start; past it the
+report says the posterior is unavailable and why, and the accepted event stands.
 """
 
 from contextlib import contextmanager
@@ -45,6 +50,8 @@ class ComplexityError(LfdError):
 
 
 _deadline: ContextVar[Optional[float]] = ContextVar('lfd_compute_deadline', default=None)
+#: The thread CPU time at which the innermost report_budget body started (None outside one).
+_report_start: ContextVar[Optional[float]] = ContextVar('lfd_report_start', default=None)
 
 
 @contextmanager
@@ -80,6 +87,37 @@ def unbounded() -> Iterator[None]:
         yield
     finally:
         _deadline.reset(token)
+
+
+@contextmanager
+def report_budget() -> Iterator[None]:
+    """Run the report of an accepted state: never refused, its optional parts within one budget."""
+    token = _report_start.set(time.thread_time())
+    try:
+        with unbounded():
+            yield
+    finally:
+        _report_start.reset(token)
+
+
+@contextmanager
+def optional() -> Iterator[None]:
+    """
+    Bound what a report may leave out by what is left of its one budget (ComplexityError past it).
+
+    Outside a report_budget body this is :func:`compute_budget` (a whole budget, or the outer).
+    """
+    start = _report_start.get()
+    if start is None:
+        with compute_budget():
+            yield
+        return
+    token = _report_start.set(None)     # nested optional parts share this deadline
+    try:
+        with compute_budget(max(0.0, start + COMPUTE_BUDGET_SECONDS - time.thread_time())):
+            yield
+    finally:
+        _report_start.reset(token)
 
 
 def remaining() -> float:
