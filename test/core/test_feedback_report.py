@@ -108,8 +108,8 @@ def test_a_search_that_runs_out_before_its_first_hypothesis_is_unavailable_not_c
     session = _session()
     _matching(session, 3)
 
-    def one_pop(streams, reject, limit):
-        return best_first(streams, reject, limit, budget=1)
+    def one_pop(streams, negatives, limit):
+        return best_first(streams, negatives, limit, budget=1)
     monkeypatch.setattr(posterior_module, 'best_first', one_pop)
     # The heaviest hypothesis (V, V) holds every negative: one pop finds nothing.
     report = session.demonstrate('grip', [('a', 'a17'), ('b', 'b17')])

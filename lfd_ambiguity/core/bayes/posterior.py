@@ -41,7 +41,7 @@ from .preference import Preference
 from .ties import near_best, TIE_TOLERANCE
 from ..feedback import budget
 from ..feedback.budget import check_deadline, compute_budget, optional
-from ..feedback.hypothesis_search import best_first, contains_any, Found
+from ..feedback.hypothesis_search import best_first, Found
 from ..feedback.negatives import ComplexityError, constrained_total, normalise, ParameterTerms
 from ..feedback.semirings import WeightSemiring, WeightSum
 from ..limits import BEST_INSTANCE_BUDGET
@@ -215,7 +215,7 @@ class Posterior:
             return Found((), False)
         streams = [p.weights.search_stream(t.hard, f)
                    for p, t, f in zip(self.parameters, terms, norm.forbidden)]
-        return best_first(streams, lambda h: contains_any(h, norm.joint), limit)
+        return best_first(streams, norm.joint, limit)
 
     def best_instance(self) -> tuple[Instance, float]:
         """

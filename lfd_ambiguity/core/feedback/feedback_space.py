@@ -29,7 +29,7 @@ from math import log, prod
 from threading import Lock
 from typing import Iterable, Optional
 
-from .hypothesis_search import best_by_bound, best_first, contains_any
+from .hypothesis_search import best_by_bound, best_first
 from .negatives import ComplexityError, constrained_total, normalise, ParameterTerms
 from .semirings import CountSemiring
 from ..limits import BEST_INSTANCE_BUDGET, EXACT_HALF_BEYOND
@@ -159,7 +159,7 @@ class CartesianFeedbackSpace(HypothesisSpace):
         # Smallest first: a hypothesis's score is -log of its size, summed over parameters.
         streams = [((-log(len(m)), m) for m in c.family.members_by_size(t.hard, f))
                    for c, t, f in zip(self.base.cart_sets, terms, norm.forbidden)]
-        found = best_first(streams, lambda h: contains_any(h, norm.joint), 1)
+        found = best_first(streams, norm.joint, 1)
         if not found.hypotheses:
             raise ComplexityError('the most specific remaining hypothesis is too deep to find')
         return found.hypotheses[0][1]

@@ -64,20 +64,35 @@ def listed(member: 'Member | Complement') -> Member:
 
 
 class LazyList:
-    """A stream materialised on demand, so a search can index deeper members as needed."""
+    """A stream read on demand, each member with the negatives whose value it holds (bits)."""
 
-    def __init__(self, stream: Iterator[Scored]) -> None:
+    def __init__(self, stream: Iterator[tuple[float, 'Member | Complement']],
+                 values: Sequence[Hashable]) -> None:
         self._stream = stream
-        self._items: list[Scored] = []
+        #: Each value some negative names on this stream's parameter: the bits of those.
+        self._bits: dict[Hashable, int] = {}
+        for a, v in enumerate(values):
+            self._bits[v] = self._bits.get(v, 0) | 1 << a
+        self.scores: list[float] = []
+        self.members: list['Member | Complement'] = []
+        #: Bit a of masks[k]: members[k] holds the value of negative a.
+        self.masks: list[int] = []
 
-    def get(self, index: int) -> Optional[Scored]:
-        """Return item ``index``, or None past the end."""
-        while len(self._items) <= index:
+    def reach(self, index: int) -> bool:
+        """Read the stream up to item ``index``; False when it ends before."""
+        while len(self.scores) <= index:
             item = next(self._stream, None)
             if item is None:
-                return None
-            self._items.append(item)
-        return self._items[index]
+                return False
+            score, member = item
+            self.scores.append(score)
+            self.members.append(member)
+            mask = 0
+            for v in (member.intersection(self._bits) if isinstance(member, frozenset) else [
+                    v for v in self._bits if v in member]):
+                mask |= self._bits[v]
+            self.masks.append(mask)
+        return True
 
 
 @dataclass(frozen=True)
@@ -88,52 +103,52 @@ class Found:
     truncated: bool
 
 
-def best_first(streams: Sequence[Iterator[Scored]],
-               reject: Callable[[tuple[Member, ...]], bool], limit: int,
+def best_first(streams: Sequence[Iterator[tuple[float, 'Member | Complement']]],
+               negatives: Sequence[Sequence[Hashable]], limit: int,
                budget: int = SEARCH_BUDGET) -> Found:
     """
-    Return up to ``limit`` best hypotheses not rejected (each stream best first).
+    Return up to ``limit`` best hypotheses holding no negative (each stream best first).
 
-    Truncated when ``budget`` pops or the compute budget (:mod:`budget`) ran out.
+    Ties go to the earlier members (the smaller index tuple). Truncated when ``budget`` pops
+    or the compute budget (:mod:`budget`) ran out.
     """
     with compute_budget():
-        return _best_first(streams, reject, limit, budget)
+        return _best_first(streams, negatives, limit, budget)
 
 
-def _best_first(streams: Sequence[Iterator[Scored]],
-                reject: Callable[[tuple[Member, ...]], bool], limit: int, budget: int) -> Found:
-    lists = [LazyList(s) for s in streams]
-    start = tuple(0 for _ in lists)
-    firsts = [lst.get(0) for lst in lists]
-    if limit <= 0 or any(f is None for f in firsts):
+def _best_first(streams: Sequence[Iterator[tuple[float, 'Member | Complement']]],
+                negatives: Sequence[Sequence[Hashable]], limit: int, budget: int) -> Found:
+    lists = [LazyList(s, [n[axis] for n in negatives]) for axis, s in enumerate(streams)]
+    if limit <= 0 or not all(lst.reach(0) for lst in lists):
         return Found((), False)
-    heap = [(-sum(f[0] for f in firsts), start)]
-    seen = {start}
+    start = tuple(0 for _ in lists)
+    # Each index tuple is pushed once, from the tuple with its last non-zero index one lower:
+    # that one weighs at least as much and sorts first, so the pops come in (weight, index)
+    # order, the order a search pushing every neighbour (and remembering them) pops.
+    heap = [(-sum([lst.scores[0] for lst in lists]), start, 0)]
+    every = (1 << len(negatives)) - 1
     found: list[tuple[float, tuple[Member, ...]]] = []
     pops = 0
+    axes = range(len(lists))
     while heap and len(found) < limit:
         pops += 1
         if pops > budget or (pops % CLOCK_EVERY == 0 and expired()):
             return Found(tuple(found), True)
-        negative_score, index = heapq.heappop(heap)
-        members = tuple(lst.get(k)[1] for lst, k in zip(lists, index))
-        if not reject(members):
-            found.append((-negative_score, tuple(map(listed, members))))
-        for axis in range(len(lists)):
-            step = index[:axis] + (index[axis] + 1,) + index[axis + 1:]
-            if step in seen:
+        negative_score, index, last = heapq.heappop(heap)
+        held = every
+        for lst, k in zip(lists, index):
+            held &= lst.masks[k]
+        if not held:
+            found.append((-negative_score, tuple(
+                listed(lst.members[k]) for lst, k in zip(lists, index))))
+        for axis in axes[last:]:
+            k = index[axis] + 1
+            if not lists[axis].reach(k):
                 continue
-            items = [lst.get(k) for lst, k in zip(lists, step)]
-            if items[axis] is None:
-                continue
-            seen.add(step)
-            heapq.heappush(heap, (-sum(item[0] for item in items), step))
+            step = index[:axis] + (k,) + index[axis + 1:]
+            heapq.heappush(heap, (-sum([lst.scores[j] for lst, j in zip(lists, step)]),
+                                  step, axis))
     return Found(tuple(found), False)
-
-
-def contains_any(members: Sequence[Member], negatives: Sequence[Sequence[Hashable]]) -> bool:
-    """Tell whether the hypothesis (one member per parameter) contains one of the negatives."""
-    return any(all(v in m for v, m in zip(n, members)) for n in negatives)
 
 
 def best_by_bound(candidates: Sequence, upper: Callable, exact: Callable,
