@@ -34,6 +34,8 @@ factors) for the configured primitives, grip and Section 3 first.
 7. The cases issue 12 left (round 4): the same full path and the intent after it, at |V| = 10
    and 10^4, for a noisy power set with more than 8 distinct demonstrated values, the interval
    family with noise, and every report after a wrong verdict (lines "<case> ratio ...").
+   7b. The report after negatives at its worst (round 6): one demonstration after 15 negatives
+   forming a matching over 18 x 18 values, noise-free and noisy (lines "negatives report ...").
 
 8. The sums behind 7, one parameter at |V| = 10 against 10^4 (issue 12, round 5): the noisy
    power-set measure (eps 0.05; 12 demonstrations over 9 values, then 60 over 9) and the
@@ -462,6 +464,47 @@ def flat_everywhere() -> None:
           'the worst case)')
 
 
+#: Section 7b: (noise, demonstrations before the timed one, the timed demonstration).
+WORST_CASES = {'noise 0': (0.0, 0, ('a17', 'b0')),
+               'noise 0.05, 5th demonstration': (0.05, 4, ('a4', 'b4'))}
+#: Negatives of 7b: (a_k, b_k+1) for k below this (the most one verdict's budget accepts here).
+WORST_NEGATIVES = 15
+
+
+def _worst_report(noise: float, before: int, timed: tuple[str, str]) -> tuple[float, bool]:
+    """Return the CPU seconds of one demonstration after the matching, and its posterior."""
+    from lfd_ambiguity.core import TeachingSession
+    from lfd_ambiguity.core.feedback.budget import unbounded
+    values = {p: {'values': [f'{p}{k}' for k in range(18)]} for p in 'ab'}
+    session = TeachingSession(primitives_config({'primitives': ['grip'], 'grip': {
+        'space': 'power_set', 'parameters': ['a', 'b'], 'noise': noise, **values}}))
+    with unbounded():   # the setting up is not timed, and never refused
+        for k in range(WORST_NEGATIVES):
+            session.feedback('grip', [('a', f'a{k}'), ('b', f'b{(k + 1) % 18}')], False)
+        for j in range(before):
+            session.demonstrate('grip', [('a', f'a{j}'), ('b', f'b{j}')])
+    start = time.thread_time()
+    report = session.demonstrate('grip', list(zip('ab', timed)))
+    return time.thread_time() - start, report.posterior.available
+
+
+def negatives_worst_case() -> None:
+    """Print 7b: one demonstration after a matching of 15 negatives over 18 x 18 values."""
+    repeats = int(os.environ.get('BENCH_WORST_REPEATS', '3'))
+    samples: dict[str, list[tuple[float, bool]]] = {name: [] for name in WORST_CASES}
+    for _ in range(repeats):
+        for name, case in WORST_CASES.items():
+            samples[name].append(_worst_report(*case))
+    print(f"7b. The report after negatives at its worst: H' over 18 x 18 values, "
+          f'{WORST_NEGATIVES} negatives (a_k, b_k+1) forming a matching, then one '
+          f'demonstration (the full report); CPU time of the thread, median of {repeats}')
+    for name, runs in samples.items():
+        available = sorted({'available' if a else 'unavailable' for _, a in runs})
+        print(f'negatives report 18 x 18, {name}: '
+              f'{statistics.median(t for t, _ in runs) * 1e3:.0f} ms (posterior '
+              f'{" / ".join(available)})')
+
+
 def _sum_case(size: int, noise: float, counts: list[int], forbidden: int
               ) -> Callable[[], int]:
     """Return one measure from fresh evidence: values v0.. shown ``counts`` times each."""
@@ -558,6 +601,7 @@ def main() -> int:
     full_path()
     decimal_of_a_million_digits()
     flat_everywhere()
+    negatives_worst_case()
     sums_flat()
     print(f'load average after: {os.getloadavg()[0]:.2f}')
     return 0
