@@ -14,12 +14,13 @@
 
 """After a wrong verdict the search reads members of nearly every value without listing them."""
 
-from itertools import combinations, islice
+from itertools import combinations, islice, product
+import random
 
 from lfd_ambiguity.core.bayes.member_weights import colex_from_end, Evidence, PowerSetWeights
 from lfd_ambiguity.core.bayes.posterior import Observations, Posterior
 from lfd_ambiguity.core.bayes.preference import Preference
-from lfd_ambiguity.core.feedback.hypothesis_search import Complement
+from lfd_ambiguity.core.feedback.hypothesis_search import best_first, Complement
 from lfd_ambiguity.core.spaces.cart_sets import CartSet, PowerSetFamily
 from lfd_ambiguity.core.spaces.hypothesis_spaces import CartesianSpace
 from lfd_ambiguity.core.spaces.value_sets import Primitive, ValueSet
@@ -111,3 +112,32 @@ def test_a_returned_member_of_nearly_every_value_is_listed_as_a_frozenset():
     members = [m for _, h in found.hypotheses for m in h]
     assert any(150 < len(m) < 300 for m in members)
     assert all(type(m) is frozenset for m in members)
+
+
+def _sorted_search(streams: list[list], negatives: list[tuple], limit: int) -> list:
+    """The search's specification: every hypothesis in (weight, index) order, the valid ones."""
+    ranked = sorted(product(*(range(len(s)) for s in streams)), key=lambda index: (
+        -sum([streams[a][k][0] for a, k in enumerate(index)]), index))
+    valid = [index for index in ranked if not any(
+        all(n[a] in streams[a][k][1] for a, k in enumerate(index)) for n in negatives)]
+    return [(sum([streams[a][k][0] for a, k in enumerate(index)]),
+             tuple(streams[a][k][1] for a, k in enumerate(index))) for index in valid[:limit]]
+
+
+def test_the_search_finds_the_valid_hypotheses_in_weight_then_index_order():
+    rng = random.Random(12)
+    for _ in range(300):
+        axes = rng.randint(1, 3)
+        values = [f'v{k}' for k in range(5)]
+        streams = []
+        for _ in range(axes):
+            scores = sorted((rng.choice([-1.0, -1.5, -2.25, -3.0]) for _ in range(
+                rng.randint(1, 6))), reverse=True)    # ties on purpose
+            streams.append([(s, frozenset(rng.sample(values, rng.randint(1, 5))))
+                            for s in scores])
+        negatives = [tuple(rng.choice(values) for _ in range(axes))
+                     for _ in range(rng.randint(0, 4))]
+        limit = rng.randint(1, 5)
+        found = best_first([iter(s) for s in streams], negatives, limit)
+        assert list(found.hypotheses) == _sorted_search(streams, negatives, limit)
+        assert not found.truncated
