@@ -79,8 +79,9 @@ def unbounded() -> Iterator[None]:
     """
     Run the body without a time budget: for what an accepted event already committed to.
 
-    Replaying the journal must rebuild exactly the state that was acknowledged, and the report
-    of a state the node accepted must not be refused because the machine is slower now.
+    Replaying the journal must rebuild exactly the state that was acknowledged, and the count
+    in the report of a state the node accepted (:func:`report_budget`) must not be refused
+    because the machine is slower now.
     """
     token = _deadline.set(math.inf)
     try:
