@@ -115,7 +115,7 @@ def test_a_returned_member_of_nearly_every_value_is_listed_as_a_frozenset():
 
 
 def _sorted_search(streams: list[list], negatives: list[tuple], limit: int) -> list:
-    """The search's specification: every hypothesis in (weight, index) order, the valid ones."""
+    """Rank every hypothesis by (weight, index) and keep the valid ones: the search's spec."""
     ranked = sorted(product(*(range(len(s)) for s in streams)), key=lambda index: (
         -sum([streams[a][k][0] for a, k in enumerate(index)]), index))
     valid = [index for index in ranked if not any(
