@@ -230,8 +230,8 @@ class Posterior:
     def top(self, limit: int, containing: Optional[Instance] = None) -> Found:
         """Return the ``limit`` most probable hypotheses (best first), scored by log weight."""
         if not self.observations.negatives:     # no negative: nothing forbidden, none joint
-            return best_first([p.weights.stream(hard, _EMPTY) for p, hard in zip(
-                self.parameters, self._required(containing))], lambda h: False, limit)
+            return best_first([p.weights.search_stream(hard, _EMPTY) for p, hard in zip(
+                self.parameters, self._required(containing))], (), limit)
         terms = self._terms(containing)
         norm = normalise(terms, self._negatives())
         if norm.collapsed:
