@@ -97,7 +97,11 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
         weights = factor.weights()
         values = weights.likely_values(factor.family.representative_values(
             _EMPTY, set(factor.counts)), TIE_TOLERANCE)
-        masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
+        singles = [(frozenset((v,)), _EMPTY) for v in values]
+        if hasattr(weights, 'bounded_measures'):    # every value's sum in one batch
+            masses = [m.log_total for m, _ in weights.bounded_measures(singles)]
+        else:
+            masses = [weights.measure(*single).log_total for single in singles]
         best.append(values[_first_best(factor, weights, values, masses)])
     return tuple(best)
 
@@ -110,7 +114,8 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
     (:func:`exact_order_keys`: bounded floats, fractions where those overlap), so an exact tie
     goes to the first, as documented. Past TIE_BUDGET_SECONDS: too_complex, never the floats.
     Only an ordered family gets here (a symmetric one needs no sum: ParameterFactor.most_shown);
-    it weighs one value per mirror pair when the evidence allows (:func:`mirror_class`).
+    it weighs one value per mirror pair when the evidence allows (:func:`mirror_class`), and
+    first by the members telling two values apart (``IntervalWeights.heaviest_of``).
     """
     near = near_best(masses, 'log')
     if len(near) == 1 or max(masses) == -math.inf:
@@ -120,6 +125,10 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
         near = list(first_of_each([mirrored(values[k]) for k in near], near).values())
         if len(near) == 1:
             return near[0]
+    heaviest_of = getattr(weights, 'heaviest_of', None)   # bounded sums may settle it
+    settled = None if heaviest_of is None else heaviest_of([values[k] for k in near])
+    if settled is not None:
+        return near[settled]
     relevant = factor.relevant
     bounded, exact = ExactWeights(weights, relevant, bounded=True), ExactWeights(weights, relevant)
 

@@ -25,14 +25,19 @@ span (always so without noise).
 """
 
 import math
-from typing import Hashable, Iterator, Sequence
+from typing import Hashable, Iterator, Optional, Sequence
 
 import numpy as np
 
 from .member_weights import (Evidence, MAX_GRID_CELLS, Member, MemberWeights, NEG_INF,
                              PosteriorUnavailable, Scored)
+from .range_sums import (_FAR, closed_sums, demonstrated_blocks, heaviest_range, MAX_BLOCKS,
+                         size_tables, window_pieces)
 from ..feedback.semirings import WeightSum
 from ..spaces.cart_sets import IntervalFamily
+
+#: Runs (sizes x cuts) below which summing the runs costs less than the closed form.
+RUN_CELLS = 4096
 
 
 class IntervalWeights(MemberWeights):
@@ -41,27 +46,30 @@ class IntervalWeights(MemberWeights):
     def __init__(self, family: IntervalFamily, relevant: float, evidence: Evidence) -> None:
         self.family = family
         self.evidence = evidence
-        n = len(family.value_set)
-        # Log prior of one range by size 1..n (index 0 unused), in the explicit family's terms.
-        self._log_prior = np.array([NEG_INF] + [
-            (math.log(1 - relevant) if k == n else
-             math.log(relevant) - math.log(n - 1) - math.log(n - k + 1)) if n > 1 else 0.0
-            for k in range(1, n + 1)])
-        noise = evidence.noise
-        self._log_a = np.array([0.0] + [math.log((1 - noise) / k + noise / n)
-                                        for k in range(1, n + 1)])
+        # The prior and a(k) by size, and the closed forms' pyramids: shared per universe.
+        self._tables = size_tables(len(family.value_set), relevant, evidence.noise)
+        self._log_prior, self._log_a = self._tables.log_prior, self._tables.log_a
         self._forget()
 
     def _forget(self) -> None:
         self._last: tuple = (None, None)
+        self._sums: dict[tuple, tuple[WeightSum, Optional[float], Optional[tuple]]] = {}
+        self._blocks: Optional[tuple] = None
+        #: The demonstrated positions and, per neighbours p < q, the queries (q not p, p not q).
+        self._steps: Optional[tuple[list[int], list[tuple]]] = None
         position = self.family.value_set.position
         shown = sorted((position(v), c) for v, c in self.evidence.counts.items())
         self._positions = np.array([p for p, _ in shown], dtype=np.int64)
-        #: Demonstrations at positions before i, for i = 0..n.
-        by_position = np.zeros(len(self.family.value_set) + 1, dtype=np.int64)
-        for p, c in shown:
-            by_position[p + 1] += c
-        self._before = np.cumsum(by_position)
+        self._counts = np.array([c for _, c in shown], dtype=np.int64)
+        self._shown_before: Optional[np.ndarray] = None
+
+    def _before(self) -> np.ndarray:
+        """Return the demonstrations at positions before i, for i = 0..n (for the runs)."""
+        if self._shown_before is None:
+            by_position = np.zeros(len(self.family.value_set) + 1, dtype=np.int64)
+            np.add.at(by_position, self._positions + 1, self._counts)
+            self._shown_before = np.cumsum(by_position)
+        return self._shown_before
 
     def log_prior(self, member: Member) -> float:
         return float(self._log_prior[len(member)])
@@ -108,7 +116,7 @@ class IntervalWeights(MemberWeights):
             run_sizes = np.broadcast_to(sizes[:, None], begins.shape)
             used = nexts > begins
             begins, ends, run_sizes = begins[used], nexts[used] - 1, run_sizes[used]
-            inside = self._before[begins + run_sizes] - self._before[begins]
+            inside = self._before()[begins + run_sizes] - self._before()[begins]
         # As Evidence.log_likelihood and MemberWeights.log_weight, term by term.
         outside = n - inside
         with np.errstate(invalid='ignore'):
@@ -117,6 +125,51 @@ class IntervalWeights(MemberWeights):
         return weights, run_sizes, begins, ends
 
     def measure(self, required: Member, forbidden: Member) -> WeightSum:
+        return self.bounded_measures([(required, forbidden)])[0][0]
+
+    def bounded_measures(self, queries: Sequence[tuple[Member, Member]]
+                         ) -> list[tuple[WeightSum, Optional[float]]]:
+        """
+        Return measure(R, X) of each query and a bound on its log's error (None: no bound).
+
+        Past RUN_CELLS runs, block by block in closed form over sizes (:mod:`range_sums`),
+        O(|W|^2 log n) for |W| demonstrated values, every query at once; else, or when that
+        bound is not met, over the runs of starts (O(n |W|), float rounding only).
+        """
+        missing = [q for q in dict.fromkeys(queries) if q not in self._sums]
+        if missing:
+            closed = self._closed(missing) if self._closed_pays() else [None] * len(missing)
+            for query, found in zip(missing, closed):
+                self._sums[query] = found if found is not None else (
+                    self._run_measure(*query), None, None)
+        return [self._sums[q][:2] for q in queries]
+
+    def _closed_pays(self) -> bool:
+        """Whether the closed form is cheaper than the runs (and small enough to build)."""
+        w = len(self._positions)
+        return (len(self.family.value_set) * (2 * w + 2) > RUN_CELLS
+                and w * (w + 1) // 2 <= MAX_BLOCKS)
+
+    def _closed(self, queries: Sequence[tuple[Member, Member]]
+                ) -> list[Optional[tuple[WeightSum, float, tuple]]]:
+        """Return per query the closed-form sum, its bound and its pieces, or None (runs)."""
+        if self._blocks is None:
+            self._blocks = demonstrated_blocks(self._positions, self._counts)
+        windows = [(first, last) + ((_FAR, -_FAR) if span is None else span) + (q,)
+                   for q, (required, forbidden) in enumerate(queries)
+                   for first, last, span in self.family.windows(required, forbidden)]
+        if windows:
+            columns = window_pieces(self._positions, self._blocks, *np.array(
+                windows, dtype=np.int64).T)
+        else:
+            columns = tuple(np.zeros(0, dtype=np.int64) for _ in range(9))
+        found = closed_sums(self._tables, self.evidence.n, columns, columns[8], len(queries))
+        if len(queries) == 1:
+            return [None if found[0] is None else found[0] + (columns,)]
+        return [None if f is None else f + (None,) for f in found]
+
+    def _run_measure(self, required: Member, forbidden: Member) -> WeightSum:
+        """Sum the runs of starts (every size, every block of starts): O(n |W|)."""
         weights, _, begins, ends = self._runs(required, forbidden)
         if not len(weights):
             return WeightSum(NEG_INF, 0.0)
@@ -127,23 +180,43 @@ class IntervalWeights(MemberWeights):
         return WeightSum(float(top + math.log(total)), float((scaled * weights).sum() / total))
 
     def stream(self, required: Member, forbidden: Member) -> Iterator[Scored]:
+        # The heaviest range first, from the closed form's pieces when the sum had them (a
+        # report reads one member); the runs' full order only if read further.
+        self.bounded_measures([(required, forbidden)])
+        columns = self._sums[required, forbidden][2]
+        if columns is None and self._sums[required, forbidden][1] is not None:
+            columns = self._closed([(required, forbidden)])[0][2]
+        first = None
+        if columns is not None:
+            first = heaviest_range(self._tables, self.evidence.n, columns)
+            if first is None:
+                return
+            log_w, size, start = first
+            yield log_w, self.family.member(start, size)
+        yield from self._run_stream(required, forbidden, first)
+
+    def _run_stream(self, required: Member, forbidden: Member, skip: Optional[tuple]
+                    ) -> Iterator[Scored]:
+        """Yield the members by the runs: heaviest first (ties: smaller, then earlier)."""
         weights, sizes, begins, ends = self._runs(required, forbidden)
         if not len(weights):
             return
-        # Ties: smaller ranges, then earlier starts (the order an explicit list of them has).
-        # The heaviest runs first, sorted alone: a report reads one member, not the order of
-        # every run; the full order (which starts with the same runs) only if read further.
+        # The heaviest runs first, sorted alone; the full order (which starts with the same
+        # runs) only if read further. ``skip`` (log weight, size, start): already yielded.
         heaviest = np.flatnonzero(weights == weights.max())
         first = heaviest[np.lexsort((begins[heaviest], sizes[heaviest]))].tolist()
-        yield from self._run_members(first, weights, sizes, begins, ends)
+        yield from self._run_members(first, weights, sizes, begins, ends, skip)
         order = np.lexsort((begins, sizes, -weights))[len(first):].tolist()
-        yield from self._run_members(order, weights, sizes, begins, ends)
+        yield from self._run_members(order, weights, sizes, begins, ends, skip)
 
-    def _run_members(self, order, weights, sizes, begins, ends) -> Iterator[Scored]:
+    def _run_members(self, order, weights, sizes, begins, ends, skip: Optional[tuple]
+                     ) -> Iterator[Scored]:
         """Yield every member of the runs in ``order``, each run's starts in turn."""
         for k in order:
             log_w, size = float(weights[k]), int(sizes[k])
             for start in range(int(begins[k]), int(ends[k]) + 1):
+                if skip is not None and (size, start) == skip[1:]:
+                    continue
                 yield log_w, self.family.member(start, size)
 
     def likely_values(self, values: Sequence[Hashable], tolerance: float
@@ -162,6 +235,9 @@ class IntervalWeights(MemberWeights):
         n = len(self.family.value_set)
         if len(values) != n or n < 3:
             return values
+        kept = self._likely_by_bounds(values, tolerance)
+        if kept is not None:
+            return kept
         weights, sizes, begins, ends = self._runs(frozenset(), frozenset())
         if not len(weights):
             return values
@@ -182,3 +258,155 @@ class IntervalWeights(MemberWeights):
         window = tolerance * max(1.0, abs(log_best) + math.log(n)) * 2 + 1e-12
         keep = np.flatnonzero(share >= best * (1 - window) - 2 * error)
         return [values[k] for k in keep.tolist()]
+
+    def _likely_by_bounds(self, values: Sequence[Hashable], tolerance: float
+                          ) -> Optional[Sequence[Hashable]]:
+        """
+        Keep the demonstrated values that may be the most probable, when no gap can hold one.
+
+        In the gap between two demonstrated positions p < q a value x is in the ranges holding
+        p (fewer as x moves away from p: at most those holding p and p + 1), those holding q
+        but not p (at most those holding q - 1 and q, not p) and those within the gap (at
+        most those holding its centre, not p nor q): three closed-form sums bound the whole
+        gap. Every demonstrated value and gap in one batch of sums, with their error bounds;
+        None (then every position's share) when a bound is missing or a gap may hold the best.
+        """
+        if not self._closed_pays() or not len(self._positions):
+            return None
+        n, named = len(values), self.family.value_set.values
+        positions = self._positions.tolist()
+        empty: frozenset = frozenset()
+        queries = [(frozenset((named[p],)), empty) for p in positions]
+        gaps = []
+        edges = [-1] + positions + [n]
+        for left, right in zip(edges, edges[1:]):
+            if right - left < 2:
+                continue
+            first, last = left + 1, right - 1
+            outer = frozenset(named[p] for p in (left, right) if 0 <= p < n)
+            parts = [(frozenset((named[(first + last) // 2],)), outer)]
+            if left >= 0:
+                parts.append((frozenset((named[left], named[first])), empty))
+            if right < n:
+                parts.append((frozenset((named[last], named[right])),
+                              frozenset((named[left],)) if left >= 0 else empty))
+            gaps.append(parts)
+            queries += parts
+        steps = [((frozenset((named[q],)), frozenset((named[p],))),
+                  (frozenset((named[p],)), frozenset((named[q],))))
+                 for p, q in zip(positions, positions[1:])]
+        found = self.bounded_measures(queries + [x for pair in steps for x in pair])
+        self._steps = (positions, steps)
+        found = found[:len(queries)]
+        if any(error is None for _, error in found):
+            return None
+        bounds = dict(zip(queries, found))
+        lows = [bounds[q][0].log_total - bounds[q][1] for q in queries[:len(positions)]]
+        log_best = max(lows)
+        if log_best == NEG_INF:
+            return None
+        window = tolerance * max(1.0, abs(log_best) + math.log(n)) * 2 + 1e-12
+        threshold = log_best + math.log1p(-window)
+
+        def upper(parts) -> float:
+            logs = [bounds[q][0].log_total + bounds[q][1] for q in parts]
+            top = max(logs)
+            return NEG_INF if top == NEG_INF else top + math.log(sum(
+                math.exp(x - top) for x in logs))
+        if any(upper(parts) >= threshold for parts in gaps):
+            return None
+        kept = [p for p, q in zip(positions, queries)
+                if bounds[q][0].log_total + bounds[q][1] >= threshold]
+        return [values[p] for p in kept]
+
+    def heaviest_of(self, values: Sequence[Hashable]) -> Optional[int]:
+        """
+        Return the index of the most probable of ``values`` (the first of equals), or None.
+
+        The ranges holding v outweigh those holding u exactly when the ones holding v but not
+        u outweigh the ones holding u but not v: sums far smaller than either mass, so their
+        difference is not lost in the mass both share. Between demonstrated values the steps
+        from each to the next were summed with the shares (:meth:`likely_values`) and add up;
+        other values are set against the first in one batch. Decided only where a difference
+        exceeds its error bound; None when a bound is missing or two values may tie (then
+        the caller weighs them exactly).
+        """
+        place = [self.family.value_set.position(v) for v in values]
+        if self._steps is not None and set(place) <= set(self._steps[0]):
+            return self._heaviest_by_steps(place)
+        best, beaten = 0, set()
+        while True:
+            others = [k for k in range(len(values)) if k != best and k not in beaten]
+            single = [frozenset((v,)) for v in values]
+            found = self.bounded_measures([(single[k], single[best]) for k in others] + [
+                (single[best], single[k]) for k in others])
+            heavier = []
+            for k, (gained, error_gained), (lost, error_lost) in zip(
+                    others, found, found[len(others):]):
+                decided = _compare(gained, error_gained, lost, error_lost)
+                if decided is None:
+                    return None
+                if decided > 0 or decided == 0 and k < best:
+                    heavier.append(k)
+            beaten.update(k for k in others if k not in heavier)
+            beaten.add(best)
+            if not heavier:
+                return best
+            best = heavier[0]
+
+    def _heaviest_by_steps(self, place: Sequence[int]) -> Optional[int]:
+        """Decide :meth:`heaviest_of` for demonstrated values from the summed steps."""
+        positions, steps = self._steps
+        found = self.bounded_measures([x for pair in steps for x in pair])
+        if any(error is None for _, error in found):
+            return None
+        pairs = list(zip(found[0::2], found[1::2]))   # M(next) - M(this) = gained - lost
+        index = {p: k for k, p in enumerate(positions)}
+        best = 0
+        for k in range(1, len(place)):
+            here, there = index[place[k]], index[place[best]]
+            sign = _steps_sign(pairs[min(here, there):max(here, there)])
+            if sign is None:
+                return None
+            if (sign if here > there else -sign) > 0:
+                best = k
+        return best
+
+
+def _steps_sign(pairs: Sequence[tuple]) -> Optional[int]:
+    """Return the sign of the sum of (gained - lost) over ``pairs`` when bounds decide it."""
+    if len(pairs) == 1:
+        return _compare(*pairs[0][0], *pairs[0][1])
+    logs = [x.log_total for pair in pairs for x, _ in pair]
+    scale = max(logs)
+    if scale == NEG_INF:
+        return 0
+    total = error = size = 0.0
+    for (gained, e_gained), (lost, e_lost) in pairs:
+        if e_gained is None or e_lost is None:
+            return None
+        a, b = math.exp(gained.log_total - scale), math.exp(lost.log_total - scale)
+        total += a - b
+        size += a + b
+        error += a * math.expm1(e_gained + 4 * _EPS) + b * math.expm1(e_lost + 4 * _EPS)
+    error += 2 * len(pairs) * (_TINY + 2 * _EPS * size)
+    if abs(total) <= error:
+        return None
+    return 1 if total > 0 else -1
+
+
+def _compare(gained: WeightSum, error_gained: Optional[float], lost: WeightSum,
+             error_lost: Optional[float]) -> Optional[int]:
+    """Return the sign of gained - lost when their bounds decide it (0: both empty), or None."""
+    if error_gained is None or error_lost is None:
+        return None
+    if gained.log_total == lost.log_total == NEG_INF:
+        return 0    # neither set has a member: exactly as heavy
+    gap = gained.log_total - lost.log_total
+    if abs(gap) <= error_gained + error_lost:
+        return None
+    return 1 if gap > 0 else -1
+
+
+_EPS = float(np.finfo(float).eps)
+_TINY = 2.0 ** -1000

@@ -1,0 +1,357 @@
+# Copyright 2026 lfd_ambiguity contributors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+An interval family's posterior sums in closed form over sizes: one block of values at a time.
+
+A range of size k holding m of the n demonstrations weighs f_m(k) b^(n - m), with f_m(k) =
+prior(k) a(k)^m. The ranges covering exactly one block of demonstrated values (or none, in a
+gap between them) have their start in one run of positions and their end in another: a
+rectangle, whose ranges of size k number a trapezoid in k (pieces of slope +1, 0 and -1). So a
+block weighs sum_k count(k) f_m(k) over at most three k-ranges. Each f_m is kept as a pyramid
+of aligned sums (every 2^j consecutive sizes: their sum, and the sums weighted by the distance
+to either end of the run), so any k-range under any of those slopes is a sum of at most
+2 log2 n stored positive numbers: nothing cancels, and the rounding is bounded per call
+(:data:`~size_sums.SIZE_SUM_ERROR`; past it the caller sums its runs of starts instead). The
+pyramids depend on (n, rho, noise, m) only and are shared by every later state.
+"""
+
+from collections import OrderedDict
+from functools import lru_cache
+import math
+from typing import Optional
+
+import numpy as np
+
+from .member_weights import NEG_INF
+from .size_sums import SIZE_SUM_ERROR
+from ..feedback.semirings import WeightSum
+
+_EPS = float(np.finfo(float).eps)
+#: Absolute error of one scaled term whose float underflowed (subnormal or 0), generously.
+_TINY = 2.0 ** -1000
+#: Bytes the pyramids of one universe may hold (least recently used ones are rebuilt).
+TABLE_BYTES = 64 << 20
+#: Most blocks one closed-form sum weighs (beyond it the caller's runs are cheaper).
+MAX_BLOCKS = 200_000
+#: Most pyramids (distinct counts inside) one universe keeps.
+MAX_ROWS = 1024
+_QUANTITIES = 6     # f: sum, left-weighted, right-weighted; the same for f x (-log f)
+
+
+class SizeTables:
+    """The log prior and log a(k) of one universe by size, and the pyramids of its f_m."""
+
+    def __init__(self, n: int, relevant: float, noise: float) -> None:
+        self.n = n
+        # Log prior of one range by size 1..n (index 0 unused), in the explicit family's terms.
+        self.log_prior = np.array([NEG_INF] + [
+            (math.log(1 - relevant) if k == n else
+             math.log(relevant) - math.log(n - 1) - math.log(n - k + 1)) if n > 1 else 0.0
+            for k in range(1, n + 1)])
+        self.log_a = np.array([0.0] + [math.log((1 - noise) / k + noise / n)
+                                       for k in range(1, n + 1)])
+        for table in (self.log_prior, self.log_a):
+            table.flags.writeable = False
+        self.log_b = math.log(noise / n) if noise > 0 else NEG_INF
+        size = 1 << max(1, n.bit_length())     # a power of two above every size
+        self.width = size
+        self.levels = size.bit_length()          # level j: aligned runs of 2^j sizes
+        self.offsets = np.array([2 * size - (2 * size >> j) for j in range(self.levels)])
+        self._level = np.arange(self.levels, dtype=np.int64)
+        row_bytes = _QUANTITIES * 2 * size * 8
+        self.capacity = max(8, min(MAX_ROWS, TABLE_BYTES // row_bytes))
+        self._store = np.zeros((0, _QUANTITIES, 2 * size))
+        self._rows: 'OrderedDict[int, int]' = OrderedDict()
+        self.shift = np.zeros(0)
+        #: Per row: relative error of a term, and the largest -log f_m (for f x -log f).
+        self.term_error = np.zeros(0)
+        self.largest_log = np.zeros(0)
+        # The exponents' own float error: each log table entry is a few roundings of logs.
+        self._log_error = 4 * _EPS * (float(np.abs(self.log_prior[1:]).max()) + 4)
+        self._a_error = 4 * _EPS * (float(np.abs(self.log_a[1:]).max()) + 4)
+
+    def rows(self, counts: np.ndarray) -> Optional[np.ndarray]:
+        """Return the store row of each count inside (built on first use), or None: too many."""
+        distinct = np.unique(counts)
+        if len(distinct) > self.capacity:
+            return None
+        index = np.empty(len(distinct), dtype=np.int64)
+        for i, m in enumerate(distinct.tolist()):
+            row = self._rows.get(m)
+            if row is None:
+                row = self._build(m, distinct)
+            else:
+                self._rows.move_to_end(m)
+            index[i] = row
+        return index[np.searchsorted(distinct, counts)]
+
+    def _build(self, m: int, keep: np.ndarray) -> int:
+        """Fill a free (or the least recently used, not in ``keep``) row with f_m's pyramid."""
+        if len(self._rows) < self.capacity:
+            row = len(self._rows)
+            if row == len(self._store):     # grow by doubling, up to the capacity
+                grown = min(self.capacity, max(8, 2 * row))
+                self._store = np.concatenate((self._store, np.zeros(
+                    (grown - row,) + self._store.shape[1:])))
+                for name in ('shift', 'term_error', 'largest_log'):
+                    setattr(self, name, np.concatenate((getattr(self, name),
+                                                        np.zeros(grown - row))))
+        else:
+            old = next(k for k in self._rows if k not in set(keep.tolist()))
+            row = self._rows.pop(old)
+        exponent = self.log_prior[1:] + m * self.log_a[1:]
+        shift = float(exponent.max())
+        f = np.zeros(self.width)
+        f[1:self.n + 1] = np.exp(exponent - shift)
+        g = np.zeros(self.width)
+        g[1:self.n + 1] = f[1:self.n + 1] * -exponent
+        store = self._store[row]
+        for base, values in ((0, f), (3, g)):
+            total, left, right = values, np.zeros(self.width), np.zeros(self.width)
+            for j in range(self.levels):
+                start = self.offsets[j]
+                store[base, start:start + len(total)] = total
+                store[base + 1, start:start + len(total)] = left
+                store[base + 2, start:start + len(total)] = right
+                if len(total) == 1:
+                    break
+                half = float(1 << j)
+                a, b = total[0::2], total[1::2]
+                left = left[0::2] + left[1::2] + half * b
+                right = right[0::2] + right[1::2] + half * a
+                total = a + b
+        self.shift[row] = shift
+        # The exponent's error (log tables, m products, the shift), then exp's own.
+        self.term_error[row] = (self._log_error + m * self._a_error + 4 * _EPS * (
+            abs(shift) + abs(exponent).max()) + 4 * _EPS) * 1.01
+        self.largest_log[row] = float(-exponent.min())
+        self._rows[m] = row
+        return row
+
+    def piece_sums(self, rows: np.ndarray, low: np.ndarray, high: np.ndarray,
+                   slope: np.ndarray, anchor: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """
+        Return per piece sum_k count(k) f(k) and sum_k count(k) f(k) (-log f(k)), k = low..high.
+
+        count(k) = anchor + (k - low) for slope +1, anchor + (high - k) for -1, anchor for 0;
+        each piece is a sum of stored positive numbers (the aligned runs that tile low..high).
+        """
+        j = self._level
+        lo = (low[:, None] + ((1 << j) - 1)) >> j
+        hi = (high[:, None] + 1) >> j
+        live = lo < hi
+        left_piece, left_level = np.nonzero(live & (lo & 1 == 1))
+        right_piece, right_level = np.nonzero(live & (hi & 1 == 1))
+        piece = np.concatenate((left_piece, right_piece))
+        level = np.concatenate((left_level, right_level))
+        index = np.concatenate((lo[left_piece, left_level], hi[right_piece, right_level] - 1))
+        first = index << level
+        picked = self._store[rows[piece], :, self.offsets[level] + index]     # runs x 6
+        up, down = slope[piece] > 0, slope[piece] < 0
+        to_low = np.where(up, first - low[piece], 0)
+        to_high = np.where(down, high[piece] - first - (1 << level) + 1, 0)
+        times = anchor[piece] + to_low + to_high
+        out = []
+        for base in (0, 3):
+            run = times * picked[:, base] + np.where(up, picked[:, base + 1], np.where(
+                down, picked[:, base + 2], 0.0))
+            out.append(np.bincount(piece, run, minlength=len(low)))
+        return out[0], out[1]
+
+    def pyramid_error(self) -> float:
+        """Relative rounding of one piece's sums: the pyramid's levels and the query's sum."""
+        return (12 * self.levels + 16) * _EPS
+
+
+@lru_cache(maxsize=16)
+def size_tables(n: int, relevant: float, noise: float) -> SizeTables:
+    """Return the tables of one universe (depend on n, rho and the noise only), kept."""
+    return SizeTables(n, relevant, noise)
+
+
+def demonstrated_blocks(positions: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, ...]:
+    """
+    Return every block i..j of the demonstrated values (in order) and what bounds its ranges.
+
+    A range covers exactly the block i..j when it starts after the (i-1)-th value and at most
+    at the i-th, and ends at least at the j-th and before the (j+1)-th: (i, j, count inside,
+    earliest start, latest end), then per gap t (before the t-th value) its first and last.
+    """
+    w = len(positions)
+    i, j = np.triu_indices(w)
+    total = np.concatenate(([0], np.cumsum(counts)))
+    gap_first = np.concatenate(([0], positions + 1)).astype(np.int64)
+    gap_last = np.concatenate((positions - 1, [_FAR])).astype(np.int64)
+    return (i, j, total[j + 1] - total[i], gap_first[i], gap_last[j + 1], gap_first, gap_last)
+
+
+_FAR = 1 << 62      # beyond any position
+
+
+def window_pieces(positions: np.ndarray, blocks: tuple[np.ndarray, ...], first: np.ndarray,
+                  last: np.ndarray, span_first: np.ndarray, span_last: np.ndarray,
+                  query: np.ndarray) -> tuple[np.ndarray, ...]:
+    """
+    Return the pieces of the ranges within windows first..last holding span_first..span_last.
+
+    Windows without a span have span_first = _FAR, span_last = -_FAR (every range). Columns:
+    per piece its sizes low..high, the count of ranges of each size (``anchor`` + (k - low)
+    for slope +1, ``anchor`` + (high - k) for -1, ``anchor`` for 0), how many ranges it holds,
+    the demonstrations inside each, where its ranges start and end at the earliest (size k
+    starts at max(start, end - k + 1) at the earliest) and its query. Only the demonstrated
+    values within a window count: a range covers one block of them, or a part of one gap.
+    """
+    i, j, inside, start_first, end_last, gap_first, gap_last = blocks
+    low = np.searchsorted(positions, first)
+    high = np.searchsorted(positions, last, side='right')
+    free = span_first == _FAR
+    rectangles = []
+    if len(i):      # window x block: the blocks of the values within the window
+        w, b = np.nonzero((i[None, :] >= low[:, None]) & (j[None, :] < high[:, None]))
+        rectangles.append((np.maximum(start_first[b], first[w]),
+                           np.minimum(positions[i[b]], span_first[w]),
+                           np.maximum(positions[j[b]], span_last[w]),
+                           np.minimum(end_last[b], last[w]), inside[b], query[w]))
+    t = np.arange(len(gap_first))
+    w, g = np.nonzero((t[None, :] >= low[:, None]) & (t[None, :] <= high[:, None]))
+    gap_start = np.maximum(gap_first[g], first[w])
+    gap_end = np.minimum(gap_last[g], last[w])
+    spanned = ~free[w]      # the ranges holding the span and no demonstration: in one gap
+    rectangles.append((gap_start[spanned], np.minimum(gap_end, span_first[w])[spanned],
+                       np.maximum(gap_start, span_last[w])[spanned], gap_end[spanned],
+                       np.zeros(int(spanned.sum()), np.int64), query[w][spanned]))
+    parts = []
+    start, start_last, end, end_last, held, asked = (
+        np.concatenate([r[k] for r in rectangles]) for k in range(6))
+    keep = (start <= start_last) & (end <= end_last)
+    start, start_last, end, end_last, held, asked = (
+        x[keep] for x in (start, start_last, end, end_last, held, asked))
+    wa, we = start_last - start, end_last - end
+    smallest, largest = np.minimum(wa, we), np.maximum(wa, we)
+    k_min, k_max = end - start_last + 1, end_last - start + 1
+    r = smallest >= 1
+    ramp = smallest * (smallest + 1) // 2
+    ones = np.ones(int(r.sum()), np.int64)
+    parts += [
+        (k_min[r], (k_min + smallest - 1)[r], ones, ones, ramp[r], held[r], start[r], end[r],
+         asked[r]),
+        (k_min + smallest, k_min + largest, np.zeros_like(k_min), smallest + 1,
+         (largest - smallest + 1) * (smallest + 1), held, start, end, asked),
+        ((k_min + largest + 1)[r], k_max[r], -ones, ones, ramp[r], held[r], start[r], end[r],
+         asked[r])]
+    gap_start, gap_end, asked = gap_start[free[w]], gap_end[free[w]], query[w][free[w]]
+    length = gap_end - gap_start + 1     # every range within the gap: L - k + 1 of size k
+    keep = length >= 1
+    length, gap_start, asked = length[keep], gap_start[keep], asked[keep]
+    ones = np.ones_like(length)
+    parts.append((ones, length, -ones, ones, length * (length + 1) // 2, 0 * ones, gap_start,
+                  gap_start, asked))
+    return tuple(np.concatenate([p[k] for p in parts]) for k in range(9))
+
+
+def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
+                query: np.ndarray, queries: int
+                ) -> list[Optional[tuple[WeightSum, float]]]:
+    """
+    Return per query the total weight of its pieces (``Pieces.arrays``) and its log's bound.
+
+    Piece p belongs to query ``query[p]``; each range holding m of the n demonstrations
+    weighs f_m(k) b^(n - m). None for a query whose bound (on log Z, or relative on the mean
+    log weight) passes SIZE_SUM_ERROR, or every query when the tables cannot hold the counts:
+    the caller sums its runs instead.
+    """
+    low, high, slope, anchor, ranges, inside = columns[:6]
+    if tables.log_b == NEG_INF:     # without noise only the ranges holding every one weigh
+        keep = inside == n
+        low, high, slope, anchor, ranges, inside, query = (
+            x[keep] for x in (low, high, slope, anchor, ranges, inside, query))
+    empty: list[Optional[tuple[WeightSum, float]]] = [(WeightSum(NEG_INF, 0.0), 0.0)] * queries
+    if not len(low):
+        return empty
+    rows = tables.rows(inside)
+    if rows is None:
+        return [None] * queries
+    weighted, weighted_g = tables.piece_sums(rows, low, high, slope, anchor)
+    outside = n - inside
+    with np.errstate(invalid='ignore'):
+        missed = np.where(outside == 0, 0.0, outside * tables.log_b)
+    exponent = tables.shift[rows] + missed
+    top = np.full(queries, NEG_INF)
+    with np.errstate(divide='ignore'):
+        np.maximum.at(top, query, np.log(weighted) + exponent)
+    shown = np.isfinite(top)
+    offset = np.where(shown, top, 0.0)[query]
+    with np.errstate(over='ignore'):
+        factor = np.exp(exponent - offset)
+    parts = weighted * factor
+    mean_terms = (weighted_g - weighted * missed) * factor
+    # Rounding: the terms' exponents, the pyramid, the scales; the terms that underflowed.
+    relative = tables.term_error[rows] + tables.pyramid_error() + 4 * _EPS * (
+        np.abs(exponent) + np.abs(offset) + 4)
+    largest = tables.largest_log[rows] - missed
+    tiny = ranges * _TINY * factor
+    with np.errstate(invalid='ignore'):
+        error_parts = parts * relative + tiny
+        error_mean_parts = mean_terms * relative + tiny * (1 + largest) + parts * 4 * _EPS * (
+            largest + 4)
+    sums = [np.bincount(query, x, minlength=queries)
+            for x in (parts, mean_terms, error_parts, error_mean_parts)]
+    pieces = np.bincount(query, minlength=queries)
+    found: list[Optional[tuple[WeightSum, float]]] = []
+    for q in range(queries):
+        total = float(sums[0][q])
+        if not pieces[q]:
+            found.append(empty[q])
+            continue
+        if not shown[q] or not total > 0:
+            found.append(None)  # every piece underflowed: only the runs (in logs) can tell
+            continue
+        mean = -float(sums[1][q]) / total
+        error_log = 1.01 * (float(sums[2][q]) / total + (pieces[q] + 4) * _EPS)
+        error_mean = 1.01 * (float(sums[3][q]) / total + abs(mean) * error_log) + (
+            8 * _EPS * abs(mean))
+        if not error_log <= SIZE_SUM_ERROR or not error_mean <= SIZE_SUM_ERROR * max(
+                1.0, abs(mean)):
+            found.append(None)
+            continue
+        found.append((WeightSum(float(top[q]) + math.log(total), mean), error_log))
+    return found
+
+
+def heaviest_range(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...]
+                   ) -> Optional[tuple[float, int, int]]:
+    """
+    Return (log weight, size, start) of the heaviest range of the pieces, or None.
+
+    log prior(k) + m log a(k) is convex in k below n (both terms are), so over a piece's sizes
+    the heaviest is at an end (or the full range, k = n, whose prior is 1 - rho). Ties: the
+    smaller range, then the earlier start, as the runs' stream has them; the float is the runs'.
+    """
+    low, high, _, _, _, inside, start, end = columns[:8]
+    universe = tables.n
+    candidates = [(low, start, end, inside), (high, start, end, inside)]
+    below = (high == universe) & (high - 1 >= low)
+    candidates.append(((high - 1)[below], start[below], end[below], inside[below]))
+    size, first, last, held = (np.concatenate([c[i] for c in candidates]) for i in range(4))
+    outside = n - held
+    with np.errstate(invalid='ignore'):
+        missed = np.where(outside == 0, 0.0, outside * tables.log_b)
+    weights = tables.log_prior[size] + (held * tables.log_a[size] + missed)
+    if not len(weights) or weights.max() == NEG_INF:
+        return None
+    starts = np.maximum(first, last - size + 1)
+    best = np.flatnonzero(weights == weights.max())
+    pick = best[np.lexsort((starts[best], size[best]))[0]]
+    return float(weights[pick]), int(size[pick]), int(starts[pick])
