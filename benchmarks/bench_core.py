@@ -460,6 +460,9 @@ def flat_everywhere() -> None:
     print(f'intent ratio |V|=10^4 / |V|=10: '
           f'{median[worst, 10_000]["intent"] / median[worst, 10]["intent"]:.2f} ({worst}, '
           'the worst case)')
+    for case in cases:      # each case's own intent ratio, the worst one above included
+        print(f'{case} intent ratio |V|=10^4 / |V|=10: '
+              f'{median[case, 10_000]["intent"] / median[case, 10]["intent"]:.2f}')
 
 
 def _sum_case(size: int, noise: float, counts: list[int], forbidden: int

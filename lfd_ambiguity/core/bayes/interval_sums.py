@@ -185,7 +185,8 @@ class IntervalWeights(MemberWeights):
         self.bounded_measures([(required, forbidden)])
         columns = self._sums[required, forbidden][2]
         if columns is None and self._sums[required, forbidden][1] is not None:
-            columns = self._closed([(required, forbidden)])[0][2]
+            again = self._closed([(required, forbidden)])[0]    # summed in a batch: again
+            columns = None if again is None else again[2]
         first = None
         if columns is not None:
             first = heaviest_range(self._tables, self.evidence.n, columns)

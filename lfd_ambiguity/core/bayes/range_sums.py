@@ -72,7 +72,8 @@ class SizeTables:
         self._level = np.arange(self.levels, dtype=np.int64)
         row_bytes = _QUANTITIES * 2 * size * 8
         self.capacity = max(8, min(MAX_ROWS, TABLE_BYTES // row_bytes))
-        self._store = np.zeros((0, _QUANTITIES, 2 * size))
+        self._store = np.zeros((0, 2 * size, _QUANTITIES))
+        self._row_of = np.full(0, -1, dtype=np.int64)     # count inside -> row (-1: none)
         self._rows: 'OrderedDict[int, int]' = OrderedDict()
         self.shift = np.zeros(0)
         #: Per row: relative error of a term, and the largest -log f_m (for f x -log f).
@@ -84,18 +85,21 @@ class SizeTables:
 
     def rows(self, counts: np.ndarray) -> Optional[np.ndarray]:
         """Return the store row of each count inside (built on first use), or None: too many."""
+        if len(counts) and counts.max() < len(self._row_of):
+            rows = self._row_of[counts]
+            if rows.min() >= 0:
+                for m in set(counts.tolist()):
+                    self._rows.move_to_end(m)
+                return rows
         distinct = np.unique(counts)
         if len(distinct) > self.capacity:
             return None
-        index = np.empty(len(distinct), dtype=np.int64)
-        for i, m in enumerate(distinct.tolist()):
-            row = self._rows.get(m)
-            if row is None:
-                row = self._build(m, distinct)
-            else:
+        for m in distinct.tolist():
+            if m in self._rows:
                 self._rows.move_to_end(m)
-            index[i] = row
-        return index[np.searchsorted(distinct, counts)]
+            else:
+                self._build(m, distinct)
+        return self._row_of[counts]
 
     def _build(self, m: int, keep: np.ndarray) -> int:
         """Fill a free (or the least recently used, not in ``keep``) row with f_m's pyramid."""
@@ -111,6 +115,7 @@ class SizeTables:
         else:
             old = next(k for k in self._rows if k not in set(keep.tolist()))
             row = self._rows.pop(old)
+            self._row_of[old] = -1
         exponent = self.log_prior[1:] + m * self.log_a[1:]
         shift = float(exponent.max())
         f = np.zeros(self.width)
@@ -122,9 +127,9 @@ class SizeTables:
             total, left, right = values, np.zeros(self.width), np.zeros(self.width)
             for j in range(self.levels):
                 start = self.offsets[j]
-                store[base, start:start + len(total)] = total
-                store[base + 1, start:start + len(total)] = left
-                store[base + 2, start:start + len(total)] = right
+                store[start:start + len(total), base] = total
+                store[start:start + len(total), base + 1] = left
+                store[start:start + len(total), base + 2] = right
                 if len(total) == 1:
                     break
                 half = float(1 << j)
@@ -138,6 +143,10 @@ class SizeTables:
             abs(shift) + abs(exponent).max()) + 4 * _EPS) * 1.01
         self.largest_log[row] = float(-exponent.min())
         self._rows[m] = row
+        if m >= len(self._row_of):
+            self._row_of = np.concatenate((self._row_of, np.full(
+                max(m + 1, 2 * len(self._row_of)) - len(self._row_of), -1, dtype=np.int64)))
+        self._row_of[m] = row
         return row
 
     def piece_sums(self, rows: np.ndarray, low: np.ndarray, high: np.ndarray,
@@ -158,7 +167,8 @@ class SizeTables:
         level = np.concatenate((left_level, right_level))
         index = np.concatenate((lo[left_piece, left_level], hi[right_piece, right_level] - 1))
         first = index << level
-        picked = self._store[rows[piece], :, self.offsets[level] + index]     # runs x 6
+        flat = self._store.reshape(-1, _QUANTITIES)     # row r, place i: r x 2 width + i
+        picked = flat[rows[piece] * (2 * self.width) + self.offsets[level] + index]  # runs x 6
         up, down = slope[piece] > 0, slope[piece] < 0
         to_low = np.where(up, first - low[piece], 0)
         to_high = np.where(down, high[piece] - first - (1 << level) + 1, 0)
@@ -181,6 +191,14 @@ def size_tables(n: int, relevant: float, noise: float) -> SizeTables:
     return SizeTables(n, relevant, noise)
 
 
+@lru_cache(maxsize=64)
+def _pairs(w: int) -> tuple[np.ndarray, np.ndarray]:
+    """Return every i <= j below w (read only)."""
+    i, j = np.triu_indices(w)
+    i.flags.writeable = j.flags.writeable = False
+    return i, j
+
+
 def demonstrated_blocks(positions: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, ...]:
     """
     Return every block i..j of the demonstrated values (in order) and what bounds its ranges.
@@ -189,8 +207,7 @@ def demonstrated_blocks(positions: np.ndarray, counts: np.ndarray) -> tuple[np.n
     at the i-th, and ends at least at the j-th and before the (j+1)-th: (i, j, count inside,
     earliest start, latest end), then per gap t (before the t-th value) its first and last.
     """
-    w = len(positions)
-    i, j = np.triu_indices(w)
+    i, j = _pairs(len(positions))
     total = np.concatenate(([0], np.cumsum(counts)))
     gap_first = np.concatenate(([0], positions + 1)).astype(np.int64)
     gap_last = np.concatenate((positions - 1, [_FAR])).astype(np.int64)
@@ -217,48 +234,44 @@ def window_pieces(positions: np.ndarray, blocks: tuple[np.ndarray, ...], first: 
     low = np.searchsorted(positions, first)
     high = np.searchsorted(positions, last, side='right')
     free = span_first == _FAR
-    rectangles = []
-    if len(i):      # window x block: the blocks of the values within the window
-        w, b = np.nonzero((i[None, :] >= low[:, None]) & (j[None, :] < high[:, None]))
-        rectangles.append((np.maximum(start_first[b], first[w]),
-                           np.minimum(positions[i[b]], span_first[w]),
-                           np.maximum(positions[j[b]], span_last[w]),
-                           np.minimum(end_last[b], last[w]), inside[b], query[w]))
     t = np.arange(len(gap_first))
-    w, g = np.nonzero((t[None, :] >= low[:, None]) & (t[None, :] <= high[:, None]))
+    w, g = np.nonzero((t >= low[:, None]) & (t <= high[:, None]))
     gap_start = np.maximum(gap_first[g], first[w])
     gap_end = np.minimum(gap_last[g], last[w])
     spanned = ~free[w]      # the ranges holding the span and no demonstration: in one gap
-    rectangles.append((gap_start[spanned], np.minimum(gap_end, span_first[w])[spanned],
-                       np.maximum(gap_start, span_last[w])[spanned], gap_end[spanned],
-                       np.zeros(int(spanned.sum()), np.int64), query[w][spanned]))
-    parts = []
-    start, start_last, end, end_last, held, asked = (
-        np.concatenate([r[k] for r in rectangles]) for k in range(6))
-    keep = (start <= start_last) & (end <= end_last)
-    start, start_last, end, end_last, held, asked = (
-        x[keep] for x in (start, start_last, end, end_last, held, asked))
+    rectangles = [np.array((gap_start, np.minimum(gap_end, span_first[w]),
+                            np.maximum(gap_start, span_last[w]), gap_end, 0 * g, query[w])
+                           )[:, spanned]]
+    if len(i):      # window x block: the blocks of the values within the window
+        w_b, b = np.nonzero((i >= low[:, None]) & (j < high[:, None]))
+        rectangles.append(np.array((
+            np.maximum(start_first[b], first[w_b]), np.minimum(positions[i[b]], span_first[w_b]),
+            np.maximum(positions[j[b]], span_last[w_b]), np.minimum(end_last[b], last[w_b]),
+            inside[b], query[w_b])))
+    rectangle = np.concatenate(rectangles, axis=1)
+    rectangle = rectangle[:, (rectangle[0] <= rectangle[1]) & (rectangle[2] <= rectangle[3])]
+    start, start_last, end, end_last, held, asked = rectangle
     wa, we = start_last - start, end_last - end
     smallest, largest = np.minimum(wa, we), np.maximum(wa, we)
-    k_min, k_max = end - start_last + 1, end_last - start + 1
-    r = smallest >= 1
+    k_min = end - start_last + 1
     ramp = smallest * (smallest + 1) // 2
-    ones = np.ones(int(r.sum()), np.int64)
-    parts += [
-        (k_min[r], (k_min + smallest - 1)[r], ones, ones, ramp[r], held[r], start[r], end[r],
-         asked[r]),
-        (k_min + smallest, k_min + largest, np.zeros_like(k_min), smallest + 1,
-         (largest - smallest + 1) * (smallest + 1), held, start, end, asked),
-        ((k_min + largest + 1)[r], k_max[r], -ones, ones, ramp[r], held[r], start[r], end[r],
-         asked[r])]
+    ones = np.ones_like(k_min)
+    # Rising (empty when one side is a single position), flat, falling: low > high is empty.
+    trapezoid = np.concatenate((
+        np.concatenate((k_min, k_min + smallest, k_min + largest + 1)),
+        np.concatenate((k_min + smallest - 1, k_min + largest, end_last - start + 1)),
+        np.repeat(np.array([1, 0, -1]), len(k_min)),
+        np.concatenate((ones, smallest + 1, ones)),
+        np.concatenate((ramp, (largest - smallest + 1) * (smallest + 1), ramp)),
+        np.concatenate((held, held, held)), np.concatenate((start, start, start)),
+        np.concatenate((end, end, end)), np.concatenate((asked, asked, asked)))).reshape(9, -1)
     gap_start, gap_end, asked = gap_start[free[w]], gap_end[free[w]], query[w][free[w]]
     length = gap_end - gap_start + 1     # every range within the gap: L - k + 1 of size k
-    keep = length >= 1
-    length, gap_start, asked = length[keep], gap_start[keep], asked[keep]
     ones = np.ones_like(length)
-    parts.append((ones, length, -ones, ones, length * (length + 1) // 2, 0 * ones, gap_start,
-                  gap_start, asked))
-    return tuple(np.concatenate([p[k] for p in parts]) for k in range(9))
+    triangle = np.array((ones, length, -ones, ones, length * (length + 1) // 2, 0 * ones,
+                         gap_start, gap_start, asked))
+    pieces = np.concatenate((trapezoid, triangle), axis=1)
+    return tuple(pieces[:, pieces[0] <= pieces[1]])
 
 
 def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
@@ -288,27 +301,28 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
     with np.errstate(invalid='ignore'):
         missed = np.where(outside == 0, 0.0, outside * tables.log_b)
     exponent = tables.shift[rows] + missed
-    top = np.full(queries, NEG_INF)
     with np.errstate(divide='ignore'):
-        np.maximum.at(top, query, np.log(weighted) + exponent)
+        scaled = np.log(weighted) + exponent
+    if queries == 1:
+        top = np.array([scaled.max()])
+    else:
+        top = np.full(queries, NEG_INF)
+        np.maximum.at(top, query, scaled)
     shown = np.isfinite(top)
     offset = np.where(shown, top, 0.0)[query]
     with np.errstate(over='ignore'):
         factor = np.exp(exponent - offset)
     parts = weighted * factor
-    mean_terms = (weighted_g - weighted * missed) * factor
-    # Rounding: the terms' exponents, the pyramid, the scales; the terms that underflowed.
-    relative = tables.term_error[rows] + tables.pyramid_error() + 4 * _EPS * (
-        np.abs(exponent) + np.abs(offset) + 4)
-    largest = tables.largest_log[rows] - missed
-    tiny = ranges * _TINY * factor
+    mean_terms = (weighted_g - weighted * missed) * factor     # both terms >= 0
+    # Rounding, relative per term (the terms' exponents, the pyramid, the scales: at most the
+    # largest of each), and absolute for the terms that underflowed.
+    relative = float(tables.term_error[rows].max()) + tables.pyramid_error() + 4 * _EPS * (
+        float(np.abs(exponent).max()) + float(np.abs(offset).max()) + 4)
+    largest = float(tables.largest_log[rows].max()) - float(missed.min())
     with np.errstate(invalid='ignore'):
-        error_parts = parts * relative + tiny
-        error_mean_parts = mean_terms * relative + tiny * (1 + largest) + parts * 4 * _EPS * (
-            largest + 4)
-    sums = [np.bincount(query, x, minlength=queries)
-            for x in (parts, mean_terms, error_parts, error_mean_parts)]
-    pieces = np.bincount(query, minlength=queries)
+        tiny = ranges * _TINY * factor
+    sums = [np.bincount(query, x, minlength=queries) for x in (parts, mean_terms, tiny)]
+    pieces = np.bincount(query, ranges > 0, minlength=queries)
     found: list[Optional[tuple[WeightSum, float]]] = []
     for q in range(queries):
         total = float(sums[0][q])
@@ -319,8 +333,10 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
             found.append(None)  # every piece underflowed: only the runs (in logs) can tell
             continue
         mean = -float(sums[1][q]) / total
-        error_log = 1.01 * (float(sums[2][q]) / total + (pieces[q] + 4) * _EPS)
-        error_mean = 1.01 * (float(sums[3][q]) / total + abs(mean) * error_log) + (
+        mean_sum, tiny_sum = float(sums[1][q]), float(sums[2][q])
+        error_log = 1.01 * (relative + (tiny_sum / total) + (pieces[q] + 4) * _EPS)
+        error_mean = 1.01 * ((mean_sum * relative + tiny_sum * (1 + largest) + total * 4 * _EPS
+                              * (largest + 4)) / total + abs(mean) * error_log) + (
             8 * _EPS * abs(mean))
         if not error_log <= SIZE_SUM_ERROR or not error_mean <= SIZE_SUM_ERROR * max(
                 1.0, abs(mean)):
@@ -339,7 +355,9 @@ def heaviest_range(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...]
     the heaviest is at an end (or the full range, k = n, whose prior is 1 - rho). Ties: the
     smaller range, then the earlier start, as the runs' stream has them; the float is the runs'.
     """
-    low, high, _, _, _, inside, start, end = columns[:8]
+    low, high, _, _, ranges, inside, start, end = columns[:8]
+    some = ranges > 0
+    low, high, inside, start, end = low[some], high[some], inside[some], start[some], end[some]
     universe = tables.n
     candidates = [(low, start, end, inside), (high, start, end, inside)]
     below = (high == universe) & (high - 1 >= low)
