@@ -97,11 +97,10 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
         weights = factor.weights()
         values = weights.likely_values(factor.family.representative_values(
             _EMPTY, set(factor.counts)), TIE_TOLERANCE)
-        singles = [(frozenset((v,)), _EMPTY) for v in values]
-        if hasattr(weights, 'bounded_measures'):    # every value's sum in one batch
-            masses = [m.log_total for m, _ in weights.bounded_measures(singles)]
+        if hasattr(weights, 'log_masses'):    # every value's sum at once
+            masses = weights.log_masses(values)
         else:
-            masses = [weights.measure(*single).log_total for single in singles]
+            masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
         best.append(values[_first_best(factor, weights, values, masses)])
     return tuple(best)
 

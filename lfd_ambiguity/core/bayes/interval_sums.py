@@ -57,6 +57,8 @@ class IntervalWeights(MemberWeights):
         self._blocks: Optional[tuple] = None
         #: The demonstrated positions and, per neighbours p < q, the queries (q not p, p not q).
         self._steps: Optional[tuple[list[int], list[tuple]]] = None
+        #: log M({v}) and its error bound of the demonstrated values, from those steps.
+        self._shares: dict[tuple, tuple[float, float]] = {}
         position = self.family.value_set.position
         shown = sorted((position(v), c) for v, c in self.evidence.counts.items())
         self._positions = np.array([p for p, _ in shown], dtype=np.int64)
@@ -277,8 +279,8 @@ class IntervalWeights(MemberWeights):
         n, named = len(values), self.family.value_set.values
         positions = self._positions.tolist()
         empty: frozenset = frozenset()
-        queries = [(frozenset((named[p],)), empty) for p in positions]
-        gaps = []
+        singles = [(frozenset((named[p],)), empty) for p in positions]
+        queries, gaps = singles[:1], []
         edges = [-1] + positions + [n]
         for left, right in zip(edges, edges[1:]):
             if right - left < 2:
@@ -298,11 +300,16 @@ class IntervalWeights(MemberWeights):
                  for p, q in zip(positions, positions[1:])]
         found = self.bounded_measures(queries + [x for pair in steps for x in pair])
         self._steps = (positions, steps)
-        found = found[:len(queries)]
         if any(error is None for _, error in found):
             return None
-        bounds = dict(zip(queries, found))
-        lows = [bounds[q][0].log_total - bounds[q][1] for q in queries[:len(positions)]]
+        bounds = {q: (m.log_total, e) for q, (m, e) in zip(queries, found)}
+        # Each demonstrated value's share from the first's and the steps between neighbours.
+        shares = _shares_by_steps(bounds[singles[0]], found[len(queries):])
+        if shares is None:
+            return None
+        bounds.update(zip(singles, shares))
+        self._shares = dict(zip(singles, shares))
+        lows = [bounds[q][0] - bounds[q][1] for q in singles]
         log_best = max(lows)
         if log_best == NEG_INF:
             return None
@@ -310,14 +317,13 @@ class IntervalWeights(MemberWeights):
         threshold = log_best + math.log1p(-window)
 
         def upper(parts) -> float:
-            logs = [bounds[q][0].log_total + bounds[q][1] for q in parts]
+            logs = [bounds[q][0] + bounds[q][1] for q in parts]
             top = max(logs)
             return NEG_INF if top == NEG_INF else top + math.log(sum(
                 math.exp(x - top) for x in logs))
         if any(upper(parts) >= threshold for parts in gaps):
             return None
-        kept = [p for p, q in zip(positions, queries)
-                if bounds[q][0].log_total + bounds[q][1] >= threshold]
+        kept = [p for p, q in zip(positions, singles) if bounds[q][0] + bounds[q][1] >= threshold]
         return [values[p] for p in kept]
 
     def heaviest_of(self, values: Sequence[Hashable]) -> Optional[int]:
@@ -372,6 +378,40 @@ class IntervalWeights(MemberWeights):
             if (sign if here > there else -sign) > 0:
                 best = k
         return best
+
+    def log_masses(self, values: Sequence[Hashable]) -> list[float]:
+        """Return log M({v}) per value: from the steps where :meth:`likely_values` had them."""
+        singles = [(frozenset((v,)), frozenset()) for v in values]
+        missing = [q for q in singles if q not in self._shares]
+        found = dict(zip(missing, self.bounded_measures(missing)))
+        return [self._shares[q][0] if q in self._shares else found[q][0].log_total
+                for q in singles]
+
+
+def _shares_by_steps(first: tuple[float, float], steps: Sequence[tuple]
+                     ) -> Optional[list[tuple[float, float]]]:
+    """
+    Return (log M, error bound) of each demonstrated value from the first's and the steps.
+
+    M(next) = M(this) + M(next, not this) - M(this, not next): the steps are sums far below
+    the shares, so their rounding (bounded per step) hardly moves the first's bound; None when
+    a share is not positive beyond its error.
+    """
+    scale, error0 = first
+    if scale == NEG_INF:
+        return None
+    share, error = 1.0, math.expm1(error0) + _EPS
+    result = [(scale, error0)]
+    for (gained, e_gained), (lost, e_lost) in zip(steps[0::2], steps[1::2]):
+        a = math.exp(gained.log_total - scale)
+        b = math.exp(lost.log_total - scale)
+        share += a - b
+        error += (a * math.expm1(e_gained + 4 * _EPS) + b * math.expm1(e_lost + 4 * _EPS)
+                  + 2 * _TINY + 4 * _EPS * (share + a + b))
+        if not share > 2 * error:
+            return None
+        result.append((scale + math.log(share), 1.01 * error / share + 2 * _EPS))
+    return result
 
 
 def _steps_sign(pairs: Sequence[tuple]) -> Optional[int]:

@@ -278,7 +278,7 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
                 query: np.ndarray, queries: int
                 ) -> list[Optional[tuple[WeightSum, float]]]:
     """
-    Return per query the total weight of its pieces (``Pieces.arrays``) and its log's bound.
+    Return per query the total weight of its pieces (:func:`window_pieces`), its log's bound.
 
     Piece p belongs to query ``query[p]``; each range holding m of the n demonstrations
     weighs f_m(k) b^(n - m). None for a query whose bound (on log Z, or relative on the mean
@@ -323,27 +323,21 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
         tiny = ranges * _TINY * factor
     sums = [np.bincount(query, x, minlength=queries) for x in (parts, mean_terms, tiny)]
     pieces = np.bincount(query, ranges > 0, minlength=queries)
-    found: list[Optional[tuple[WeightSum, float]]] = []
-    for q in range(queries):
-        total = float(sums[0][q])
-        if not pieces[q]:
-            found.append(empty[q])
-            continue
-        if not shown[q] or not total > 0:
-            found.append(None)  # every piece underflowed: only the runs (in logs) can tell
-            continue
-        mean = -float(sums[1][q]) / total
-        mean_sum, tiny_sum = float(sums[1][q]), float(sums[2][q])
-        error_log = 1.01 * (relative + (tiny_sum / total) + (pieces[q] + 4) * _EPS)
+    total, mean_sum, tiny_sum = sums
+    with np.errstate(divide='ignore', invalid='ignore'):
+        mean = -mean_sum / total
+        error_log = 1.01 * (relative + tiny_sum / total + (pieces + 4) * _EPS)
         error_mean = 1.01 * ((mean_sum * relative + tiny_sum * (1 + largest) + total * 4 * _EPS
-                              * (largest + 4)) / total + abs(mean) * error_log) + (
-            8 * _EPS * abs(mean))
-        if not error_log <= SIZE_SUM_ERROR or not error_mean <= SIZE_SUM_ERROR * max(
-                1.0, abs(mean)):
-            found.append(None)
-            continue
-        found.append((WeightSum(float(top[q]) + math.log(total), mean), error_log))
-    return found
+                              * (largest + 4)) / total + np.abs(mean) * error_log) + (
+            8 * _EPS * np.abs(mean))
+        log_total = top + np.log(total)
+    # Kept: a positive total within both bounds; empty: no range at all; else None (runs).
+    kept = shown & (total > 0) & (error_log <= SIZE_SUM_ERROR) & (
+        error_mean <= SIZE_SUM_ERROR * np.maximum(1.0, np.abs(mean)))
+    columns = zip(log_total.tolist(), mean.tolist(), error_log.tolist(), kept.tolist(),
+                  pieces.tolist(), empty)
+    return [(WeightSum(lt, m), e) if k else None if p else nothing
+            for lt, m, e, k, p, nothing in columns]
 
 
 def heaviest_range(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...]
