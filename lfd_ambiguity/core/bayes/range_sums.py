@@ -30,6 +30,7 @@ pyramids depend on (n, rho, noise, m) only and are shared by every later state.
 from collections import OrderedDict
 from functools import lru_cache
 import math
+import threading
 from typing import Optional
 
 import numpy as np
@@ -75,6 +76,8 @@ class SizeTables:
         self._store = np.zeros((0, 2 * size, _QUANTITIES))
         self._row_of = np.full(0, -1, dtype=np.int64)     # count inside -> row (-1: none)
         self._rows: 'OrderedDict[int, int]' = OrderedDict()
+        #: Held while rows are looked up, built or read (several sessions may share a universe).
+        self.lock = threading.Lock()
         self.shift = np.zeros(0)
         #: Per row: relative error of a term, and the largest -log f_m (for f x -log f).
         self.term_error = np.zeros(0)
@@ -205,13 +208,15 @@ def demonstrated_blocks(positions: np.ndarray, counts: np.ndarray) -> tuple[np.n
 
     A range covers exactly the block i..j when it starts after the (i-1)-th value and at most
     at the i-th, and ends at least at the j-th and before the (j+1)-th: (i, j, count inside,
-    earliest start, latest end), then per gap t (before the t-th value) its first and last.
+    earliest start, latest end), then per gap t (before the t-th value) its first and last,
+    the blocks' first and last positions and the gaps' indices.
     """
     i, j = _pairs(len(positions))
     total = np.concatenate(([0], np.cumsum(counts)))
     gap_first = np.concatenate(([0], positions + 1)).astype(np.int64)
     gap_last = np.concatenate((positions - 1, [_FAR])).astype(np.int64)
-    return (i, j, total[j + 1] - total[i], gap_first[i], gap_last[j + 1], gap_first, gap_last)
+    return (i, j, total[j + 1] - total[i], gap_first[i], gap_last[j + 1], gap_first, gap_last,
+            positions[i], positions[j], np.arange(len(gap_first)))
 
 
 _FAR = 1 << 62      # beyond any position
@@ -230,11 +235,10 @@ def window_pieces(positions: np.ndarray, blocks: tuple[np.ndarray, ...], first: 
     starts at max(start, end - k + 1) at the earliest) and its query. Only the demonstrated
     values within a window count: a range covers one block of them, or a part of one gap.
     """
-    i, j, inside, start_first, end_last, gap_first, gap_last = blocks
+    i, j, inside, start_first, end_last, gap_first, gap_last, at_i, at_j, t = blocks
     low = np.searchsorted(positions, first)
     high = np.searchsorted(positions, last, side='right')
     free = span_first == _FAR
-    t = np.arange(len(gap_first))
     w, g = np.nonzero((t >= low[:, None]) & (t <= high[:, None]))
     gap_start = np.maximum(gap_first[g], first[w])
     gap_end = np.minimum(gap_last[g], last[w])
@@ -245,8 +249,8 @@ def window_pieces(positions: np.ndarray, blocks: tuple[np.ndarray, ...], first: 
     if len(i):      # window x block: the blocks of the values within the window
         w_b, b = np.nonzero((i >= low[:, None]) & (j < high[:, None]))
         rectangles.append(np.array((
-            np.maximum(start_first[b], first[w_b]), np.minimum(positions[i[b]], span_first[w_b]),
-            np.maximum(positions[j[b]], span_last[w_b]), np.minimum(end_last[b], last[w_b]),
+            np.maximum(start_first[b], first[w_b]), np.minimum(at_i[b], span_first[w_b]),
+            np.maximum(at_j[b], span_last[w_b]), np.minimum(end_last[b], last[w_b]),
             inside[b], query[w_b])))
     rectangle = np.concatenate(rectangles, axis=1)
     rectangle = rectangle[:, (rectangle[0] <= rectangle[1]) & (rectangle[2] <= rectangle[3])]
@@ -293,14 +297,17 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
     empty: list[Optional[tuple[WeightSum, float]]] = [(WeightSum(NEG_INF, 0.0), 0.0)] * queries
     if not len(low):
         return empty
-    rows = tables.rows(inside)
-    if rows is None:
-        return [None] * queries
-    weighted, weighted_g = tables.piece_sums(rows, low, high, slope, anchor)
+    with tables.lock:   # a row is rebuilt in place when evicted: read it while it is ours
+        rows = tables.rows(inside)
+        if rows is None:
+            return [None] * queries
+        weighted, weighted_g = tables.piece_sums(rows, low, high, slope, anchor)
+        shift, term_error = tables.shift[rows], float(tables.term_error[rows].max())
+        largest = float(tables.largest_log[rows].max())
     outside = n - inside
     with np.errstate(invalid='ignore'):
         missed = np.where(outside == 0, 0.0, outside * tables.log_b)
-    exponent = tables.shift[rows] + missed
+    exponent = shift + missed
     with np.errstate(divide='ignore'):
         scaled = np.log(weighted) + exponent
     if queries == 1:
@@ -316,9 +323,9 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
     mean_terms = (weighted_g - weighted * missed) * factor     # both terms >= 0
     # Rounding, relative per term (the terms' exponents, the pyramid, the scales: at most the
     # largest of each), and absolute for the terms that underflowed.
-    relative = float(tables.term_error[rows].max()) + tables.pyramid_error() + 4 * _EPS * (
+    relative = term_error + tables.pyramid_error() + 4 * _EPS * (
         float(np.abs(exponent).max()) + float(np.abs(offset).max()) + 4)
-    largest = float(tables.largest_log[rows].max()) - float(missed.min())
+    largest -= float(missed.min())
     with np.errstate(invalid='ignore'):
         tiny = ranges * _TINY * factor
     sums = [np.bincount(query, x, minlength=queries) for x in (parts, mean_terms, tiny)]
