@@ -213,3 +213,22 @@ def test_the_intent_over_ten_thousand_values_is_neither_refused_nor_a_scan(monke
         chosen.append(factorised_best_instance(factors)[0])
     assert scanned == []
     assert chosen == ['v1', 'v2', 'v2', 'v3', 'v3', 'v4', 'v4', 'v3', 'v3', 'v2']
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(3, 40), st.lists(st.integers(0, 39), min_size=1, max_size=6))
+def test_the_windows_the_intent_gives_its_sums_are_the_familys(n, shown):
+    values = _order(n)
+    weights = IntervalWeights(IntervalFamily(values), 0.5, Evidence(n, _counts(values, shown),
+                                                                    0.05))
+    given_windows: dict = {}
+    closed = weights._closed
+
+    def checked(queries, known=None):
+        given_windows.update(known or {})
+        return closed(queries, known)
+    weights._closed, weights._closed_pays = checked, lambda: True
+    weights.likely_values(list(values.values), 1e-9)
+    assert given_windows
+    for query, windows in given_windows.items():
+        assert windows == weights.family.windows(*query), query

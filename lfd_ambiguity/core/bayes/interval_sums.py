@@ -25,7 +25,7 @@ span (always so without noise).
 """
 
 import math
-from typing import Hashable, Iterator, Optional, Sequence
+from typing import Hashable, Iterator, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -129,18 +129,21 @@ class IntervalWeights(MemberWeights):
     def measure(self, required: Member, forbidden: Member) -> WeightSum:
         return self.bounded_measures([(required, forbidden)])[0][0]
 
-    def bounded_measures(self, queries: Sequence[tuple[Member, Member]]
+    def bounded_measures(self, queries: Sequence[tuple[Member, Member]],
+                         windows: Optional[Mapping[tuple, list]] = None
                          ) -> list[tuple[WeightSum, Optional[float]]]:
         """
         Return measure(R, X) of each query and a bound on its log's error (None: no bound).
 
         Past RUN_CELLS runs, block by block in closed form over sizes (:mod:`range_sums`),
         O(|W|^2 log n) for |W| demonstrated values, every query at once; else, or when that
-        bound is not met, over the runs of starts (O(n |W|), float rounding only).
+        bound is not met, over the runs of starts (O(n |W|), float rounding only). ``windows``:
+        a query's ``IntervalFamily.windows``, when the caller knows them.
         """
         missing = [q for q in dict.fromkeys(queries) if q not in self._sums]
         if missing:
-            closed = self._closed(missing) if self._closed_pays() else [None] * len(missing)
+            closed = self._closed(missing, windows) if self._closed_pays() else [None] * len(
+                missing)
             for query, found in zip(missing, closed):
                 self._sums[query] = found if found is not None else (
                     self._run_measure(*query), None, None)
@@ -152,14 +155,17 @@ class IntervalWeights(MemberWeights):
         return (len(self.family.value_set) * (2 * w + 2) > RUN_CELLS
                 and w * (w + 1) // 2 <= MAX_BLOCKS)
 
-    def _closed(self, queries: Sequence[tuple[Member, Member]]
+    def _closed(self, queries: Sequence[tuple[Member, Member]],
+                known: Optional[Mapping[tuple, list]] = None
                 ) -> list[Optional[tuple[WeightSum, float, tuple]]]:
         """Return per query the closed-form sum, its bound and its pieces, or None (runs)."""
         if self._blocks is None:
             self._blocks = demonstrated_blocks(self._positions, self._counts)
+        known = known or {}
         windows = [(first, last) + ((_FAR, -_FAR) if span is None else span) + (q,)
-                   for q, (required, forbidden) in enumerate(queries)
-                   for first, last, span in self.family.windows(required, forbidden)]
+                   for q, query in enumerate(queries)
+                   for first, last, span in (known[query] if query in known
+                                             else self.family.windows(*query))]
         if windows:
             columns = window_pieces(self._positions, self._blocks, *np.array(
                 windows, dtype=np.int64).T)
@@ -281,24 +287,32 @@ class IntervalWeights(MemberWeights):
         empty: frozenset = frozenset()
         singles = [(frozenset((named[p],)), empty) for p in positions]
         queries, gaps = singles[:1], []
+        # Each sum's window (first, last, span), as IntervalFamily.windows has them.
+        windows = {singles[0]: [(0, n - 1, (positions[0], positions[0]))]}
         edges = [-1] + positions + [n]
         for left, right in zip(edges, edges[1:]):
             if right - left < 2:
                 continue
             first, last = left + 1, right - 1
+            centre = (first + last) // 2
             outer = frozenset(named[p] for p in (left, right) if 0 <= p < n)
-            parts = [(frozenset((named[(first + last) // 2],)), outer)]
+            parts = [(frozenset((named[centre],)), outer)]
+            windows[parts[0]] = [(first, last, (centre, centre))]
             if left >= 0:
                 parts.append((frozenset((named[left], named[first])), empty))
+                windows[parts[-1]] = [(0, n - 1, (left, first))]
             if right < n:
                 parts.append((frozenset((named[last], named[right])),
                               frozenset((named[left],)) if left >= 0 else empty))
+                windows[parts[-1]] = [(first, n - 1, (last, right))]
             gaps.append(parts)
             queries += parts
         steps = [((frozenset((named[q],)), frozenset((named[p],))),
                   (frozenset((named[p],)), frozenset((named[q],))))
                  for p, q in zip(positions, positions[1:])]
-        found = self.bounded_measures(queries + [x for pair in steps for x in pair])
+        for (up, down), p, q in zip(steps, positions, positions[1:]):
+            windows[up], windows[down] = [(p + 1, n - 1, (q, q))], [(0, q - 1, (p, p))]
+        found = self.bounded_measures(queries + [x for pair in steps for x in pair], windows)
         self._steps = (positions, steps)
         if any(error is None for _, error in found):
             return None
