@@ -36,7 +36,7 @@ from collections import OrderedDict
 from functools import lru_cache
 from itertools import combinations, islice
 import math
-from typing import Any, Callable, Hashable, Iterator, Mapping, Optional, Sequence
+from typing import Any, Callable, Hashable, Iterator, Mapping, Optional, Sequence, TypeVar
 
 import numpy as np
 
@@ -50,6 +50,7 @@ Member = frozenset[Hashable]
 Scored = tuple[float, Member]
 NEG_INF = -math.inf
 _new = object.__new__
+_T = TypeVar('_T')
 #: Largest value set (or instance space, for Ĥ) whose binomial sums the posterior runs.
 POSTERIOR_MAX_UNIVERSE = 20_000
 #: Most (count inside, size) cells one power-set sum may hold (memory bound, 8 bytes each).
@@ -123,6 +124,13 @@ class Evidence:
         return sum(c for v, c in self.counts.items() if v in member)
 
 
+def shallow_copy(obj: _T) -> _T:
+    """Return a new ``type(obj)`` holding ``obj``'s attributes: copy.copy without its protocol."""
+    copied = _new(type(obj))
+    copied.__dict__.update(obj.__dict__)
+    return copied
+
+
 class MemberWeights(ABC):
     """The weighted members of one parameter's cart set."""
 
@@ -165,8 +173,7 @@ class MemberWeights(ABC):
         """Weigh the same members by new evidence (same universe and noise), sharing the prior."""
         assert evidence.noise == self.evidence.noise and evidence.universe == (
             self.evidence.universe), 'the prior tables depend on the universe and the noise'
-        weighed = _new(type(self))      # copy.copy's shallow copy, without its reduce protocol
-        weighed.__dict__.update(self.__dict__)
+        weighed = shallow_copy(self)
         weighed.evidence = evidence
         weighed._forget()
         return weighed

@@ -26,14 +26,14 @@ the same factors for its per-parameter weights, and runs the exact programme of
 """
 
 from dataclasses import dataclass
-from functools import singledispatch
+from functools import lru_cache, singledispatch
 from itertools import islice
 import math
 from typing import Hashable, Iterable, Mapping, Optional, Sequence
 
 from .family_weights import family_weights
 from .member_weights import (every_value, Evidence, Member, MemberWeights, no_weight,
-                             POSTERIOR_MAX_UNIVERSE, Scored, value_set_too_large)
+                             POSTERIOR_MAX_UNIVERSE, Scored, shallow_copy, value_set_too_large)
 from .noisy_sums import most_shown_first, noisy_by_size
 from .power_set_sums import noise_free_power_set, noisy_power_set
 from .preference import Preference
@@ -43,7 +43,6 @@ from ..spaces.hypothesis_spaces import CartesianSpace
 from ..spaces.value_sets import Instance, Primitive
 
 _EMPTY: frozenset = frozenset()
-_new = object.__new__
 _LN2 = math.log(2)
 
 
@@ -71,22 +70,19 @@ class PosteriorSummary:
     most_probable_probability: float
 
 
-#: The weights without evidence of each (family, prior, noise): the prior tables, shared by
-#: every factor of that family (each weighs them by its own counts via with_evidence).
-_PRIORS: dict[tuple[int, float, float], tuple[CartSetFamily, MemberWeights]] = {}
+#: How many (family, prior, noise) weights without evidence are kept (families by identity).
 PRIORS_KEPT = 256
 
 
+@lru_cache(maxsize=PRIORS_KEPT)
 def prior_weights(family: CartSetFamily, relevant: float, noise: float) -> MemberWeights:
-    """Return the family's weights without evidence, built once per (family, prior, noise)."""
-    key = (id(family), relevant, noise)
-    kept = _PRIORS.get(key)
-    if kept is None or kept[0] is not family:
-        if len(_PRIORS) >= PRIORS_KEPT:
-            _PRIORS.clear()
-        kept = _PRIORS[key] = (family, family_weights(
-            family, relevant, Evidence(len(family.value_set.values), {}, noise)))
-    return kept[1]
+    """
+    Return the family's weights without evidence, built once per (family, prior, noise).
+
+    The prior tables are shared by every factor of that family (each weighs them by its own
+    counts via with_evidence).
+    """
+    return family_weights(family, relevant, Evidence(len(family.value_set.values), {}, noise))
 
 
 class ParameterFactor:
@@ -122,8 +118,7 @@ class ParameterFactor:
 
     def snapshot(self) -> 'ParameterFactor':
         """Return a copy that later counts leave as it is (the tables and weights shared)."""
-        copied = _new(type(self))
-        copied.__dict__.update(self.__dict__)     # copy.copy's result, a few times faster
+        copied = shallow_copy(self)
         copied.counts = dict(self.counts)
         return copied
 
@@ -282,8 +277,7 @@ class PosteriorFactors:
 
     def snapshot(self) -> 'PosteriorFactors':
         """Return a copy of the factors as they are: O(parameters + distinct values)."""
-        copied = _new(type(self))
-        copied.__dict__.update(self.__dict__)
+        copied = shallow_copy(self)
         copied.factors = [f.snapshot() for f in self.factors]
         return copied
 
