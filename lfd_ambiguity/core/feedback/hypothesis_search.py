@@ -30,7 +30,6 @@ from typing import Callable, Hashable, Iterator, Optional, Sequence
 from .budget import check_deadline, ComplexityError, compute_budget, expired
 
 Member = frozenset[Hashable]
-Scored = tuple[float, Member]
 #: Hypotheses the search may pop (and reject) before it gives up.
 SEARCH_BUDGET = 200_000
 #: Pops between two looks at the clock.
@@ -58,6 +57,10 @@ class Complement:
         return self.whole - self.dropped
 
 
+#: What a stream offers: a score and a member, a member of nearly every value as a Complement.
+Offered = tuple[float, 'Member | Complement']
+
+
 def listed(member: 'Member | Complement') -> Member:
     """Return ``member`` as a frozenset (a Complement is listed, a frozenset is itself)."""
     return member.listed() if isinstance(member, Complement) else member
@@ -66,8 +69,7 @@ def listed(member: 'Member | Complement') -> Member:
 class LazyList:
     """A stream read on demand, each member with the negatives whose value it holds (bits)."""
 
-    def __init__(self, stream: Iterator[tuple[float, 'Member | Complement']],
-                 values: Sequence[Hashable]) -> None:
+    def __init__(self, stream: Iterator[Offered], values: Sequence[Hashable]) -> None:
         self._stream = stream
         #: Each value some negative names on this stream's parameter: the bits of those.
         self._bits: dict[Hashable, int] = {}
@@ -103,7 +105,7 @@ class Found:
     truncated: bool
 
 
-def best_first(streams: Sequence[Iterator[tuple[float, 'Member | Complement']]],
+def best_first(streams: Sequence[Iterator[Offered]],
                negatives: Sequence[Sequence[Hashable]], limit: int,
                budget: int = SEARCH_BUDGET) -> Found:
     """
@@ -116,7 +118,7 @@ def best_first(streams: Sequence[Iterator[tuple[float, 'Member | Complement']]],
         return _best_first(streams, negatives, limit, budget)
 
 
-def _best_first(streams: Sequence[Iterator[tuple[float, 'Member | Complement']]],
+def _best_first(streams: Sequence[Iterator[Offered]],
                 negatives: Sequence[Sequence[Hashable]], limit: int, budget: int) -> Found:
     lists = [LazyList(s, [n[axis] for n in negatives]) for axis, s in enumerate(streams)]
     if limit <= 0 or not all(lst.reach(0) for lst in lists):
