@@ -65,8 +65,8 @@ def cart_set_state(cart_set: CartSetReport, max_digits: int = MAX_DECIMAL_DIGITS
     """
     Build the message of one parameter's cart set (its size as a decimal up to max_digits).
 
-    Unchecked (the default), its fields are set directly: keyword parsing and five property
-    setters cost three times as much, one message per parameter per new value.
+    Unchecked (the default), its fields are set directly, past the constructor's keyword
+    parsing and property setters: one message per parameter per new value (docs/benchmarks.md).
     """
     size = cart_set.size
     if _CHECK_FIELDS:
@@ -98,15 +98,10 @@ def _fill_state(msg: AmbiguityMsg, report: SpaceReport, stamp: Time, max_digits:
     Set every field of ``msg`` that may change without the cart sets changing.
 
     ``filled``: the report ``msg`` was last filled from (same ``max_digits``): the parts it
-    shares with ``report`` (the same ambiguity, the same posterior report: immutable) are
-    already in ``msg`` and are not set again.
-
-    Not a :class:`~lfd_ambiguity.core.last_value.LastValue`: nothing is made from a key and
-    given back; one message per primitive is written over in place, group by group, against
-    the report it holds. Identity tells an unchanged part: the core hands out the same object
-    for it (a space's ambiguity, the learner's kept posterior report); a new equal one is only
-    set again. The counts are ints, compared by ==.
+    shares with ``report`` (the same ambiguity or posterior report object) are not set again.
     """
+    # Not a LastValue: one message is written over in place, part by part. The core hands out
+    # the same object for an unchanged part; a new equal one is only set again.
     msg.stamp = stamp
     msg.demonstrations = report.demonstrations
     if filled is None or filled.ambiguity is not report.ambiguity:
