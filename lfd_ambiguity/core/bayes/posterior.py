@@ -121,10 +121,8 @@ class Posterior:
         return tuple(instance) if self.cartesian else (instance,)
 
     def _terms(self, extra: Optional[Instance]) -> list[ParameterTerms[WeightSum]]:
-        key = self._key(extra) if extra is not None else None
         terms = []
-        for k, p in enumerate(self.parameters):
-            hard = p.hard | ({key[k]} if key is not None else frozenset())
+        for p, hard in zip(self.parameters, self._required(extra)):
             if p.family is not None:
                 count = p.family.count_members
             else:
@@ -133,11 +131,11 @@ class Posterior:
             # Values no evidence names weigh alike in a symmetric family (and in Ĥ).
             named = frozenset(p.weights.evidence.counts) if (
                 p.family is None or p.family.symmetric) else None
-            terms.append(ParameterTerms(frozenset(hard), p.weights.measure, count, named))
+            terms.append(ParameterTerms(hard, p.weights.measure, count, named))
         return terms
 
     def _required(self, extra: Optional[Instance]) -> list[frozenset]:
-        """Per parameter, the values every member holds (and ``extra``'s value, if given)."""
+        """Per parameter, the values every member holds and ``extra``'s (``p.hard`` if held)."""
         if extra is None:
             return [p.hard for p in self.parameters]
         return [p.hard if v in p.hard else p.hard | {v}
@@ -150,15 +148,14 @@ class Posterior:
             return constrained_total(self._terms(extra), self._negatives(), semiring)
         # No negatives: a product over the parameters, in order, stopping at the first empty;
         # a parameter that already holds extra's value gives the normaliser's part again.
-        key = self._key(extra) if extra is not None else None
         result = semiring.one
-        for k, p in enumerate(self.parameters):
-            if key is None or key[k] in p.hard:
+        for k, (p, hard) in enumerate(zip(self.parameters, self._required(extra))):
+            if hard is p.hard:
                 part = self._parts.get(k)
                 if part is None:
                     part = self._parts[k] = p.weights.measure(p.hard, _EMPTY)
             else:
-                part = p.weights.measure(p.hard | {key[k]}, _EMPTY)
+                part = p.weights.measure(hard, _EMPTY)
             result = semiring.mul(result, part)
             if semiring.is_zero(result):
                 return semiring.zero
