@@ -322,7 +322,7 @@ def posterior_report(demonstrations: int = 60) -> None:
         print(f'   {name:36s} {statistics.median(times) * 1e6:8.1f} us')
 
 
-def _session(size: int, parameters: int, distinct: bool = False):
+def _session(size: int, parameters: int, distinct: bool = False) -> tuple[Any, tuple[str, ...]]:
     """
     Return a session (journal off) of one power-set primitive and its parameter names.
 
