@@ -15,6 +15,7 @@
 """The report after negatives within one compute budget: past it the posterior says why not."""
 
 import time
+from typing import Optional
 
 from lfd_ambiguity.core import Journal, primitives_config, TeachingSession
 from lfd_ambiguity.core.bayes import posterior as posterior_module
@@ -31,7 +32,7 @@ CONFIG = {'primitives': ['grip'], 'grip': {
     'b': {'values': [f'b{k}' for k in range(18)]}}}
 
 
-def _session(journal=None, noise: float = 0.0) -> TeachingSession:
+def _session(journal: Optional[Journal] = None, noise: float = 0.0) -> TeachingSession:
     config = {**CONFIG, 'grip': {**CONFIG['grip'], 'noise': noise}}
     return TeachingSession(primitives_config(config), journal)
 
