@@ -42,7 +42,8 @@ factors) for the configured primitives, grip and Section 3 first.
 8. The sums behind 7, one parameter at |V| = 10 against 10^4 (issue 12, round 5): the noisy
    power-set measure (eps 0.05; 12 demonstrations over 9 values, then 60 over 9) and the
    noise-free measure of the members avoiding one forbidden value (after a wrong verdict),
-   each from fresh evidence (lines "<sum> ratio |V|=10^4 / |V|=10: <x>").
+   each from fresh evidence, the last also with its kept sums dropped before each call
+   ("not kept": a new demonstration count) (lines "<sum> ratio |V|=10^4 / |V|=10: <x>").
 
 Timings are medians of many repeats, the compared cases interleaved so load on a shared
 machine hits both alike. Run: ``make bench-core`` (or python benchmarks/bench_core.py).
@@ -544,25 +545,35 @@ def negatives_worst_case() -> None:
               f'{" / ".join(available)})')
 
 
-def _sum_case(size: int, noise: float, counts: list[int], forbidden: int
+def _sum_case(size: int, noise: float, counts: list[int], forbidden: int, cold: bool = False
               ) -> Callable[[], int]:
-    """Return one measure from fresh evidence: values v0.. shown ``counts`` times each."""
+    """
+    Return one measure from fresh evidence: values v0.. shown ``counts`` times each.
+
+    ``cold``: the kept forbidden-value sums are dropped before each (as for a new count n).
+    """
     from lfd_ambiguity.core.bayes.member_weights import Evidence, PowerSetWeights
+    from lfd_ambiguity.core.bayes.tail_sums import avoiding_size_sum
+    forget = getattr(avoiding_size_sum, 'cache_clear', lambda: None)  # (older trees keep none)
     values = tuple(f'v{k}' for k in range(size))
     evidence = Evidence(size, {values[k]: c for k, c in enumerate(counts)}, noise)
     weights = PowerSetWeights(size, lambda: values, 0.5, evidence)
     avoided = frozenset(values[len(counts):len(counts) + forbidden])
 
     def run() -> int:
+        if cold:
+            forget()
         weights.with_evidence(evidence).measure(frozenset(), avoided)
         return 1
     return run
 
 
-#: The sums of section 8: (noise, counts of the demonstrated values, forbidden values).
+#: The sums of section 8: (noise, counts of the demonstrated values, forbidden values[, cold]).
 SUM_CASES = {'noisy power-set sum (12 over 9 values)': (0.05, [2, 2, 2, 1, 1, 1, 1, 1, 1], 0),
              'noisy power-set sum (60 over 9 values)': (0.05, [7, 7, 7, 7, 7, 7, 6, 6, 6], 0),
-             'sum avoiding a forbidden value': (0.0, [2, 2, 2, 1, 1, 1, 1, 1, 1], 1)}
+             'sum avoiding a forbidden value': (0.0, [2, 2, 2, 1, 1, 1, 1, 1, 1], 1),
+             'sum avoiding a forbidden value, not kept': (0.0, [2, 2, 2, 1, 1, 1, 1, 1, 1], 1,
+                                                          True)}
 
 
 def sums_flat() -> None:

@@ -82,3 +82,20 @@ def test_the_size_tables_log_factorials_are_within_a_few_ulps_at_ten_thousand():
     worst = max(abs(float(table[k]) - math.lgamma(k + 1)) / math.ulp(max(1.0, table[k]))
                 for k in range(0, 10_001, 7))
     assert worst <= 4       # a cumulative sum of logs drifts by tens of ulps here
+
+
+def test_the_benchmarks_forbidden_value_sum_is_kept_and_the_exact_rational_sum():
+    """Nine base values, one forbidden, 12 demonstrations: a head of 119 sizes, then the tail."""
+    universe, base, forbidden, n, relevant = 2000, 9, 1, 12, 0.5
+    avoiding_size_sum.cache_clear()
+    got = avoiding_size_sum(universe, relevant, base, forbidden, n)
+    assert avoiding_size_sum(universe, relevant, base, forbidden, n) is got   # kept
+    assert tail_start(universe, base + forbidden) == 128
+    others = universe - base - forbidden
+    classes = [(math.comb(others, s - base), oracles._power_set_prior(
+        universe, s, Fraction(relevant)) * Fraction(1, s ** n))
+        for s in range(base, universe - forbidden + 1)]
+    total = sum(c * w for c, w in classes)
+    mean = sum(float(c * w / total) * _log(w) for c, w in classes)
+    assert abs(got.log_total - _log(total)) <= 1e-10
+    assert abs(got.mean_log - mean) <= 1e-10 * abs(mean)

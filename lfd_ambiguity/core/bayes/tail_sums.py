@@ -117,6 +117,51 @@ def power_sums_between(universe: int, start: int, noise: float, low: int, high: 
     return sums
 
 
+#: How many forbidden-value sums are kept: one per (|V|, prior, base, forbidden, demonstrations).
+AVOIDING_SUMS_KEPT = 4096
+
+
+@lru_cache(maxsize=1024)
+def _avoiding_layout(universe: int, relevant: Optional[float], base: int, forbidden: int
+                     ) -> Optional[tuple]:
+    """
+    Return what :func:`avoiding_size_sum` needs besides n, or None when M leaves no tail.
+
+    M, the tail's two polynomial rows (signed, absolute), the power sums' first p offset, the
+    tail's constant log scale, and the head's rows: log count + log rho - log C(N, s) and
+    log s per size, with 1, log rho - log C(N, s) and log s as columns for its moments.
+    """
+    named = base + forbidden
+    start = tail_start(universe, named)
+    if start is None:
+        return None
+    signed, absolute = tail_polynomials(universe, named, start)
+    rows = np.vstack((signed[forbidden], absolute[forbidden]))
+    rows.flags.writeable = False
+    if relevant is None or universe == 1:
+        log_rho = -math.log(universe)
+    else:
+        log_rho = math.log(relevant) - math.log(universe - 1)
+    log_falling = math.fsum(math.log(universe - i) for i in range(named))
+    log_m = math.log(start)
+    scale = log_rho - log_falling + base * log_m + forbidden * math.log(universe)
+    # The head: C(N - b - x, s - b) members of size s for s = max(b, 1)..M-1.
+    lf = log_factorial_table(universe)
+    others = universe - named
+    sizes = np.arange(max(base, 1), start)
+    held = sizes - base
+    live = held <= others
+    sizes, held = sizes[live], held[live]
+    constant = log_rho - log_choose_table(universe)[sizes]
+    log_sizes = np.log(sizes.astype(float))
+    counted = lf[others] - lf[held] - lf[others - held] + constant
+    moments = np.column_stack((np.ones(sizes.size), constant, log_sizes))
+    for array in (counted, log_sizes, moments):
+        array.flags.writeable = False
+    return start, rows, scale, log_rho, log_m, counted, log_sizes, moments
+
+
+@lru_cache(maxsize=AVOIDING_SUMS_KEPT)
 def avoiding_size_sum(universe: int, relevant: Optional[float], base: int, forbidden: int,
                       n: int) -> Optional[WeightSum]:
     """
@@ -126,25 +171,21 @@ def avoiding_size_sum(universe: int, relevant: Optional[float], base: int, forbi
     C(N - b - x, s - b) members of size s weigh rho_s / C(N, s) s^-n, and their count over
     C(N, s) is P_b(s) P_x(N - s) / P_{b+x}(N); the wildcard holds a forbidden value. The sizes
     below M are summed one by one, the rest in closed form; None when the measured bound
-    exceeds SIZE_SUM_ERROR or M leaves no tail (then sum every size).
+    exceeds SIZE_SUM_ERROR or M leaves no tail (then sum every size). A pure function of its
+    arguments, kept (as :func:`~size_sums.noise_free_size_sum`): parameters alike share it.
     """
-    named = base + forbidden
-    start = tail_start(universe, named)
-    if start is None or forbidden < 1 or base + forbidden > universe:
+    if forbidden < 1 or base + forbidden > universe:
         return None
-    signed, absolute = tail_polynomials(universe, named, start)
-    signed, absolute = signed[forbidden], absolute[forbidden]
+    layout = _avoiding_layout(universe, relevant, base, forbidden)
+    if layout is None:
+        return None
+    start, rows, scale, log_rho, log_m, counted, log_sizes, moments = layout
+    named = base + forbidden
     sums = power_sums_between(universe, start, 0.0, n - named, n)[::-1]    # p = n - j
-    r0, r_choose, r_log = signed @ sums
-    a0, a_choose, a_log = absolute @ np.abs(sums)
-    if relevant is None or universe == 1:
-        log_rho = -math.log(universe)
-    else:
-        log_rho = math.log(relevant) - math.log(universe - 1)
-    log_falling = math.fsum(math.log(universe - i) for i in range(named))
-    log_m = math.log(start)
-    scale = (log_rho - log_falling + base * log_m + forbidden * math.log(universe)
-             - n * log_m)
+    # U and U log C are positive, U log a = -U log s negative: |sums| @ |row| negates the last.
+    (r0, r_choose, r_log), (a0, a_choose, a_log) = (rows @ sums).tolist()
+    a_log = -a_log
+    scale -= n * log_m
     # log w = log rho - log C(N, s) - n log s; log a(s) = -log s without noise.
     tail_weighted = log_rho * r0 - r_choose + n * r_log
     combine = TERM_ERROR * max(named, n) * math.log(universe / start) + SUM_ERROR + (
@@ -154,22 +195,20 @@ def avoiding_size_sum(universe: int, relevant: Optional[float], base: int, forbi
         8 * _EPS * abs(tail_weighted))
     if not r0 > 0 or not tail_weighted < 0:
         return None
-    # The head: C(N - b - x, s - b) members of size s for s = max(b, 1)..M-1.
-    lf = log_factorial_table(universe)
-    others = universe - named
-    sizes = np.arange(max(base, 1), start)
-    held = sizes - base
-    live = held <= others
-    sizes, held = sizes[live], held[live]
-    log_w = (log_rho - log_choose_table(universe)[sizes]) - n * np.log(sizes.astype(float))
-    terms = lf[others] - lf[held] - lf[others - held] + log_w
+    terms = counted - n * log_sizes
     top = max(float(terms.max()) if terms.size else -math.inf, scale + math.log(r0))
-    head = np.exp(terms - top)
+    # The head's moments: its total, and its weight times log rho - log C(N, s) and log s.
+    head_total, head_constant, head_logs = (np.exp(terms - top) @ moments).tolist() if (
+        terms.size) else (0.0, 0.0, 0.0)
     tail_share = math.exp(scale - top)
-    total = float(head.sum()) + tail_share * r0
-    weighted = float(head @ log_w) + tail_share * tail_weighted
-    error = (tail_share * tail_error + 8 * _EPS * total) / total
-    error_weighted = (tail_share * tail_weighted_error + 8 * _EPS * abs(weighted)) / abs(weighted)
+    total = head_total + tail_share * r0
+    # Both parts of the head's weighted sum are <= 0: nothing cancels between them.
+    weighted = (head_constant - n * head_logs) + tail_share * tail_weighted
+    # Every head term is positive (or of one sign), a dot product of m of them within m eps.
+    head_error = (terms.size + 8) * _EPS
+    error = (tail_share * tail_error + head_error * total) / total
+    error_weighted = (tail_share * tail_weighted_error + head_error * abs(weighted)) / abs(
+        weighted)
     if error > SIZE_SUM_ERROR or error + error_weighted > SIZE_SUM_ERROR:
         return None
     return WeightSum(top + math.log(total), weighted / total)
