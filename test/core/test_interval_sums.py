@@ -232,3 +232,39 @@ def test_the_windows_the_intent_gives_its_sums_are_the_familys(n, shown):
     assert given_windows
     for query, windows in given_windows.items():
         assert windows == weights.family.windows(*query), query
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(2, 25), st.lists(st.integers(0, 24), min_size=1, max_size=5, unique=True),
+       st.lists(st.tuples(st.integers(0, 24), st.integers(0, 24), st.integers(0, 24),
+                          st.integers(0, 3), st.booleans(), st.integers(0, 2)),
+                min_size=1, max_size=5))
+def test_the_pieces_of_the_windows_count_every_range_once_by_size_and_count_inside(
+        n, shown, windows):
+    positions = np.array(sorted(p for p in shown if p < n) or [0], dtype=np.int64)
+    counts = np.array([1 + p % 3 for p in positions.tolist()], dtype=np.int64)
+    count_at = dict(zip(positions.tolist(), counts.tolist()))
+    rows, expected = [], {}
+    for a, b, centre, width, spanned, query in windows:
+        first, last = sorted((a % n, b % n))
+        span = (min(max(centre % n, first), last),) * 2
+        span = (span[0], min(last, span[0] + width)) if spanned else None
+        rows.append((first, last) + (span or (range_sums._FAR, -range_sums._FAR)) + (query,))
+        for start in range(first, last + 1):
+            for end in range(start, last + 1):
+                if span is None or start <= span[0] and end >= span[1]:
+                    held = sum(c for p, c in count_at.items() if start <= p <= end)
+                    key = (query, end - start + 1, held)
+                    expected[key] = expected.get(key, 0) + 1
+    pieces = range_sums.window_pieces(
+        positions, range_sums.demonstrated_blocks(positions, counts),
+        *np.array(rows, dtype=np.int64).T)
+    got: dict = {}
+    for low, high, slope, anchor, ranges, held, _, _, query in pieces.T.tolist():
+        sizes = range(low, high + 1)
+        per_size = [anchor + (k - low if slope > 0 else high - k if slope < 0 else 0)
+                    for k in sizes]
+        assert sum(per_size) == ranges and min(per_size) > 0
+        for k, c in zip(sizes, per_size):
+            got[query, k, held] = got.get((query, k, held), 0) + c
+    assert got == expected

@@ -170,7 +170,7 @@ class IntervalWeights(MemberWeights):
             columns = window_pieces(self._positions, self._blocks, *np.array(
                 windows, dtype=np.int64).T)
         else:
-            columns = tuple(np.zeros(0, dtype=np.int64) for _ in range(9))
+            columns = np.zeros((9, 0), dtype=np.int64)
         found = closed_sums(self._tables, self.evidence.n, columns, columns[8], len(queries))
         if len(queries) == 1:
             return [None if found[0] is None else found[0] + (columns,)]

@@ -71,6 +71,9 @@ class SizeTables:
         self.levels = size.bit_length()          # level j: aligned runs of 2^j sizes
         self.offsets = np.array([2 * size - (2 * size >> j) for j in range(self.levels)])
         self._level = np.arange(self.levels, dtype=np.int64)
+        self._run_sizes = 1 << self._level      # sizes in one aligned run of each level
+        #: Added before the shifts of the pieces' low and high (ceil of low, floor of high + 1).
+        self._rounding = np.array((self._run_sizes - 1, np.ones_like(self._level)))[:, None, :]
         row_bytes = _QUANTITIES * 2 * size * 8
         self.capacity = max(8, min(MAX_ROWS, TABLE_BYTES // row_bytes))
         self._store = np.zeros((0, 2 * size, _QUANTITIES))
@@ -160,28 +163,32 @@ class SizeTables:
         count(k) = anchor + (k - low) for slope +1, anchor + (high - k) for -1, anchor for 0;
         each piece is a sum of stored positive numbers (the aligned runs that tile low..high).
         """
-        j = self._level
-        lo = (low[:, None] + ((1 << j) - 1)) >> j
-        hi = (high[:, None] + 1) >> j
-        live = lo < hi
-        left_piece, left_level = np.nonzero(live & (lo & 1 == 1))
-        right_piece, right_level = np.nonzero(live & (hi & 1 == 1))
-        piece = np.concatenate((left_piece, right_piece))
-        level = np.concatenate((left_level, right_level))
-        index = np.concatenate((lo[left_piece, left_level], hi[right_piece, right_level] - 1))
+        return self.stacked_piece_sums(rows, np.array((low, high, slope, anchor)))
+
+    def stacked_piece_sums(self, rows: np.ndarray, columns: np.ndarray
+                           ) -> tuple[np.ndarray, np.ndarray]:
+        """Return :meth:`piece_sums` of the pieces whose low, high, slope, anchor are rows."""
+        # Per level j: lo = ceil(low / 2^j), hi = floor((high + 1) / 2^j), the aligned runs
+        # lo..hi-1 within low..high; at each level the left end's run when lo is odd, then
+        # the right end's when hi is odd (side 0, then 1), as a segment tree takes them.
+        ends = (columns[:2, :, None] + self._rounding) >> self._level
+        side, piece, level = np.nonzero((ends[0] < ends[1]) & (ends & 1 == 1))
+        index = ends[side, piece, level] - side
         first = index << level
         flat = self._store.reshape(-1, _QUANTITIES)     # row r, place i: r x 2 width + i
         picked = flat[rows[piece] * (2 * self.width) + self.offsets[level] + index]  # runs x 6
-        up, down = slope[piece] > 0, slope[piece] < 0
-        to_low = np.where(up, first - low[piece], 0)
-        to_high = np.where(down, high[piece] - first - (1 << level) + 1, 0)
-        times = anchor[piece] + to_low + to_high
-        out = []
-        for base in (0, 3):
-            run = times * picked[:, base] + np.where(up, picked[:, base + 1], np.where(
-                down, picked[:, base + 2], 0.0))
-            out.append(np.bincount(piece, run, minlength=len(low)))
-        return out[0], out[1]
+        low, high, slope, anchor = columns[:, piece]
+        up, down = slope > 0, slope < 0
+        to_low = np.where(up, first - low, 0)
+        to_high = np.where(down, high - first - self._run_sizes[level] + 1, 0)
+        times = anchor + to_low + to_high
+        # Both quantities (f, f x -log f) at once: columns 0, 3 the sums, 1, 4 and 2, 5 the
+        # sums weighted by the distance to the left and to the right end.
+        run = times[:, None] * picked[:, 0::3] + np.where(up[:, None], picked[:, 1::3], np.where(
+            down[:, None], picked[:, 2::3], 0.0))
+        pieces = len(rows)
+        return (np.bincount(piece, run[:, 0], minlength=pieces),
+                np.bincount(piece, run[:, 1], minlength=pieces))
 
     def pyramid_error(self) -> float:
         """Relative rounding of one piece's sums: the pyramid's levels and the query's sum."""
@@ -195,6 +202,14 @@ def size_tables(n: int, relevant: float, noise: float) -> SizeTables:
 
 
 @lru_cache(maxsize=64)
+def _quantity_offsets(queries: int) -> np.ndarray:
+    """Return 0, q, 2q, 3q as a column: the bins of four quantities of q queries."""
+    offsets = np.arange(0, 4 * queries, queries)[:, None]
+    offsets.flags.writeable = False
+    return offsets
+
+
+@lru_cache(maxsize=64)
 def _pairs(w: int) -> tuple[np.ndarray, np.ndarray]:
     """Return every i <= j below w (read only)."""
     i, j = np.triu_indices(w)
@@ -202,83 +217,96 @@ def _pairs(w: int) -> tuple[np.ndarray, np.ndarray]:
     return i, j
 
 
-def demonstrated_blocks(positions: np.ndarray, counts: np.ndarray) -> tuple[np.ndarray, ...]:
+def demonstrated_blocks(positions: np.ndarray, counts: np.ndarray) -> np.ndarray:
     """
-    Return every block i..j of the demonstrated values (in order) and what bounds its ranges.
+    Return every gap and every block i..j of the demonstrated values (in order) as one table.
 
     A range covers exactly the block i..j when it starts after the (i-1)-th value and at most
-    at the i-th, and ends at least at the j-th and before the (j+1)-th: (i, j, count inside,
-    earliest start, latest end), then per gap t (before the t-th value) its first and last,
-    the blocks' first and last positions and the gaps' indices.
+    at the i-th, and ends at least at the j-th and before the (j+1)-th; a range within the gap
+    t (before the t-th value) starts and ends in it. Rows: earliest and latest start, earliest
+    and latest end, count inside, and the first and last value index of the entry (a gap t:
+    t and t - 1), so that a window holding the values low..high-1 takes the entries whose
+    first index is >= low and last < high. The gaps come first, then the blocks.
     """
     i, j = _pairs(len(positions))
     total = np.concatenate(([0], np.cumsum(counts)))
     gap_first = np.concatenate(([0], positions + 1)).astype(np.int64)
     gap_last = np.concatenate((positions - 1, [_FAR])).astype(np.int64)
-    return (i, j, total[j + 1] - total[i], gap_first[i], gap_last[j + 1], gap_first, gap_last,
-            positions[i], positions[j], np.arange(len(gap_first)))
+    t = np.arange(len(gap_first))
+    table = np.concatenate((
+        np.array((gap_first, gap_last, gap_first, gap_last, 0 * t, t, t - 1)),
+        np.array((gap_first[i], positions[i], positions[j], gap_last[j + 1],
+                  total[j + 1] - total[i], i, j), dtype=np.int64)), axis=1)
+    table.flags.writeable = False
+    return table
 
 
 _FAR = 1 << 62      # beyond any position
+#: Per trapezoid segment (rising, flat, falling): its slope.
+_SLOPES = np.array([[1], [0], [-1]])
 
 
-def window_pieces(positions: np.ndarray, blocks: tuple[np.ndarray, ...], first: np.ndarray,
+def window_pieces(positions: np.ndarray, blocks: np.ndarray, first: np.ndarray,
                   last: np.ndarray, span_first: np.ndarray, span_last: np.ndarray,
-                  query: np.ndarray) -> tuple[np.ndarray, ...]:
+                  query: np.ndarray) -> np.ndarray:
     """
     Return the pieces of the ranges within windows first..last holding span_first..span_last.
 
-    Windows without a span have span_first = _FAR, span_last = -_FAR (every range). Columns:
+    Windows without a span have span_first = _FAR, span_last = -_FAR (every range). Rows:
     per piece its sizes low..high, the count of ranges of each size (``anchor`` + (k - low)
     for slope +1, ``anchor`` + (high - k) for -1, ``anchor`` for 0), how many ranges it holds,
     the demonstrations inside each, where its ranges start and end at the earliest (size k
     starts at max(start, end - k + 1) at the earliest) and its query. Only the demonstrated
     values within a window count: a range covers one block of them, or a part of one gap.
     """
-    i, j, inside, start_first, end_last, gap_first, gap_last, at_i, at_j, t = blocks
     low = np.searchsorted(positions, first)
     high = np.searchsorted(positions, last, side='right')
-    free = span_first == _FAR
-    w, g = np.nonzero((t >= low[:, None]) & (t <= high[:, None]))
-    gap_start = np.maximum(gap_first[g], first[w])
-    gap_end = np.minimum(gap_last[g], last[w])
-    spanned = ~free[w]      # the ranges holding the span and no demonstration: in one gap
-    rectangles = [np.array((gap_start, np.minimum(gap_end, span_first[w]),
-                            np.maximum(gap_start, span_last[w]), gap_end, 0 * g, query[w])
-                           )[:, spanned]]
-    if len(i):      # window x block: the blocks of the values within the window
-        w_b, b = np.nonzero((i >= low[:, None]) & (j < high[:, None]))
-        rectangles.append(np.array((
-            np.maximum(start_first[b], first[w_b]), np.minimum(at_i[b], span_first[w_b]),
-            np.maximum(at_j[b], span_last[w_b]), np.minimum(end_last[b], last[w_b]),
-            inside[b], query[w_b])))
-    rectangle = np.concatenate(rectangles, axis=1)
-    rectangle = rectangle[:, (rectangle[0] <= rectangle[1]) & (rectangle[2] <= rectangle[3])]
-    start, start_last, end, end_last, held, asked = rectangle
+    entry, w = np.nonzero((blocks[5][:, None] >= low) & (blocks[6][:, None] < high))
+    s_lo, s_hi, e_lo, e_hi, held = blocks[:5, entry]
+    first, last, span_first, span_last, query = first[w], last[w], span_first[w], span_last[w], (
+        query[w])
+    # Earliest and latest start and end within the window and around its span (for a block
+    # its values lie within the window already: the window's bounds change nothing there).
+    start = np.maximum(s_lo, first)
+    end_last = np.minimum(e_hi, last)
+    start_last = np.minimum(np.minimum(s_hi, last), span_first)
+    end = np.maximum(np.maximum(e_lo, first), span_last)
+    # A gap in a window without a span: every range within it, L - k + 1 of size k.
+    within = (entry <= len(positions)) & (span_first == _FAR)
+    rectangle = np.array((start, start_last, end, end_last, held, query))
+    triangles = rectangle[:, within] if within.any() else None
+    start, start_last, end, end_last, held, asked = rectangle[
+        :, ~within & (start <= start_last) & (end <= end_last)]
     wa, we = start_last - start, end_last - end
     smallest, largest = np.minimum(wa, we), np.maximum(wa, we)
     k_min = end - start_last + 1
     ramp = smallest * (smallest + 1) // 2
-    ones = np.ones_like(k_min)
     # Rising (empty when one side is a single position), flat, falling: low > high is empty.
-    trapezoid = np.concatenate((
-        np.concatenate((k_min, k_min + smallest, k_min + largest + 1)),
-        np.concatenate((k_min + smallest - 1, k_min + largest, end_last - start + 1)),
-        np.repeat(np.array([1, 0, -1]), len(k_min)),
-        np.concatenate((ones, smallest + 1, ones)),
-        np.concatenate((ramp, (largest - smallest + 1) * (smallest + 1), ramp)),
-        np.concatenate((held, held, held)), np.concatenate((start, start, start)),
-        np.concatenate((end, end, end)), np.concatenate((asked, asked, asked)))).reshape(9, -1)
-    gap_start, gap_end, asked = gap_start[free[w]], gap_end[free[w]], query[w][free[w]]
-    length = gap_end - gap_start + 1     # every range within the gap: L - k + 1 of size k
-    ones = np.ones_like(length)
-    triangle = np.array((ones, length, -ones, ones, length * (length + 1) // 2, 0 * ones,
-                         gap_start, gap_start, asked))
-    pieces = np.concatenate((trapezoid, triangle), axis=1)
-    return tuple(pieces[:, pieces[0] <= pieces[1]])
+    trapezoid = np.empty((9, 3, len(k_min)), dtype=np.int64)
+    trapezoid[0, 0] = k_min
+    np.add(k_min, smallest, out=trapezoid[0, 1])
+    np.add(k_min, largest + 1, out=trapezoid[0, 2])
+    np.subtract(trapezoid[0, 1], 1, out=trapezoid[1, 0])
+    np.add(k_min, largest, out=trapezoid[1, 1])
+    np.add(trapezoid[1, 1], smallest, out=trapezoid[1, 2])     # end_last - start + 1
+    trapezoid[2] = _SLOPES
+    trapezoid[3] = 1
+    np.add(smallest, 1, out=trapezoid[3, 1])
+    trapezoid[4, 0] = trapezoid[4, 2] = ramp
+    np.multiply(largest - smallest + 1, trapezoid[3, 1], out=trapezoid[4, 1])
+    trapezoid[5:] = np.array((held, start, end, asked))[:, None]
+    pieces = trapezoid.reshape(9, -1)
+    if triangles is not None:
+        gap_start, gap_end, gap_asked = triangles[0], triangles[3], triangles[5]
+        length = gap_end - gap_start + 1
+        ones = np.ones_like(length)
+        pieces = np.concatenate((pieces, np.array((
+            ones, length, -ones, ones, length * (length + 1) // 2, 0 * ones, gap_start,
+            gap_start, gap_asked))), axis=1)
+    return pieces[:, pieces[0] <= pieces[1]]
 
 
-def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
+def closed_sums(tables: SizeTables, n: int, columns: np.ndarray,
                 query: np.ndarray, queries: int
                 ) -> list[Optional[tuple[WeightSum, float]]]:
     """
@@ -289,49 +317,46 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
     log weight) passes SIZE_SUM_ERROR, or every query when the tables cannot hold the counts:
     the caller sums its runs instead.
     """
-    low, high, slope, anchor, ranges, inside = columns[:6]
     if tables.log_b == NEG_INF:     # without noise only the ranges holding every one weigh
-        keep = inside == n
-        low, high, slope, anchor, ranges, inside, query = (
-            x[keep] for x in (low, high, slope, anchor, ranges, inside, query))
+        keep = columns[5] == n
+        columns, query = columns[:, keep], query[keep]
+    ranges, inside = columns[4], columns[5]
     empty: list[Optional[tuple[WeightSum, float]]] = [(WeightSum(NEG_INF, 0.0), 0.0)] * queries
-    if not len(low):
+    if not len(inside):
         return empty
     with tables.lock:   # a row is rebuilt in place when evicted: read it while it is ours
         rows = tables.rows(inside)
         if rows is None:
             return [None] * queries
-        weighted, weighted_g = tables.piece_sums(rows, low, high, slope, anchor)
+        weighted, weighted_g = tables.stacked_piece_sums(rows, columns[:4])
         shift, term_error = tables.shift[rows], float(tables.term_error[rows].max())
         largest = float(tables.largest_log[rows].max())
-    outside = n - inside
-    with np.errstate(invalid='ignore'):
-        missed = np.where(outside == 0, 0.0, outside * tables.log_b)
+    # Without noise every piece left holds all n (keep above): nothing is missed.
+    missed = (n - inside) * tables.log_b if tables.log_b > NEG_INF else np.zeros(len(inside))
     exponent = shift + missed
-    with np.errstate(divide='ignore'):
+    # One error state for the whole: log 0 = -inf, exp's overflow and 0 x inf are handled.
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
         scaled = np.log(weighted) + exponent
-    if queries == 1:
-        top = np.array([scaled.max()])
-    else:
-        top = np.full(queries, NEG_INF)
-        np.maximum.at(top, query, scaled)
-    shown = np.isfinite(top)
-    offset = np.where(shown, top, 0.0)[query]
-    with np.errstate(over='ignore'):
+        if queries == 1:
+            top = np.array([scaled.max()])
+        else:
+            top = np.full(queries, NEG_INF)
+            np.maximum.at(top, query, scaled)
+        shown = np.isfinite(top)
+        offset = np.where(shown, top, 0.0)[query]
         factor = np.exp(exponent - offset)
-    parts = weighted * factor
-    mean_terms = (weighted_g - weighted * missed) * factor     # both terms >= 0
-    # Rounding, relative per term (the terms' exponents, the pyramid, the scales: at most the
-    # largest of each), and absolute for the terms that underflowed.
-    relative = term_error + tables.pyramid_error() + 4 * _EPS * (
-        float(np.abs(exponent).max()) + float(np.abs(offset).max()) + 4)
-    largest -= float(missed.min())
-    with np.errstate(invalid='ignore'):
-        tiny = ranges * _TINY * factor
-    sums = [np.bincount(query, x, minlength=queries) for x in (parts, mean_terms, tiny)]
-    pieces = np.bincount(query, ranges > 0, minlength=queries)
-    total, mean_sum, tiny_sum = sums
-    with np.errstate(divide='ignore', invalid='ignore'):
+        # Per piece its weight, its weight times -log w (both terms >= 0), the absolute error
+        # of its terms that underflowed, and whether it holds a range: summed per query.
+        terms = np.array((weighted, weighted_g - weighted * missed, ranges * _TINY, ranges > 0))
+        terms[:3] *= factor
+        total, mean_sum, tiny_sum, pieces = np.bincount(
+            (query + _quantity_offsets(queries)).ravel(), terms.ravel(),
+            minlength=4 * queries).reshape(4, queries)
+        # Rounding, relative per term (the terms' exponents, the pyramid, the scales: at most
+        # the largest of each), and absolute for the terms that underflowed.
+        relative = term_error + tables.pyramid_error() + 4 * _EPS * (
+            float(np.abs(exponent).max()) + float(np.abs(offset).max()) + 4)
+        largest -= float(missed.min())
         mean = -mean_sum / total
         error_log = 1.01 * (relative + tiny_sum / total + (pieces + 4) * _EPS)
         error_mean = 1.01 * ((mean_sum * relative + tiny_sum * (1 + largest) + total * 4 * _EPS
@@ -347,7 +372,7 @@ def closed_sums(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...],
             for lt, m, e, k, p, nothing in columns]
 
 
-def heaviest_range(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...]
+def heaviest_range(tables: SizeTables, n: int, columns: np.ndarray
                    ) -> Optional[tuple[float, int, int]]:
     """
     Return (log weight, size, start) of the heaviest range of the pieces, or None.
@@ -365,8 +390,10 @@ def heaviest_range(tables: SizeTables, n: int, columns: tuple[np.ndarray, ...]
     candidates.append(((high - 1)[below], start[below], end[below], inside[below]))
     size, first, last, held = (np.concatenate([c[i] for c in candidates]) for i in range(4))
     outside = n - held
-    with np.errstate(invalid='ignore'):
-        missed = np.where(outside == 0, 0.0, outside * tables.log_b)
+    if tables.log_b > NEG_INF:
+        missed = outside * tables.log_b
+    else:   # without noise a range missing a demonstration weighs nothing
+        missed = np.where(outside == 0, 0.0, NEG_INF)
     weights = tables.log_prior[size] + (held * tables.log_a[size] + missed)
     if not len(weights) or weights.max() == NEG_INF:
         return None
