@@ -27,6 +27,8 @@ from lfd_ambiguity.tools.launching import ros_environment, start_ambiguity_node,
 from ros_peer import NodeProcess, write_params
 
 CONFIG = Path(__file__).resolve().parents[2] / 'config'
+#: How long the refusal cases, all started at once, may take together to exit (a safety net).
+STARTS_WAIT = 300.0
 HEAD = '/**:\n  ros__parameters:\n    primitives: [grip]\n'
 GRIP_TEXT = ('    grip:\n      parameters: [type, colour]\n      type: {values: [cube, ball]}\n'
              '      colour: {values: [red, green, blue]}\n')
@@ -162,9 +164,10 @@ def test_every_family_of_mistake_exits_2_with_one_line_naming_it(ros, tmp_path):
     cases = [(_params(tmp_path, index, params), extra, fragments)
              for index, (_, _, params, extra, fragments) in enumerate(MISTAKES)]
     processes = [_start(params, tmp_path, extra) for params, extra, _ in cases]
+    deadline = time.monotonic() + STARTS_WAIT   # all start at once: on 2 loaded cores, minutes
     for (family, name, *_), (params, _, fragments), process in zip(MISTAKES, cases, processes):
         try:
-            out, err = process.communicate(timeout=60)
+            out, err = process.communicate(timeout=max(5.0, deadline - time.monotonic()))
         except subprocess.TimeoutExpired:
             process.kill()
             out, err = process.communicate()
