@@ -97,10 +97,7 @@ def factorised_best_instance(factors: PosteriorFactors) -> Instance:
         weights = factor.weights()
         values = weights.likely_values(factor.family.representative_values(
             _EMPTY, set(factor.counts)), TIE_TOLERANCE)
-        if hasattr(weights, 'log_masses'):    # every value's sum at once
-            masses = weights.log_masses(values)
-        else:
-            masses = [weights.measure(frozenset((v,)), _EMPTY).log_total for v in values]
+        masses = weights.log_masses(values)
         best.append(values[_first_best(factor, weights, values, masses)])
     return tuple(best)
 
@@ -124,8 +121,7 @@ def _first_best(factor, weights, values: Sequence, masses: Sequence[float]) -> i
         near = list(first_of_each([mirrored(values[k]) for k in near], near).values())
         if len(near) == 1:
             return near[0]
-    heaviest_of = getattr(weights, 'heaviest_of', None)   # bounded sums may settle it
-    settled = None if heaviest_of is None else heaviest_of([values[k] for k in near])
+    settled = weights.heaviest_of([values[k] for k in near])   # bounded sums may settle it
     if settled is not None:
         return near[settled]
     relevant = factor.relevant

@@ -169,6 +169,18 @@ class MemberWeights(ABC):
         """
         return values
 
+    def log_masses(self, values: Sequence[Hashable]) -> list[float]:
+        """Return log M({v}) per value: the total weight of the members holding it."""
+        return [self.measure(frozenset((v,)), frozenset()).log_total for v in values]
+
+    def heaviest_of(self, values: Sequence[Hashable]) -> Optional[int]:
+        """
+        Return the index of the most probable of ``values`` where bounded sums decide it.
+
+        None when they do not (by default: the caller then weighs them exactly).
+        """
+        return None
+
     def with_evidence(self, evidence: Evidence) -> 'MemberWeights':
         """Weigh the same members by new evidence (same universe and noise), sharing the prior."""
         assert evidence.noise == self.evidence.noise and evidence.universe == (
